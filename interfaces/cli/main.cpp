@@ -1,0 +1,156 @@
+// pinblast command line: a thin layer over the libraries.
+//   exit 0: done; 1: I/O or internal error; 2: bad input (scene, option); 3: numerical failure.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "interfaces/output/progress.hpp"
+#include "interfaces/output/writers.hpp"
+#include "interfaces/scene/scene_yaml.hpp"
+#include "sim/run.hpp"
+
+namespace fs = std::filesystem;
+using namespace pinblast;
+
+namespace {
+
+constexpr int kExitIo = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitNumerical = 3;
+
+const char* kUsage = R"(pinblast - transport of granular material by pin-point gas blasts
+
+usage:
+  pinblast run SCENE [--set KEY=VALUE]... [--out DIR]
+  pinblast --help
+
+commands:
+  run     run a scene file (YAML, SI units) with its model and write DIR:
+            scene.yaml   the resolved scene (overrides applied): reruns it exactly
+            series.csv   a row per output time (t, step, dt, mass_gas, energy_gas, ...)
+            final.csv    a row per cell of the last state
+            fields/      VTK snapshots (*.vtr) and the collection run.pvd for ParaView
+
+options:
+  --set KEY=VALUE   override a scene key, validated like the file, e.g. --set grid.nx=400
+  --out DIR         output folder (default: out/<scene name>)
+  -h, --help        this text
+
+exit codes: 0 done, 1 I/O error, 2 bad input, 3 numerical failure (the last good state is written)
+)";
+
+class Tee : public RunObserver {
+ public:
+  Tee(RunObserver& a, RunObserver& b) : a_(a), b_(b) {}
+  void on_frame(const Frame& f) override {
+    a_.on_frame(f);
+    b_.on_frame(f);
+  }
+  void on_step(double t, long step, double dt) override {
+    a_.on_step(t, step, dt);
+    b_.on_step(t, step, dt);
+  }
+
+ private:
+  RunObserver& a_;
+  RunObserver& b_;
+};
+
+int usage_error(const std::string& what) {
+  std::cerr << "pinblast: " << what << "\n(see pinblast --help)\n";
+  return kExitBadInput;
+}
+
+int cmd_run(const std::vector<std::string>& args) {
+  std::string scene_path;
+  std::string out_dir;
+  std::vector<std::string> overrides;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a == "--set" || a == "--out") {
+      if (k + 1 >= args.size()) return usage_error(a + " needs a value");
+      (a == "--set" ? overrides.emplace_back(args[k + 1]) : out_dir = args[k + 1]);
+      ++k;
+    } else if (a.rfind("--set=", 0) == 0) {
+      overrides.push_back(a.substr(6));
+    } else if (a.rfind("--out=", 0) == 0) {
+      out_dir = a.substr(6);
+    } else if (!a.empty() && a[0] == '-') {
+      return usage_error("unknown option '" + a + "'");
+    } else if (scene_path.empty()) {
+      scene_path = a;
+    } else {
+      return usage_error("one scene file only (got '" + scene_path + "' and '" + a + "')");
+    }
+  }
+  if (scene_path.empty()) return usage_error("run needs a SCENE file");
+
+  Scene scene;
+  try {
+    scene = load_scene(scene_path, overrides);
+  } catch (const SceneError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (scene.model != Model::gas) {
+    std::cerr << scene_path << ": model: not available in this build (allowed: gas)\n";
+    return kExitBadInput;
+  }
+  if (out_dir.empty()) out_dir = (fs::path("out") / fs::path(scene_path).stem()).string();
+
+  try {
+    fs::create_directories(out_dir);
+    write_file_atomic(fs::path(out_dir) / "scene.yaml", emit_scene(scene));
+    OutputWriter writer(out_dir, scene.output.fields);
+    ProgressReporter progress(scene.time.end_s, stderr);
+    Tee both(writer, progress);
+    const RunSummary sum = run_scene(scene, both);
+    progress.finish();
+    if (!sum.ok) {
+      const NumericalFailure& f = *sum.failure;
+      std::fprintf(stderr,
+                   "pinblast: numerical failure at t = %.9g s, step %ld, cell (%d, %d): %s = %.6g; "
+                   "last good state (t = %.9g s) written to %s\n",
+                   f.t, f.step, f.i, f.j, f.field.c_str(), f.value, sum.t, out_dir.c_str());
+      return kExitNumerical;
+    }
+    std::fprintf(stderr, "pinblast: %ld steps to t = %.6g s in %.3f s (%.3g cell-updates/s) -> %s\n",
+                 sum.steps, sum.t, sum.wall_s,
+                 sum.wall_s > 0 ? static_cast<double>(sum.steps) * sum.cells / sum.wall_s : 0.0,
+                 out_dir.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "pinblast: " << e.what() << "\n";
+    return kExitIo;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    std::cerr << kUsage;
+    return kExitBadInput;
+  }
+  const std::string cmd = args.front();
+  args.erase(args.begin());
+  if (cmd == "-h" || cmd == "--help" || cmd == "help") {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (cmd == "run") {
+    for (const auto& a : args) {
+      if (a == "-h" || a == "--help") {
+        std::cout << kUsage;
+        return 0;
+      }
+    }
+    return cmd_run(args);
+  }
+  return usage_error("unknown command '" + cmd + "'");
+}

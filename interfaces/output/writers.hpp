@@ -1,0 +1,48 @@
+// Run outputs: series.csv, final.csv, VTK rectilinear-grid snapshots with a .pvd collection.
+// Every file is written to a temporary name in the same folder and renamed into place, so a killed
+// run never leaves a half-written file. No writer ever prints nan or inf: frames are checked by the
+// solver before they reach here, and a non-finite value is a logic error (std::logic_error).
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "sim/core/frame.hpp"
+
+namespace pinblast {
+
+// Writes `content` to `path` atomically (temporary file + rename). Throws std::runtime_error.
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+// Observer that writes a run's output folder:
+//   DIR/series.csv          a row per frame: the frame's scalars in order (header from the first)
+//   DIR/final.csv           a row per cell of the last frame: x, y, then the frame's fields
+//   DIR/fields/NNNNNN.vtr   a snapshot per frame (if write_fields), cell data, RectilinearGrid
+//   DIR/fields/run.pvd      the time collection, rewritten after every snapshot
+// series.csv is rewritten atomically at every frame (it is small), so it always holds every
+// frame so far.
+class OutputWriter : public RunObserver {
+ public:
+  OutputWriter(std::filesystem::path dir, bool write_fields);
+  void on_frame(const Frame& frame) override;
+
+ private:
+  std::filesystem::path dir_;
+  bool write_fields_;
+  std::string series_;  // accumulated series.csv text
+  std::vector<std::string> series_header_;
+  std::vector<std::pair<double, std::string>> snapshots_;  // (t, file name) for the .pvd
+  long frames_ = 0;  // frames written so far; names the next snapshot
+};
+
+// Formats a cell-field frame as final.csv text (x, y cell centres then every field).
+// Throws std::logic_error on a non-finite interior value or a malformed frame.
+std::string format_cells_csv(const Frame& frame);
+
+// Formats a frame as VTK XML RectilinearGrid (ASCII) text with cell data.
+// Throws std::logic_error on a non-finite interior value or a malformed frame.
+std::string format_vtr(const Frame& frame);
+
+}  // namespace pinblast

@@ -1,0 +1,40 @@
+// Scene files: YAML in SI units -> a validated pinblast::Scene, and back.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sim/core/scene.hpp"
+
+namespace pinblast {
+
+// Bad input. what() is one line: "FILE:LINE:COL: key.path: what is wrong (allowed range)".
+// line/column are 1-based; 0 when unknown (e.g. a missing file).
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string file, int line, int column, std::string key, std::string message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string key_;
+};
+
+// Reads and validates a scene file, applying "key.path=value" overrides (as given to --set) with
+// the same validation. Throws SceneError.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The same from text; `name` stands for the file in messages.
+Scene parse_scene(const std::string& yaml_text, const std::string& name,
+                  const std::vector<std::string>& overrides = {});
+
+// The resolved scene as YAML: every key, defaults filled in. parse_scene(emit_scene(s)) == s.
+std::string emit_scene(const Scene& scene);
+
+}  // namespace pinblast

@@ -1,0 +1,8 @@
+# The full solvers. Depends on Eigen and the standard library only (plus OpenMP for the cell loops).
+add_library(pinblast_sim
+  gas/large_particles.cpp
+  gas/initial.cpp
+  run.cpp
+)
+target_include_directories(pinblast_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pinblast_sim PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX)

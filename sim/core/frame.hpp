@@ -1,0 +1,51 @@
+// What a solver shows the outside world at an output time: named scalars (a row of series.csv) and
+// named cell fields (final.csv columns, VTK arrays). Writers depend on this, never on a model's state.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/core/grid.hpp"
+
+namespace pinblast {
+
+struct NamedScalar {
+  std::string name;
+  double value = 0.0;
+};
+
+struct NamedField {
+  std::string name;
+  const Field* data = nullptr;  // full array with ghost layer; writers read i = 1..nx, j = 1..ny
+};
+
+struct Frame {
+  double t = 0.0;
+  long step = 0;
+  double dt = 0.0;
+  bool last = false;  // the final state of the run (end time reached, or last good state)
+  const Grid* grid = nullptr;
+  std::vector<NamedScalar> scalars;  // always starts t, step, dt, mass_gas, energy_gas
+  std::vector<NamedField> fields;    // always starts alpha_gas, rho_gas, u_gas, v_gas, p_gas, T_gas
+};
+
+// A numerical failure: the first bad value found after a step.
+struct NumericalFailure {
+  double t = 0.0;   // time the failed step would have reached
+  long step = 0;    // number of the failed step
+  int i = 0;        // 0-based interior cell index
+  int j = 0;
+  std::string field;
+  double value = 0.0;
+};
+
+// Receives frames while a run goes on. The run calls on_frame at t = 0, at every output time and
+// once with last = true; on_step after every accepted step (cheap; for progress reports).
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  virtual void on_frame(const Frame& /*frame*/) {}
+  virtual void on_step(double /*t*/, long /*step*/, double /*dt*/) {}
+};
+
+}  // namespace pinblast

@@ -1,0 +1,303 @@
+#include "sim/gas/large_particles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace pinblast {
+
+namespace {
+
+// Interior loop over rows j = 1..ny, each row a contiguous run i = 1..nx at k = i + j * sy.
+template <class Body>
+inline void for_rows(const Grid& g, int threads, Body&& body) {
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 1; j <= g.ny; ++j) body(j);
+}
+
+inline double donor(double velocity, double here, double there) {
+  return velocity > 0.0 ? here : there;
+}
+
+// Fill the fictitious cells of one side. `mirror` negates (a wall's normal velocity).
+void fill_x_side(Field& f, int ghost, int inner, bool mirror) {
+  const double s = mirror ? -1.0 : 1.0;
+  for (int j = 0; j < f.cols(); ++j) f(ghost, j) = s * f(inner, j);
+}
+void fill_y_side(Field& f, int ghost, int inner, bool mirror) {
+  const double s = mirror ? -1.0 : 1.0;
+  for (int i = 0; i < f.rows(); ++i) f(i, ghost) = s * f(i, inner);
+}
+
+// Boundary fill of a set of scalar fields and one velocity pair, used for the full state and for
+// the Eulerian-stage velocities alike.
+void fill_boundaries(const Grid& g, const Boundaries& b, std::initializer_list<Field*> scalars,
+                     Field* u, Field* v) {
+  const bool wl = b.left.kind == BoundaryKind::wall, wr = b.right.kind == BoundaryKind::wall;
+  const bool wb = b.bottom.kind == BoundaryKind::wall, wt = b.top.kind == BoundaryKind::wall;
+  for (Field* f : scalars) {
+    fill_x_side(*f, 0, 1, false);
+    fill_x_side(*f, g.nx + 1, g.nx, false);
+    fill_y_side(*f, 0, 1, false);
+    fill_y_side(*f, g.ny + 1, g.ny, false);
+  }
+  if (u) {
+    fill_x_side(*u, 0, 1, wl);
+    fill_x_side(*u, g.nx + 1, g.nx, wr);
+    fill_y_side(*u, 0, 1, false);
+    fill_y_side(*u, g.ny + 1, g.ny, false);
+  }
+  if (v) {
+    fill_x_side(*v, 0, 1, false);
+    fill_x_side(*v, g.nx + 1, g.nx, false);
+    fill_y_side(*v, 0, 1, wb);
+    fill_y_side(*v, g.ny + 1, g.ny, wt);
+  }
+}
+
+}  // namespace
+
+GasWork::GasWork(const Grid& g)
+    : ut(g.make_field()), vt(g.make_field()), Et(g.make_field()), px(g.make_field()),
+      py(g.make_field()), fm_x(g.make_field()), fu_x(g.make_field()), fv_x(g.make_field()),
+      fe_x(g.make_field()), fm_y(g.make_field()), fu_y(g.make_field()), fv_y(g.make_field()),
+      fe_y(g.make_field()) {}
+
+void apply_boundaries(const Grid& g, const Boundaries& b, GasState& s) {
+  fill_boundaries(g, b, {&s.rho, &s.E, &s.p}, &s.u, &s.v);
+}
+
+double stable_time_step(const Grid& g, const GasProperties& gas, const GasState& s, double courant,
+                        int threads) {
+  const int sy = g.nx + 2;
+  const double* rho = s.rho.data();
+  const double* p = s.p.data();
+  const double* u = s.u.data();
+  const double* v = s.v.data();
+  const double gamma = gas.gamma;
+  double smax = 0.0;
+#pragma omp parallel for num_threads(threads) if (threads > 1) reduction(max : smax)
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      const double speed = std::sqrt(gamma * p[k] / rho[k]) + std::sqrt(u[k] * u[k] + v[k] * v[k]);
+      smax = std::max(smax, speed);
+    }
+  }
+  double h = std::numeric_limits<double>::infinity();
+  if (g.nx > 1) h = std::min(h, g.dx);
+  if (g.ny > 1) h = std::min(h, g.dy);
+  if (!std::isfinite(h)) h = std::min(g.dx, g.dy);  // a single cell: nothing moves; any step
+  return courant * h / smax;
+}
+
+void artificial_viscosity(const Grid& g, const GasProperties& gas, const Numerics& num,
+                          const GasState& s, GasWork& w) {
+  const double c2 = num.viscosity_quadratic, c1 = num.viscosity_linear;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const double a = sound_speed(gas.gamma, s.rho(i, j), s.p(i, j));
+      // Per direction, so that exchanging x and y exchanges q_x and q_y exactly.
+      const double dux = std::min(0.0, 0.5 * (s.u(i + 1, j) - s.u(i - 1, j)));
+      const double dvy = std::min(0.0, 0.5 * (s.v(i, j + 1) - s.v(i, j - 1)));
+      w.px(i, j) = s.p(i, j) + s.rho(i, j) * (c2 * dux * dux - c1 * a * dux);
+      w.py(i, j) = s.p(i, j) + s.rho(i, j) * (c2 * dvy * dvy - c1 * a * dvy);
+    }
+  }
+  // The fictitious cells carry the neighbouring cell's q: a wall reflects the full P of the cell.
+  fill_x_side(w.px, 0, 1, false);
+  fill_x_side(w.px, g.nx + 1, g.nx, false);
+  fill_y_side(w.py, 0, 1, false);
+  fill_y_side(w.py, g.ny + 1, g.ny, false);
+}
+
+void euler_velocity_stage(const Grid& g, const GasState& s, const Field& px, const Field& py,
+                          double dt, GasWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double cx = dt / g.dx, cy = dt / g.dy;
+  const double *rho = s.rho.data(), *u = s.u.data(), *v = s.v.data();
+  const double *Px = px.data(), *Py = py.data();
+  double *ut = w.ut.data(), *vt = w.vt.data();
+  for_rows(g, threads, [&](int j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      const double gx = 0.5 * (Px[k] + Px[k + 1]) - 0.5 * (Px[k - 1] + Px[k]);
+      const double gy = 0.5 * (Py[k] + Py[k + sy]) - 0.5 * (Py[k - sy] + Py[k]);
+      ut[k] = u[k] - cx / rho[k] * gx;
+      vt[k] = v[k] - cy / rho[k] * gy;
+    }
+  });
+}
+
+void euler_energy_stage(const Grid& g, const GasState& s, const Field& px, const Field& py,
+                        double dt, GasWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double cx = dt / g.dx, cy = dt / g.dy;
+  const double *rho = s.rho.data(), *E = s.E.data();
+  const double *Px = px.data(), *Py = py.data(), *ut = w.ut.data(), *vt = w.vt.data();
+  double* Et = w.Et.data();
+  for_rows(g, threads, [&](int j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      const double wr = 0.5 * (Px[k] + Px[k + 1]) * (0.5 * (ut[k] + ut[k + 1]));
+      const double wl = 0.5 * (Px[k - 1] + Px[k]) * (0.5 * (ut[k - 1] + ut[k]));
+      const double wt = 0.5 * (Py[k] + Py[k + sy]) * (0.5 * (vt[k] + vt[k + sy]));
+      const double wb = 0.5 * (Py[k - sy] + Py[k]) * (0.5 * (vt[k - sy] + vt[k]));
+      Et[k] = E[k] - (cx * (wr - wl) + cy * (wt - wb)) / rho[k];
+    }
+  });
+}
+
+void lagrange_fluxes(const Grid& g, const GasState& s, double dt, GasWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double cx = dt / g.dx, cy = dt / g.dy;
+  const double* rho = s.rho.data();
+  const double *ut = w.ut.data(), *vt = w.vt.data(), *Et = w.Et.data();
+  double *fmx = w.fm_x.data(), *fux = w.fu_x.data(), *fvx = w.fv_x.data(), *fex = w.fe_x.data();
+  double *fmy = w.fm_y.data(), *fuy = w.fu_y.data(), *fvy = w.fv_y.data(), *fey = w.fe_y.data();
+  // x faces i+1/2, i = 0..nx, of rows 1..ny.
+  for_rows(g, threads, [&](int j) {
+    for (int i = 0; i <= g.nx; ++i) {
+      const int k = i + j * sy, n = k + 1;
+      const double uf = 0.5 * (ut[k] + ut[n]);
+      const double m = donor(uf, rho[k], rho[n]) * uf * cx;
+      fmx[k] = m;
+      fux[k] = m * donor(uf, ut[k], ut[n]);
+      fvx[k] = m * donor(uf, vt[k], vt[n]);
+      fex[k] = m * donor(uf, Et[k], Et[n]);
+    }
+  });
+  // y faces j+1/2, j = 0..ny, of columns 1..nx.
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 0; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy, n = k + sy;
+      const double vf = 0.5 * (vt[k] + vt[n]);
+      const double m = donor(vf, rho[k], rho[n]) * vf * cy;
+      fmy[k] = m;
+      fuy[k] = m * donor(vf, ut[k], ut[n]);
+      fvy[k] = m * donor(vf, vt[k], vt[n]);
+      fey[k] = m * donor(vf, Et[k], Et[n]);
+    }
+  }
+}
+
+bool final_stage(const Grid& g, const GasProperties& gas, const GasState& s, const GasWork& w,
+                 GasState& next, int threads) {
+  const int sy = g.nx + 2;
+  const double gm1 = gas.gamma - 1.0;
+  const double* rho = s.rho.data();
+  const double *ut = w.ut.data(), *vt = w.vt.data(), *Et = w.Et.data();
+  const double *fmx = w.fm_x.data(), *fux = w.fu_x.data(), *fvx = w.fv_x.data(),
+               *fex = w.fe_x.data();
+  const double *fmy = w.fm_y.data(), *fuy = w.fu_y.data(), *fvy = w.fv_y.data(),
+               *fey = w.fe_y.data();
+  double *rn = next.rho.data(), *un = next.u.data(), *vn = next.v.data(), *En = next.E.data(),
+         *pn = next.p.data();
+  int bad = 0;
+#pragma omp parallel for num_threads(threads) if (threads > 1) reduction(| : bad) schedule(static)
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      // Net inflow of each direction first, then the sum: mirror- and swap-exact.
+      const double r = rho[k] + ((fmx[k - 1] - fmx[k]) + (fmy[k - sy] - fmy[k]));
+      const double mu = rho[k] * ut[k] + ((fux[k - 1] - fux[k]) + (fuy[k - sy] - fuy[k]));
+      const double mv = rho[k] * vt[k] + ((fvx[k - 1] - fvx[k]) + (fvy[k - sy] - fvy[k]));
+      const double me = rho[k] * Et[k] + ((fex[k - 1] - fex[k]) + (fey[k - sy] - fey[k]));
+      const double uu = mu / r, vv = mv / r;
+      const double pp = gm1 * (me - 0.5 * (mu * uu + mv * vv));
+      rn[k] = r;
+      un[k] = uu;
+      vn[k] = vv;
+      En[k] = me / r;
+      pn[k] = pp;
+      // NaN fails every comparison, so this also catches non-finite values.
+      const bool good = r > 0.0 && pp > 0.0 && std::abs(uu) + std::abs(vv) < 1e300 &&
+                        pp < 1e300 && r < 1e300;
+      bad |= static_cast<int>(!good);
+    }
+  }
+  return bad == 0;
+}
+
+NumericalFailure locate_failure(const Grid& g, const GasState& s) {
+  NumericalFailure f;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const double r = s.rho(i, j), u = s.u(i, j), v = s.v(i, j), p = s.p(i, j);
+      const char* field = nullptr;
+      double value = 0.0;
+      if (!(r > 0.0 && r < 1e300)) {
+        field = "rho_gas";
+        value = r;
+      } else if (!(std::abs(u) < 1e300)) {
+        field = "u_gas";
+        value = u;
+      } else if (!(std::abs(v) < 1e300)) {
+        field = "v_gas";
+        value = v;
+      } else if (!(p > 0.0 && p < 1e300)) {
+        // P <= 0 with rho > 0 is a negative internal energy.
+        field = "p_gas";
+        value = p;
+      }
+      if (field) {
+        f.i = i - 1;
+        f.j = j - 1;
+        f.field = field;
+        f.value = value;
+        return f;
+      }
+    }
+  }
+  f.field = "unknown";
+  return f;
+}
+
+GasSolver::GasSolver(const Grid& g, const Scene& scene, GasState initial)
+    : grid_(g), gas_(scene.gas), bounds_(scene.boundaries), num_(scene.numerics),
+      courant_(scene.time.courant),
+      viscous_(scene.numerics.viscosity_quadratic > 0.0 || scene.numerics.viscosity_linear > 0.0),
+      state_(std::move(initial)), next_(g), work_(g) {
+  apply_boundaries(grid_, bounds_, state_);
+}
+
+double GasSolver::stable_dt() const {
+  return stable_time_step(grid_, gas_, state_, courant_, num_.threads);
+}
+
+std::optional<NumericalFailure> GasSolver::step(double dt) {
+  const int nt = num_.threads;
+  // Chosen once per step, not per cell: without viscosity the stages read P directly.
+  const Field* px = &state_.p;
+  const Field* py = &state_.p;
+  if (viscous_) {
+    artificial_viscosity(grid_, gas_, num_, state_, work_);
+    px = &work_.px;
+    py = &work_.py;
+  }
+  euler_velocity_stage(grid_, state_, *px, *py, dt, work_, nt);
+  fill_boundaries(grid_, bounds_, {}, &work_.ut, &work_.vt);
+  euler_energy_stage(grid_, state_, *px, *py, dt, work_, nt);
+  fill_boundaries(grid_, bounds_, {&work_.Et}, nullptr, nullptr);
+  lagrange_fluxes(grid_, state_, dt, work_, nt);
+  if (!final_stage(grid_, gas_, state_, work_, next_, nt)) return locate_failure(grid_, next_);
+  std::swap(state_, next_);
+  apply_boundaries(grid_, bounds_, state_);
+  return std::nullopt;
+}
+
+double GasSolver::mass() const {
+  const double v = grid_.cell_volume();
+  return state_.rho.block(1, 1, grid_.nx, grid_.ny).sum() * v;
+}
+
+double GasSolver::energy() const {
+  const double v = grid_.cell_volume();
+  return (state_.rho.block(1, 1, grid_.nx, grid_.ny) * state_.E.block(1, 1, grid_.nx, grid_.ny))
+             .sum() *
+         v;
+}
+
+}  // namespace pinblast

@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Draws a pinblast run's snapshots: isolines over colour maps of gas pressure, gas speed and gas
+density (and the solid fields when a run has them), one PNG per snapshot and a strip of all.
+
+usage: /usr/bin/python3 tools/plot_fields.py OUT_DIR [--times T1,T2,...] [--every N]
+
+Reads OUT_DIR/fields/run.pvd and its ASCII .vtr snapshots with the standard library alone.
+Writes OUT_DIR/plots/NNNNNN.png.
+"""
+import argparse
+import os
+import sys
+import xml.etree.ElementTree as ET
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_pvd(path):
+    root = ET.parse(path).getroot()
+    out = []
+    for ds in root.iter("DataSet"):
+        out.append((float(ds.get("timestep")), os.path.join(os.path.dirname(path), ds.get("file"))))
+    return out
+
+
+def read_vtr(path):
+    root = ET.parse(path).getroot()
+    coords = [np.array(a.text.split(), dtype=float) for a in root.iter("Coordinates")
+              for a in a.iter("DataArray")]
+    cells = {}
+    for cd in root.iter("CellData"):
+        for a in cd.iter("DataArray"):
+            cells[a.get("Name")] = np.array(a.text.split(), dtype=float)
+    x, y = coords[0], coords[1]
+    nx, ny = len(x) - 1, len(y) - 1
+    return x, y, {k: v.reshape(ny, nx) for k, v in cells.items()}
+
+
+def panels(fields):
+    """(title, array, colour map) of what the snapshot has, in the seed's order."""
+    out = [("gas pressure, Pa", fields["p_gas"], "viridis")]
+    out.append(("gas speed, m/s", np.hypot(fields["u_gas"], fields["v_gas"]), "magma"))
+    if "alpha_solid" in fields:
+        out.append(("solid speed, m/s", np.hypot(fields["u_solid"], fields["v_solid"]), "magma"))
+        if "sigma_yy" in fields:
+            out.append(("effective stress -sigma_yy, Pa", -fields["sigma_yy"], "cividis"))
+        out.append(("solid bulk density fraction alpha_solid", fields["alpha_solid"], "copper_r"))
+    else:
+        out.append(("gas density, kg/m3", fields["rho_gas"], "cividis"))
+    return out
+
+
+def draw(t, path, png):
+    x, y, f = read_vtr(path)
+    xc, yc = 0.5 * (x[1:] + x[:-1]), 0.5 * (y[1:] + y[:-1])
+    ps = panels(f)
+    aspect = (y[-1] - y[0]) / (x[-1] - x[0])
+    fig, axes = plt.subplots(len(ps), 1, figsize=(7, 0.6 + len(ps) * (7 * aspect + 0.5)),
+                             squeeze=False)
+    for ax, (title, a, cmap) in zip(axes[:, 0], ps):
+        m = ax.pcolormesh(x, y, a, cmap=cmap, shading="flat")
+        if np.ptp(a) > 0 and min(a.shape) > 1:
+            ax.contour(xc, yc, a, levels=10, colors="k", linewidths=0.4)
+        ax.set_aspect("equal")
+        ax.set_title(f"{title}   t = {t * 1e3:.3f} ms", fontsize=9)
+        fig.colorbar(m, ax=ax, fraction=0.025)
+    axes[-1, 0].set_xlabel("x, m")
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("out_dir")
+    ap.add_argument("--times", help="comma-separated times in s: the nearest snapshots are drawn")
+    ap.add_argument("--every", type=int, default=0, help="draw every N-th snapshot (default: 4 spread)")
+    a = ap.parse_args()
+    pvd = os.path.join(a.out_dir, "fields", "run.pvd")
+    if not os.path.exists(pvd):
+        sys.exit(f"{pvd}: no snapshots (run with output.fields: true)")
+    snaps = read_pvd(pvd)
+    if a.times:
+        want = [float(s) for s in a.times.split(",")]
+        pick = sorted({min(range(len(snaps)), key=lambda k: abs(snaps[k][0] - w)) for w in want})
+    elif a.every > 0:
+        pick = list(range(0, len(snaps), a.every))
+    else:
+        pick = sorted(set(np.linspace(0, len(snaps) - 1, min(4, len(snaps))).round().astype(int)))
+    os.makedirs(os.path.join(a.out_dir, "plots"), exist_ok=True)
+    for k in pick:
+        t, path = snaps[k]
+        png = os.path.join(a.out_dir, "plots", os.path.basename(path).replace(".vtr", ".png"))
+        draw(t, path, png)
+        print(png)
+
+
+if __name__ == "__main__":
+    main()
