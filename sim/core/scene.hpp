@@ -74,8 +74,15 @@ struct Initial {
   std::vector<Region> regions;
 };
 
+// How the Lagrangian stage takes a face's transported value from its donor cell.
+enum class FaceInterpolation {
+  donor,   // the donor cell's value: the classical first-order scheme
+  minmod,  // donor value plus a minmod-limited half slope, time-centred (van Leer / Fromm)
+};
+
 // Numerical choices of the method of large particles, each named and with its coefficient.
 struct Numerics {
+  FaceInterpolation face_interpolation = FaceInterpolation::minmod;
   // Artificial viscosity added to the pressure in the Eulerian stage, in compression only:
   // q = rho (c_quadratic |du|^2 + c_linear a |du|), du the cell's velocity jump (see README).
   double viscosity_quadratic = 0.0;

@@ -16,10 +16,6 @@ inline void for_rows(const Grid& g, int threads, Body&& body) {
   for (int j = 1; j <= g.ny; ++j) body(j);
 }
 
-inline double donor(double velocity, double here, double there) {
-  return velocity > 0.0 ? here : there;
-}
-
 // Fill the fictitious cells of one side. `mirror` negates (a wall's normal velocity).
 void fill_x_side(Field& f, int ghost, int inner, bool mirror) {
   const double s = mirror ? -1.0 : 1.0;
@@ -149,37 +145,83 @@ void euler_energy_stage(const Grid& g, const GasState& s, const Field& px, const
   });
 }
 
-void lagrange_fluxes(const Grid& g, const GasState& s, double dt, GasWork& w, int threads) {
+namespace {
+
+// Branch-free, and odd: minmod(-a, -b) = -minmod(a, b) exactly, which keeps mirror symmetry.
+inline double minmod(double a, double b) {
+  return 0.5 * (std::copysign(1.0, a) + std::copysign(1.0, b)) * std::min(std::abs(a), std::abs(b));
+}
+
+// Value carried across the face between cells k and n = k + s (s the stride of the direction):
+// the donor's, plus for Limited its minmod-limited slope over the half cell the fluid crosses in
+// dt; c = uf dt / h is the face Courant number.
+template <bool Limited>
+inline double face_value(const double* q, int k, int s, double uf, double c) {
+  const int n = k + s;
+  if constexpr (!Limited) {
+    return uf > 0.0 ? q[k] : q[n];
+  } else {
+    const double from_k = q[k] + 0.5 * (1.0 - c) * minmod(q[k] - q[k - s], q[n] - q[k]);
+    const double from_n = q[n] - 0.5 * (1.0 + c) * minmod(q[n] - q[k], q[n + s] - q[n]);
+    return uf > 0.0 ? from_k : from_n;
+  }
+}
+
+// Mass, momentum and energy crossing the face between k and k + s.
+template <bool Limited>
+inline void face_flux(const double* rho, const double* ut, const double* vt, const double* Et,
+                      const double* un, int k, int s, double ch, double* fm, double* fu,
+                      double* fv, double* fe) {
+  const double uf = 0.5 * (un[k] + un[k + s]);
+  const double c = uf * ch;
+  const double m = face_value<Limited>(rho, k, s, uf, c) * c;
+  fm[k] = m;
+  fu[k] = m * face_value<Limited>(ut, k, s, uf, c);
+  fv[k] = m * face_value<Limited>(vt, k, s, uf, c);
+  fe[k] = m * face_value<Limited>(Et, k, s, uf, c);
+}
+
+template <bool Limited>
+void lagrange_fluxes_impl(const Grid& g, const GasState& s, double dt, GasWork& w, int threads) {
   const int sy = g.nx + 2;
   const double cx = dt / g.dx, cy = dt / g.dy;
   const double* rho = s.rho.data();
   const double *ut = w.ut.data(), *vt = w.vt.data(), *Et = w.Et.data();
   double *fmx = w.fm_x.data(), *fux = w.fu_x.data(), *fvx = w.fv_x.data(), *fex = w.fe_x.data();
   double *fmy = w.fm_y.data(), *fuy = w.fu_y.data(), *fvy = w.fv_y.data(), *fey = w.fe_y.data();
-  // x faces i+1/2, i = 0..nx, of rows 1..ny.
+  // x faces i+1/2 of rows 1..ny. The boundary faces i = 0 and i = nx take donor values: the
+  // fictitious cell has no neighbour beyond it to form a slope.
   for_rows(g, threads, [&](int j) {
-    for (int i = 0; i <= g.nx; ++i) {
-      const int k = i + j * sy, n = k + 1;
-      const double uf = 0.5 * (ut[k] + ut[n]);
-      const double m = donor(uf, rho[k], rho[n]) * uf * cx;
-      fmx[k] = m;
-      fux[k] = m * donor(uf, ut[k], ut[n]);
-      fvx[k] = m * donor(uf, vt[k], vt[n]);
-      fex[k] = m * donor(uf, Et[k], Et[n]);
+    const int row = j * sy;
+    face_flux<false>(rho, ut, vt, Et, ut, row, 1, cx, fmx, fux, fvx, fex);
+    for (int i = 1; i < g.nx; ++i) {
+      face_flux<Limited>(rho, ut, vt, Et, ut, row + i, 1, cx, fmx, fux, fvx, fex);
     }
+    face_flux<false>(rho, ut, vt, Et, ut, row + g.nx, 1, cx, fmx, fux, fvx, fex);
   });
-  // y faces j+1/2, j = 0..ny, of columns 1..nx.
+  // y faces j+1/2, j = 0..ny, of columns 1..nx; likewise donor values on j = 0 and j = ny.
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int j = 0; j <= g.ny; ++j) {
+    const bool boundary = j == 0 || j == g.ny;
     for (int i = 1; i <= g.nx; ++i) {
-      const int k = i + j * sy, n = k + sy;
-      const double vf = 0.5 * (vt[k] + vt[n]);
-      const double m = donor(vf, rho[k], rho[n]) * vf * cy;
-      fmy[k] = m;
-      fuy[k] = m * donor(vf, ut[k], ut[n]);
-      fvy[k] = m * donor(vf, vt[k], vt[n]);
-      fey[k] = m * donor(vf, Et[k], Et[n]);
+      const int k = i + j * sy;
+      if (boundary) {
+        face_flux<false>(rho, ut, vt, Et, vt, k, sy, cy, fmy, fuy, fvy, fey);
+      } else {
+        face_flux<Limited>(rho, ut, vt, Et, vt, k, sy, cy, fmy, fuy, fvy, fey);
+      }
     }
+  }
+}
+
+}  // namespace
+
+void lagrange_fluxes(const Grid& g, const GasState& s, FaceInterpolation interp, double dt,
+                     GasWork& w, int threads) {
+  if (interp == FaceInterpolation::minmod) {
+    lagrange_fluxes_impl<true>(g, s, dt, w, threads);
+  } else {
+    lagrange_fluxes_impl<false>(g, s, dt, w, threads);
   }
 }
 
@@ -281,7 +323,7 @@ std::optional<NumericalFailure> GasSolver::step(double dt) {
   fill_boundaries(grid_, bounds_, {}, &work_.ut, &work_.vt);
   euler_energy_stage(grid_, state_, *px, *py, dt, work_, nt);
   fill_boundaries(grid_, bounds_, {&work_.Et}, nullptr, nullptr);
-  lagrange_fluxes(grid_, state_, dt, work_, nt);
+  lagrange_fluxes(grid_, state_, num_.face_interpolation, dt, work_, nt);
   if (!final_stage(grid_, gas_, state_, work_, next_, nt)) return locate_failure(grid_, next_);
   std::swap(state_, next_);
   apply_boundaries(grid_, bounds_, state_);

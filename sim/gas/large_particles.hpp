@@ -15,7 +15,10 @@
 //      a dt/dx <= 2; with u^n it grows by (1 + s^2)^(1/2) a step (README, model section).
 //   3. lagrange_fluxes: mass crossing each face in dt, from the donor (upwind) cell,
 //        dM_{i+1/2} = rho_donor u~_{i+1/2} dt / dx   (per unit cell volume)
-//      carrying the donor's u~, v~, E~.
+//      carrying the donor's u~, v~, E~. Face interpolation (named in the scene): `donor` takes
+//      the donor cell's values (first order, the classical scheme); `minmod` adds the donor's
+//      minmod-limited slope over the half cell crossed in dt, q_f = q_D + (1 - |c|)/2 minmod(..),
+//      c = u~_f dt/dx (second order where smooth, no new extrema).
 //   4. final_stage: new conservative values rho, rho u, rho v, rho E of every cell from its frozen
 //      values and the face fluxes; P from the equation of state; the state is checked.
 // Boundary conditions: one layer of fictitious cells, filled by apply_boundaries (wall: normal
@@ -58,7 +61,8 @@ void euler_velocity_stage(const Grid& g, const GasState& s, const Field& px, con
                           double dt, GasWork& w, int threads);
 void euler_energy_stage(const Grid& g, const GasState& s, const Field& px, const Field& py,
                         double dt, GasWork& w, int threads);
-void lagrange_fluxes(const Grid& g, const GasState& s, double dt, GasWork& w, int threads);
+void lagrange_fluxes(const Grid& g, const GasState& s, FaceInterpolation interp, double dt,
+                     GasWork& w, int threads);
 // Writes the new state into `next`; returns false if any cell is non-finite or has rho <= 0 or
 // P <= 0 (then `next` is garbage and `s` is untouched).
 bool final_stage(const Grid& g, const GasProperties& gas, const GasState& s, const GasWork& w,

@@ -1,0 +1,280 @@
+#include "interfaces/output/writers.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace pinblast {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Shortest text that reads back to the same double, so outputs can be compared bit for bit.
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  if (ec != std::errc{}) throw std::logic_error("pinblast output: cannot format a number");
+  out.append(buf, end);
+}
+
+std::string number(double v) {
+  std::string s;
+  append_number(s, v);
+  return s;
+}
+
+void require_finite(double v, std::string_view column) {
+  if (!std::isfinite(v)) {
+    throw std::logic_error("pinblast output: non-finite value " + std::string(std::isnan(v) ? "nan" : "inf") +
+                           " in column '" + std::string(column) + "'");
+  }
+}
+
+// A name with a separator, quote or line break would silently shift every later column.
+void require_csv_name(const std::string& name) {
+  if (name.find_first_of(",\"\r\n") != std::string::npos) {
+    throw std::logic_error("pinblast output: column name '" + name + "' cannot be written to CSV");
+  }
+}
+
+std::string xml_escaped(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// Only the interior is written, so only the interior is checked: ghost cells may legitimately hold
+// whatever the boundary conditions left there.
+void require_valid_fields(const Frame& frame) {
+  if (frame.grid == nullptr) throw std::logic_error("pinblast output: frame without a grid");
+  const Grid& g = *frame.grid;
+  if (g.nx < 1 || g.ny < 1) throw std::logic_error("pinblast output: frame grid has no cells");
+  require_finite(frame.t, "t");
+  for (const NamedField& f : frame.fields) {
+    if (f.data == nullptr) throw std::logic_error("pinblast output: field '" + f.name + "' has no data");
+    if (f.data->rows() != g.nx + 2 || f.data->cols() != g.ny + 2) {
+      throw std::logic_error("pinblast output: field '" + f.name + "' does not match the grid");
+    }
+    const Field& a = *f.data;
+    for (int j = 1; j <= g.ny; ++j) {
+      for (int i = 1; i <= g.nx; ++i) {
+        if (!std::isfinite(a(i, j))) {
+          throw std::logic_error("pinblast output: non-finite value " +
+                                 std::string(std::isnan(a(i, j)) ? "nan" : "inf") + " in column '" +
+                                 f.name + "' at cell i=" + std::to_string(i - 1) + " j=" +
+                                 std::to_string(j - 1) + " (0-based interior index)");
+        }
+      }
+    }
+  }
+}
+
+void require_valid_scalars(const Frame& frame) {
+  for (const NamedScalar& s : frame.scalars) {
+    require_csv_name(s.name);
+    require_finite(s.value, s.name);
+  }
+}
+
+std::string snapshot_name(long index) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06ld.vtr", index);
+  return buf;
+}
+
+std::string format_pvd(const std::vector<std::pair<double, std::string>>& snapshots) {
+  std::string out =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+      "  <Collection>\n";
+  for (const auto& [t, file] : snapshots) {
+    out += "    <DataSet timestep=\"" + number(t) + "\" group=\"\" part=\"0\" file=\"" + xml_escaped(file) +
+           "\"/>\n";
+  }
+  out += "  </Collection>\n</VTKFile>\n";
+  return out;
+}
+
+void append_coordinates(std::string& out, const char* name, int n, double d) {
+  out += "        <DataArray type=\"Float64\" Name=\"";
+  out += name;
+  out += "\" format=\"ascii\">\n          ";
+  for (int k = 0; k <= n; ++k) {
+    if (k > 0) out += ' ';
+    append_number(out, k * d);
+  }
+  out += "\n        </DataArray>\n";
+}
+
+}  // namespace
+
+void write_file_atomic(const fs::path& path, const std::string& content) {
+  std::string tmp_name = ".";
+  tmp_name += path.filename().string();
+  tmp_name += ".tmp.";
+  tmp_name += std::to_string(::getpid());
+  const fs::path tmp = path.parent_path() / tmp_name;
+  const auto fail = [&](const std::string& why) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot write " + path.string() + ": " + why);
+  };
+  {
+    errno = 0;
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail(errno != 0 ? std::strerror(errno) : "cannot open temporary file " + tmp.string());
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    out.close();
+    if (out.fail()) fail(errno != 0 ? std::strerror(errno) : "write to temporary file failed");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail(ec.message());
+}
+
+OutputWriter::OutputWriter(fs::path dir, bool write_fields)
+    : dir_(std::move(dir)), write_fields_(write_fields) {
+  std::error_code ec;
+  fs::create_directories(dir_ / "fields", ec);
+  if (ec) throw std::runtime_error("cannot create output folder " + (dir_ / "fields").string() + ": " + ec.message());
+}
+
+void OutputWriter::on_frame(const Frame& frame) {
+  // Everything is checked before anything is written, so a refused frame leaves the folder as it was.
+  require_valid_scalars(frame);
+  require_valid_fields(frame);
+
+  std::vector<std::string> names;
+  names.reserve(frame.scalars.size());
+  for (const NamedScalar& s : frame.scalars) names.push_back(s.name);
+  const bool first = series_.empty();
+  if (!first && names != series_header_) {
+    const auto joined = [](const std::vector<std::string>& v) {
+      std::string s;
+      for (std::size_t k = 0; k < v.size(); ++k) s += (k > 0 ? "," : "") + v[k];
+      return s;
+    };
+    throw std::logic_error("pinblast output: series.csv columns changed at t=" + number(frame.t) + " from '" +
+                           joined(series_header_) + "' to '" + joined(names) + "'");
+  }
+
+  std::string series = series_;
+  if (first) {
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (k > 0) series += ',';
+      series += names[k];
+    }
+    series += '\n';
+  }
+  for (std::size_t k = 0; k < frame.scalars.size(); ++k) {
+    if (k > 0) series += ',';
+    append_number(series, frame.scalars[k].value);
+  }
+  series += '\n';
+  write_file_atomic(dir_ / "series.csv", series);
+  series_ = std::move(series);
+  if (first) series_header_ = std::move(names);
+
+  if (write_fields_) {
+    const std::string file = snapshot_name(frames_);
+    write_file_atomic(dir_ / "fields" / file, format_vtr(frame));
+    auto snapshots = snapshots_;
+    snapshots.emplace_back(frame.t, file);
+    write_file_atomic(dir_ / "fields" / "run.pvd", format_pvd(snapshots));
+    snapshots_ = std::move(snapshots);
+  }
+
+  if (frame.last) write_file_atomic(dir_ / "final.csv", format_cells_csv(frame));
+  ++frames_;
+}
+
+std::string format_cells_csv(const Frame& frame) {
+  require_valid_fields(frame);
+  const Grid& g = *frame.grid;
+  std::string out = "x,y";
+  for (const NamedField& f : frame.fields) {
+    require_csv_name(f.name);
+    out += ',';
+    out += f.name;
+  }
+  out += '\n';
+  out.reserve(out.size() + static_cast<std::size_t>(g.cells()) * (frame.fields.size() + 2) * 24);
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      append_number(out, g.xc(i));
+      out += ',';
+      append_number(out, g.yc(j));
+      for (const NamedField& f : frame.fields) {
+        out += ',';
+        append_number(out, (*f.data)(i, j));
+      }
+      out += '\n';
+    }
+  }
+  return out;
+}
+
+std::string format_vtr(const Frame& frame) {
+  require_valid_fields(frame);
+  const Grid& g = *frame.grid;
+  const std::string extent = "0 " + std::to_string(g.nx) + " 0 " + std::to_string(g.ny) + " 0 0";
+  std::string out =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"RectilinearGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n"
+      "  <RectilinearGrid WholeExtent=\"" + extent + "\">\n"
+      "    <FieldData>\n"
+      "      <DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">" +
+      number(frame.t) +
+      "</DataArray>\n"
+      "    </FieldData>\n"
+      "    <Piece Extent=\"" + extent + "\">\n"
+      "      <CellData>\n";
+  out.reserve(out.size() + static_cast<std::size_t>(g.cells()) * frame.fields.size() * 24);
+  for (const NamedField& f : frame.fields) {
+    out += "        <DataArray type=\"Float64\" Name=\"" + xml_escaped(f.name) + "\" format=\"ascii\">\n";
+    // VTK numbers cells with x fastest, which is also the order of the column-major field.
+    for (int j = 1; j <= g.ny; ++j) {
+      out += "         ";
+      for (int i = 1; i <= g.nx; ++i) {
+        out += ' ';
+        append_number(out, (*f.data)(i, j));
+      }
+      out += '\n';
+    }
+    out += "        </DataArray>\n";
+  }
+  out +=
+      "      </CellData>\n"
+      "      <Coordinates>\n";
+  append_coordinates(out, "x", g.nx, g.dx);
+  append_coordinates(out, "y", g.ny, g.dy);
+  append_coordinates(out, "z", 0, 0.0);
+  out +=
+      "      </Coordinates>\n"
+      "    </Piece>\n"
+      "  </RectilinearGrid>\n"
+      "</VTKFile>\n";
+  return out;
+}
+
+}  // namespace pinblast

@@ -1,0 +1,865 @@
+// Scene files: YAML -> Scene, validated once at load, and Scene -> YAML.
+//
+// Each struct's keys are written down once, in a `describe(visitor, object)` function: name, member,
+// allowed range. Reading, emitting, listing the valid keys (for "did you mean") and checking a --set
+// path are four visitors over that one description, so a new key is one line and the reader and
+// the writer cannot drift apart.
+//
+// yaml-cpp's nodes are first copied into a small Tree of our own: yaml-cpp 0.7 keeps duplicate keys
+// silently and its nodes alias each other on assignment, so finding duplicates and splicing --set
+// values in are both simpler on plain values that carry their own file and position.
+
+#include "interfaces/scene/scene_yaml.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <span>
+#include <sstream>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+
+namespace pinblast {
+
+namespace {
+
+std::string one_line(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  std::replace(s.begin(), s.end(), '\r', ' ');
+  return s;
+}
+
+}  // namespace
+
+SceneError::SceneError(std::string file, int line, int column, std::string key, std::string message)
+    : std::runtime_error(one_line(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                                  ": " + key + ": " + message)),
+      file_(std::move(file)),
+      line_(line),
+      column_(column),
+      key_(std::move(key)) {}
+
+namespace {
+
+// --- the document tree -------------------------------------------------------------------------
+
+// Values given on the command line have no file position worth pointing at.
+constexpr std::string_view kSetFile = "--set";
+
+struct Pos {
+  std::string_view file;  // outlives the tree: the caller's name or kSetFile
+  int line = 0;           // 1-based; 0 when unknown
+  int column = 0;
+};
+
+struct Tree {
+  enum class Kind { null, scalar, map, list };
+  Kind kind = Kind::null;
+  Pos pos;
+  std::string text;     // a scalar's text
+  bool quoted = false;  // a quoted scalar is a string, never a number
+  std::vector<std::pair<std::string, Pos>> keys;  // a map's keys, parallel to items
+  std::vector<Tree> items;                        // a map's values or a list's items
+
+  static Tree empty(Kind k, Pos at) {
+    Tree t;
+    t.kind = k;
+    t.pos = at;
+    return t;
+  }
+
+  const Tree* find(std::string_view key) const {
+    for (std::size_t k = 0; k < keys.size(); ++k)
+      if (keys[k].first == key) return &items[k];
+    return nullptr;
+  }
+  Tree* find(std::string_view key) {
+    return const_cast<Tree*>(static_cast<const Tree*>(this)->find(key));
+  }
+  // Of two keys, the one given last: --set keys are appended, so this also prefers the override.
+  std::string_view later_of(std::string_view a, std::string_view b) const {
+    for (const auto& k : keys)
+      if (k.first == a || k.first == b) return k.first == a ? b : a;
+    return b;
+  }
+  Pos key_pos(std::string_view key) const {
+    for (const auto& [name, at] : keys)
+      if (name == key) return at;
+    return pos;
+  }
+};
+
+[[noreturn]] void fail(const Pos& at, const std::string& key, const std::string& message) {
+  throw SceneError(std::string(at.file), at.line, at.column, key.empty() ? "(document)" : key,
+                   message);
+}
+
+std::string at_key(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string at_item(const std::string& path, std::size_t k) {
+  return path + "[" + std::to_string(k) + "]";
+}
+
+// The shortest text that reads back to the same value: exact round trips without 17-digit noise.
+// Plain notation in the range people write by hand (100000, not 1e+05), exponents outside it.
+template <class T>
+std::string number_text(T x) {
+  std::array<char, 64> buf{};
+  std::to_chars_result r{};
+  if constexpr (std::is_floating_point_v<T>) {
+    const bool plain = x == 0 || (std::abs(x) >= 1e-4 && std::abs(x) < 1e15);
+    r = std::to_chars(buf.data(), buf.data() + buf.size(), x,
+                      plain ? std::chars_format::fixed : std::chars_format::scientific);
+  } else {
+    r = std::to_chars(buf.data(), buf.data() + buf.size(), x);
+  }
+  return std::string(buf.data(), r.ptr);
+}
+
+template <class Items, class Text>
+std::string joined(const Items& xs, Text text) {
+  std::string out;
+  for (const auto& x : xs) out += (out.empty() ? "" : ", ") + std::string(text(x));
+  return out;
+}
+
+std::string shown(const Tree& t) {
+  switch (t.kind) {
+    case Tree::Kind::null:
+      return "nothing";
+    case Tree::Kind::map:
+      return "a mapping";
+    case Tree::Kind::list:
+      return "a list of " + std::to_string(t.items.size()) + " items";
+    case Tree::Kind::scalar:
+      break;
+  }
+  const std::string s = t.text.size() > 40 ? t.text.substr(0, 37) + "..." : t.text;
+  return t.quoted ? "\"" + s + "\"" : s;
+}
+
+Pos position(std::string_view file, const YAML::Mark& mark) {
+  if (mark.line < 0) return {file};
+  return {file, mark.line + 1, mark.column + 1};
+}
+
+// Aliases let a few lines name a cyclic or exponentially large tree; real scenes are far below these.
+constexpr int kMaxDepth = 32;
+constexpr std::size_t kMaxNodes = 100000;
+
+struct TreeBuilder {
+  std::string_view file;
+  bool with_marks;
+  std::size_t nodes = 0;
+
+  Pos at(const YAML::Mark& mark) const { return with_marks ? position(file, mark) : Pos{file}; }
+
+  Tree build(const YAML::Node& n, const std::string& path, int depth) {
+    Tree t;
+    t.pos = at(n.Mark());
+    if (depth > kMaxDepth || ++nodes > kMaxNodes)
+      fail(t.pos, path,
+           "document too deep or too large, e.g. through aliases (allowed: depth " +
+               std::to_string(kMaxDepth) + ", " + std::to_string(kMaxNodes) + " nodes)");
+    switch (n.Type()) {
+      case YAML::NodeType::Scalar:
+        t.kind = Tree::Kind::scalar;
+        t.text = n.Scalar();
+        t.quoted = n.Tag() == "!";
+        break;
+      case YAML::NodeType::Sequence:
+        t.kind = Tree::Kind::list;
+        for (const auto& x : n) t.items.push_back(build(x, at_item(path, t.items.size()), depth + 1));
+        break;
+      case YAML::NodeType::Map:
+        t.kind = Tree::Kind::map;
+        for (const auto& kv : n) add_entry(t, kv.first, kv.second, path, depth);
+        break;
+      case YAML::NodeType::Null:
+      case YAML::NodeType::Undefined:
+        break;
+    }
+    return t;
+  }
+
+  void add_entry(Tree& t, const YAML::Node& key, const YAML::Node& value, const std::string& path,
+                 int depth) {
+    const Pos key_at = at(key.Mark());
+    if (!key.IsScalar()) fail(key_at, path, "keys must be plain names (got a complex key)");
+    const std::string& name = key.Scalar();
+    const std::string key_path = at_key(path, name);
+    if (t.find(name)) {
+      const Pos first = t.key_pos(name);
+      fail(key_at, key_path,
+           first.line > 0 ? "duplicate key (first given at line " + std::to_string(first.line) +
+                                ", column " + std::to_string(first.column) + ")"
+                          : std::string("duplicate key"));
+    }
+    Tree v = build(value, key_path, depth + 1);
+    // yaml-cpp marks an empty value at the token after it, often on the next line; the key is where
+    // the reader should look.
+    if (v.kind == Tree::Kind::null) v.pos = key_at;
+    t.keys.emplace_back(name, key_at);
+    t.items.push_back(std::move(v));
+  }
+};
+
+Tree parse_tree(const std::string& text, std::string_view file) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    fail(position(file, e.mark), "(syntax)", e.msg);
+  }
+  if (docs.size() > 1)
+    fail(position(file, docs[1].Mark()), "(document)", "only one YAML document is allowed (got " +
+                                                           std::to_string(docs.size()) + ")");
+  Tree root;
+  if (!docs.empty()) root = TreeBuilder{file, true}.build(docs[0], "", 0);
+  // An empty file is a scene of defaults.
+  if (root.kind == Tree::Kind::null) root = Tree::empty(Tree::Kind::map, {file, 1, 1});
+  return root;
+}
+
+// --- rules -------------------------------------------------------------------------------------
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Range {
+  double lo = -kInf;
+  double hi = kInf;
+  bool lo_open = false;
+  bool hi_open = false;
+
+  bool contains(double x) const {
+    return std::isfinite(x) && (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+  }
+  std::string text(bool integer) const {
+    const std::string noun = integer ? "an integer" : "a number";
+    if (std::isfinite(lo) && std::isfinite(hi))
+      return noun + " in " + (lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) +
+             (hi_open ? ")" : "]");
+    const std::string finite = integer ? noun : "a finite number";
+    if (std::isfinite(lo)) return finite + (lo_open ? " > " : " >= ") + number_text(lo);
+    if (std::isfinite(hi)) return finite + (hi_open ? " < " : " <= ") + number_text(hi);
+    return finite;
+  }
+};
+
+constexpr Range kLength{0, 1e3, true};
+constexpr Range kCellsPerSide{1, 1e5};
+constexpr long long kMaxCells = 50'000'000;
+constexpr Range kEndTime{0, 1e4, true};
+// Far past the method's stability limit on purpose: the solver must be seen to fail cleanly there.
+constexpr Range kCourant{0, 10, true};
+constexpr Range kPositive{0, kInf, true};
+constexpr Range kNonNegative{0, kInf};
+constexpr Range kGamma{1, 3, true};
+constexpr Range kVelocity{-1e4, 1e4};
+constexpr Range kCoordinate{};
+constexpr Range kViscosity{0, 10};
+constexpr Range kThreads{1, 256};
+
+struct Flag {};
+constexpr Flag kFlag;
+
+template <class E>
+using Names = std::pair<std::string_view, E>;
+
+constexpr Names<Model> kModels[] = {{"gas", Model::gas},
+                                    {"continuum", Model::continuum},
+                                    {"particles", Model::particles},
+                                    {"reduced", Model::reduced}};
+constexpr Names<BoundaryKind> kBoundaryKinds[] = {{"wall", BoundaryKind::wall},
+                                                  {"outflow", BoundaryKind::outflow}};
+constexpr Names<FaceInterpolation> kFaceInterpolations[] = {{"donor", FaceInterpolation::donor},
+                                                            {"minmod", FaceInterpolation::minmod}};
+
+enum class Need { optional, required };
+
+// --- the schema: one line per key --------------------------------------------------------------
+//
+// v.field(key, member, rule[, need]): a value. v.section(key, member, args...): a mapping, an
+// optional mapping or a list of mappings, described by describe(v, element, args...).
+// v.one_of / v.require: rules across keys, checked once the mapping's keys are read.
+
+template <class V>
+void describe(V& v, Domain& d) {
+  v.field("length_m", d.length_m, kLength);
+  v.field("height_m", d.height_m, kLength);
+  v.field("thickness_m", d.thickness_m, kLength);
+}
+
+template <class V>
+void describe(V& v, GridSpec& g) {
+  v.field("nx", g.nx, kCellsPerSide);
+  v.field("ny", g.ny, kCellsPerSide);
+  // Checked at load so that a few extra zeros are refused before the solver allocates for them.
+  const long long cells = static_cast<long long>(g.nx) * g.ny;
+  v.require("", cells <= kMaxCells, [&] {
+    return "too many cells: nx * ny = " + number_text(cells) + " (allowed: nx * ny <= " +
+           number_text(kMaxCells) + ")";
+  });
+}
+
+template <class V>
+void describe(V& v, TimeSpec& t) {
+  v.field("end_s", t.end_s, kEndTime);
+  v.field("courant", t.courant, kCourant);
+  v.field("output_every_s", t.output_every_s, kPositive);
+  v.field("max_steps", t.max_steps, kNonNegative);
+}
+
+template <class V>
+void describe(V& v, GasProperties& g) {
+  v.field("gamma", g.gamma, kGamma);
+  v.field("R_j_per_kg_k", g.R_j_per_kg_k, kPositive);
+  v.field("mu_pa_s", g.mu_pa_s, kNonNegative);
+}
+
+template <class V>
+void describe(V& v, Boundaries& b) {
+  v.field("left", b.left.kind, kBoundaryKinds);
+  v.field("right", b.right.kind, kBoundaryKinds);
+  v.field("bottom", b.bottom.kind, kBoundaryKinds);
+  v.field("top", b.top.kind, kBoundaryKinds);
+}
+
+// `need` is required for a region's state: it has no background state to inherit from.
+template <class V>
+void describe(V& v, GasStateSpec& s, Need need) {
+  v.field("T_k", s.T_k, kPositive);
+  v.field("rho_kg_m3", s.rho_kg_m3, kPositive);
+  v.field("p_pa", s.p_pa, kPositive, need);
+  v.field("u_m_s", s.u_m_s, kVelocity);
+  v.field("v_m_s", s.v_m_s, kVelocity);
+  v.one_of("T_k", s.T_k, "rho_kg_m3", s.rho_kg_m3, need);
+}
+
+template <class V>
+void describe(V& v, Region& r) {
+  v.field("box_m", r.box_m, kCoordinate, Need::required);
+  const auto& b = r.box_m;
+  v.require("box_m", b[0] < b[2] && b[1] < b[3], [&] {
+    return "must be [x0, y0, x1, y1] with x0 < x1 and y0 < y1 (got [" +
+           joined(b, number_text<double>) + "])";
+  });
+  v.section("gas", r.gas, Need::required);
+}
+
+template <class V>
+void describe(V& v, Initial& i) {
+  v.section("gas", i.gas, Need::optional);
+  v.section("regions", i.regions);
+}
+
+template <class V>
+void describe(V& v, Numerics& n) {
+  v.field("face_interpolation", n.face_interpolation, kFaceInterpolations);
+  v.field("viscosity_quadratic", n.viscosity_quadratic, kViscosity);
+  v.field("viscosity_linear", n.viscosity_linear, kViscosity);
+  v.field("threads", n.threads, kThreads);
+}
+
+template <class V>
+void describe(V& v, OutputSpec& o) {
+  v.field("fields", o.fields, kFlag);
+}
+
+template <class V>
+void describe(V& v, Scene& s) {
+  v.field("model", s.model, kModels);
+  v.section("domain", s.domain);
+  v.section("grid", s.grid);
+  v.section("time", s.time);
+  v.section("gas", s.gas);
+  v.section("boundaries", s.boundaries);
+  v.section("initial", s.initial);
+  v.section("numerics", s.numerics);
+  v.section("output", s.output);
+}
+
+// --- visitors ----------------------------------------------------------------------------------
+
+template <class T>
+constexpr bool is_optional = false;
+template <class T>
+constexpr bool is_optional<std::optional<T>> = true;
+template <class T>
+constexpr bool is_vector = false;
+template <class T>
+constexpr bool is_vector<std::vector<T>> = true;
+template <class T>
+constexpr bool is_array = false;
+template <class T, std::size_t N>
+constexpr bool is_array<std::array<T, N>> = true;
+
+// Only reading enforces the rules across keys.
+struct Visitor {
+  void one_of(const char*, std::optional<double>&, const char*, std::optional<double>&, Need) {}
+  template <class Message>
+  void require(const char*, bool, Message&&) {}
+};
+
+struct KeyNames : Visitor {
+  std::vector<std::string_view> names;
+  template <class T, class Rule>
+  void field(const char* name, T&, const Rule&, Need = Need::optional) {
+    names.emplace_back(name);
+  }
+  template <class T, class... Args>
+  void section(const char* name, T&, Args...) {
+    names.emplace_back(name);
+  }
+};
+
+template <class T, class... Args>
+std::vector<std::string_view> key_names(const T& obj, Args... args) {
+  T scratch = obj;
+  KeyNames k;
+  describe(k, scratch, args...);
+  return k.names;
+}
+
+// Optimal string alignment distance: a swapped pair of letters, a common typo, counts as one edit.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+std::string unknown_key(std::string_view key, const std::vector<std::string_view>& valid) {
+  std::string_view best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const auto name : valid) {
+    const std::size_t dist = edit_distance(key, name);
+    if (dist < best_distance) {
+      best = name;
+      best_distance = dist;
+    }
+  }
+  // Close means a slip of the fingers, not a different word that happens to be short.
+  const bool close = best_distance <= std::max<std::size_t>(2, best.size() / 3) &&
+                     best_distance < best.size();
+  if (close) return "unknown key; did you mean '" + std::string(best) + "'?";
+  return "unknown key; valid keys: " + joined(valid, [](std::string_view s) { return s; });
+}
+
+// Leaf readers, chosen by the member's type and its rule.
+
+template <class T>
+bool parse_number(std::string_view s, T& out) {
+  // YAML allows an explicit '+', from_chars does not.
+  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
+  const char* end = s.data() + s.size();
+  const auto r = std::from_chars(s.data(), end, out);
+  return r.ec == std::errc{} && r.ptr == end;
+}
+
+template <class T>
+  requires std::is_arithmetic_v<T>
+void read(const Tree& t, T& out, const Range& range, const std::string& path) {
+  constexpr bool integer = std::is_integral_v<T>;
+  std::conditional_t<integer, long long, double> x{};
+  bool ok = t.kind == Tree::Kind::scalar && !t.quoted && parse_number(t.text, x) &&
+            range.contains(static_cast<double>(x));
+  if constexpr (integer) ok = ok && std::in_range<T>(x);
+  if (!ok) fail(t.pos, path, "must be " + range.text(integer) + " (got " + shown(t) + ")");
+  out = static_cast<T>(x);
+}
+
+void read(const Tree& t, std::optional<double>& out, const Range& range, const std::string& path) {
+  double x = 0.0;
+  read(t, x, range, path);
+  out = x;
+}
+
+template <std::size_t N>
+void read(const Tree& t, std::array<double, N>& out, const Range& range, const std::string& path) {
+  if (t.kind != Tree::Kind::list || t.items.size() != N)
+    fail(t.pos, path,
+         "must be a list of " + std::to_string(N) + " numbers, each " + range.text(false) +
+             " (got " + shown(t) + ")");
+  for (std::size_t k = 0; k < N; ++k) read(t.items[k], out[k], range, at_item(path, k));
+}
+
+void read(const Tree& t, bool& out, Flag, const std::string& path) {
+  static constexpr std::string_view yes[] = {"true", "True", "TRUE"};
+  static constexpr std::string_view no[] = {"false", "False", "FALSE"};
+  const auto among = [&](const auto& words) {
+    return std::find(std::begin(words), std::end(words), t.text) != std::end(words);
+  };
+  if (t.kind == Tree::Kind::scalar && !t.quoted && (among(yes) || among(no))) {
+    out = among(yes);
+    return;
+  }
+  fail(t.pos, path, "must be true or false (got " + shown(t) + ")");
+}
+
+template <class E, std::size_t N>
+void read(const Tree& t, E& out, const Names<E> (&names)[N], const std::string& path) {
+  if (t.kind == Tree::Kind::scalar)
+    for (const auto& [name, value] : names)
+      if (t.text == name) {
+        out = value;
+        return;
+      }
+  fail(t.pos, path,
+       "must be one of " + joined(names, [](const auto& n) { return n.first; }) + " (got " +
+           shown(t) + ")");
+}
+
+template <class T, class... Args>
+void read_mapping(const Tree& t, T& obj, const std::string& path, Args... args);
+
+struct Reader : Visitor {
+  const Tree& map;
+  const std::string& path;
+
+  Reader(const Tree& mapping, const std::string& mapping_path) : map(mapping), path(mapping_path) {}
+
+  template <class T, class Rule>
+  void field(const char* name, T& member, const Rule& rule, Need need = Need::optional) {
+    if (const Tree* t = map.find(name))
+      read(*t, member, rule, at_key(path, name));
+    else if (need == Need::required)
+      fail(map.pos, at_key(path, name), "required key is missing");
+  }
+
+  template <class T, class... Args>
+  void section(const char* name, T& member, Args... args) {
+    const Tree* t = map.find(name);
+    if (!t) return;
+    const std::string here = at_key(path, name);
+    if constexpr (is_vector<T>) {
+      if (t->kind != Tree::Kind::list) fail(t->pos, here, "must be a list (got " + shown(*t) + ")");
+      member.clear();
+      for (std::size_t k = 0; k < t->items.size(); ++k) {
+        typename T::value_type fresh{};
+        read_mapping(t->items[k], fresh, at_item(here, k), args...);
+        member.push_back(std::move(fresh));
+      }
+    } else if constexpr (is_optional<T>) {
+      typename T::value_type fresh{};
+      read_mapping(*t, fresh, here, args...);
+      member = std::move(fresh);
+    } else {
+      read_mapping(*t, member, here, args...);
+    }
+  }
+
+  void one_of(const char* a, std::optional<double>& va, const char* b, std::optional<double>& vb,
+              Need need) {
+    const bool has_a = map.find(a) != nullptr;
+    const bool has_b = map.find(b) != nullptr;
+    const std::string choice = std::string("give ") + a + " or " + b;
+    if (has_a && has_b) fail(map.key_pos(map.later_of(a, b)), path, choice + ", not both");
+    // Giving one replaces whatever default the other had.
+    if (has_a) vb.reset();
+    if (has_b) va.reset();
+    if (!has_a && !has_b && need == Need::required) fail(map.pos, path, choice + " (neither given)");
+  }
+
+  template <class Message>
+  void require(const char* key, bool ok, Message&& message) {
+    if (ok) return;
+    const Tree* t = *key ? map.find(key) : nullptr;
+    fail(t ? t->pos : map.pos, *key ? at_key(path, key) : path, message());
+  }
+};
+
+template <class T, class... Args>
+void read_mapping(const Tree& t, T& obj, const std::string& path, Args... args) {
+  if (t.kind != Tree::Kind::map) fail(t.pos, path, "must be a mapping (got " + shown(t) + ")");
+  // Keys first: a misspelt key would otherwise surface as a puzzling "required key is missing".
+  const auto valid = key_names(obj, args...);
+  for (const auto& [name, at] : t.keys)
+    if (std::find(valid.begin(), valid.end(), name) == valid.end())
+      fail(at, at_key(path, name), unknown_key(name, valid));
+  Reader r(t, path);
+  describe(r, obj, args...);
+}
+
+// Leaf writers, the mirror of the readers.
+
+template <class T>
+  requires std::is_arithmetic_v<T>
+void put(YAML::Emitter& out, T x, const Range&) {
+  out << number_text(x);
+}
+
+void put(YAML::Emitter& out, const std::optional<double>& x, const Range& range) {
+  put(out, *x, range);
+}
+
+template <std::size_t N>
+void put(YAML::Emitter& out, const std::array<double, N>& xs, const Range& range) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (const double x : xs) put(out, x, range);
+  out << YAML::EndSeq;
+}
+
+void put(YAML::Emitter& out, bool b, Flag) { out << b; }
+
+template <class E, std::size_t N>
+void put(YAML::Emitter& out, E e, const Names<E> (&names)[N]) {
+  for (const auto& [name, value] : names)
+    if (value == e) {
+      out << std::string(name);
+      return;
+    }
+  // Not a named value: written as its number so that reading it back fails loudly.
+  out << number_text(static_cast<long long>(e));
+}
+
+struct Writer : Visitor {
+  YAML::Emitter& out;
+
+  explicit Writer(YAML::Emitter& emitter) : out(emitter) {}
+
+  template <class T, class Rule>
+  void field(const char* name, T& member, const Rule& rule, Need = Need::optional) {
+    if constexpr (is_optional<T>)
+      if (!member) return;
+    out << YAML::Key << name << YAML::Value;
+    put(out, member, rule);
+  }
+
+  template <class T, class... Args>
+  void section(const char* name, T& member, Args... args) {
+    if constexpr (is_optional<T>) {
+      if (!member) return;
+      out << YAML::Key << name << YAML::Value;
+      mapping(*member, args...);
+    } else if constexpr (is_vector<T>) {
+      out << YAML::Key << name << YAML::Value << YAML::BeginSeq;
+      for (auto& x : member) mapping(x, args...);
+      out << YAML::EndSeq;
+    } else {
+      out << YAML::Key << name << YAML::Value;
+      mapping(member, args...);
+    }
+  }
+
+  template <class T, class... Args>
+  void mapping(T& obj, Args... args) {
+    out << YAML::BeginMap;
+    describe(*this, obj, args...);
+    out << YAML::EndMap;
+  }
+};
+
+// --- overrides ---------------------------------------------------------------------------------
+
+struct Segment {
+  std::string key;  // empty for a list index
+  std::size_t index = 0;
+  bool is_index() const { return key.empty(); }
+};
+
+template <class T, class... Args>
+void check_path(T& obj, std::span<const Segment> rest, const std::string& path, Args... args);
+
+// Walks a --set path through the schema, so a typo is reported against the keys that exist rather
+// than silently creating a key that the reader would then reject at no useful position.
+struct PathCheck : Visitor {
+  std::span<const Segment> rest;  // rest[0] names a key of this mapping
+  const std::string& path;
+  std::vector<std::string_view> seen;
+  bool found = false;
+
+  PathCheck(std::span<const Segment> remaining, const std::string& mapping_path)
+      : rest(remaining), path(mapping_path) {}
+
+  bool matches(const char* name) {
+    seen.emplace_back(name);
+    if (found || rest[0].key != name) return false;
+    found = true;
+    return true;
+  }
+
+  template <class T, class Rule>
+  void field(const char* name, T&, const Rule&, Need = Need::optional) {
+    if (!matches(name)) return;
+    const auto after = rest.subspan(1);
+    if (after.empty()) return;
+    if constexpr (is_array<T>)
+      if (after.size() == 1 && after[0].is_index() && after[0].index < std::tuple_size_v<T>) return;
+    fail({kSetFile}, at_key(path, name), "is a single value; nothing can be set inside it");
+  }
+
+  template <class T, class... Args>
+  void section(const char* name, T& member, Args... args) {
+    if (!matches(name)) return;
+    auto after = rest.subspan(1);
+    std::string here = at_key(path, name);
+    if constexpr (is_vector<T>) {
+      if (after.empty()) return;
+      if (!after[0].is_index()) fail({kSetFile}, here, "is a list; pick an item with [k]");
+      here = at_item(here, after[0].index);
+      after = after.subspan(1);
+    }
+    if (after.empty()) return;
+    if (after[0].is_index()) fail({kSetFile}, here, "is a mapping, not a list");
+    if constexpr (is_optional<T> || is_vector<T>) {
+      typename T::value_type scratch{};
+      check_path(scratch, after, here, args...);
+    } else {
+      check_path(member, after, here, args...);
+    }
+  }
+};
+
+template <class T, class... Args>
+void check_path(T& obj, std::span<const Segment> rest, const std::string& path, Args... args) {
+  PathCheck c(rest, path);
+  describe(c, obj, args...);
+  if (!c.found) fail({kSetFile}, at_key(path, rest[0].key), unknown_key(rest[0].key, c.seen));
+}
+
+struct Override {
+  std::string path_text;
+  std::vector<Segment> path;
+  Tree value;
+};
+
+std::string trimmed(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  return std::string(s.substr(first, s.find_last_not_of(" \t") - first + 1));
+}
+
+std::vector<Segment> parse_path(const std::string& text) {
+  const auto is_name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  };
+  const auto bad = [&] {
+    fail({kSetFile}, text.empty() ? "(override)" : text,
+         "not a key path (expected e.g. grid.nx or initial.regions[0].box_m)");
+  };
+  std::vector<Segment> segments;
+  std::size_t i = 0;
+  while (true) {
+    const std::size_t start = i;
+    while (i < text.size() && is_name_char(text[i])) ++i;
+    if (i == start) bad();
+    segments.push_back({text.substr(start, i - start)});
+    while (i < text.size() && text[i] == '[') {
+      const std::size_t close = text.find(']', i);
+      Segment s;
+      if (close == std::string::npos || !parse_number(std::string_view(text).substr(i + 1, close - i - 1), s.index))
+        bad();
+      segments.push_back(s);
+      i = close + 1;
+    }
+    if (i == text.size()) return segments;
+    if (text[i] != '.') bad();
+    ++i;
+  }
+}
+
+Override parse_override(const std::string& arg) {
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos)
+    fail({kSetFile}, trimmed(arg).empty() ? "(override)" : trimmed(arg),
+         "an override must be key.path=value (got no '=')");
+  Override o;
+  o.path_text = trimmed(std::string_view(arg).substr(0, eq));
+  o.path = parse_path(o.path_text);
+  try {
+    o.value = TreeBuilder{kSetFile, false}.build(YAML::Load(arg.substr(eq + 1)), o.path_text,
+                                                 static_cast<int>(o.path.size()));
+  } catch (const YAML::Exception& e) {
+    fail({kSetFile}, o.path_text, "the value is not valid YAML: " + e.msg);
+  }
+  return o;
+}
+
+// Splices the value into the tree, creating the mappings and list items the file left out.
+void apply(Tree& root, Override o) {
+  const Pos set_at{kSetFile};
+  Tree* node = &root;
+  std::string here;
+  for (const Segment& s : o.path) {
+    if (s.is_index()) {
+      if (node->kind == Tree::Kind::null) node->kind = Tree::Kind::list;
+      if (node->kind != Tree::Kind::list)
+        fail(node->pos, here, "must be a list (got " + shown(*node) + ")");
+      if (s.index > node->items.size())
+        fail(set_at, at_item(here, s.index),
+             "no such item (the list has " + std::to_string(node->items.size()) + "; [" +
+                 std::to_string(node->items.size()) + "] appends one)");
+      if (s.index == node->items.size()) node->items.push_back(Tree::empty(Tree::Kind::null, set_at));
+      node = &node->items[s.index];
+      here = at_item(here, s.index);
+    } else {
+      if (node->kind == Tree::Kind::null) node->kind = Tree::Kind::map;
+      if (node->kind != Tree::Kind::map)
+        fail(node->pos, here, "must be a mapping (got " + shown(*node) + ")");
+      Tree* next = node->find(s.key);
+      if (!next) {
+        node->keys.emplace_back(s.key, set_at);
+        node->items.push_back(Tree::empty(Tree::Kind::null, set_at));
+        next = &node->items.back();
+      }
+      node = next;
+      here = at_key(here, s.key);
+    }
+  }
+  *node = std::move(o.value);
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& yaml_text, const std::string& name,
+                  const std::vector<std::string>& overrides) {
+  Tree root = parse_tree(yaml_text, name);
+  for (const std::string& arg : overrides) {
+    Override o = parse_override(arg);
+    Scene schema;
+    check_path(schema, o.path, "");
+    apply(root, std::move(o));
+  }
+  Scene scene;
+  read_mapping(root, scene, "");
+  return scene;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path, ec))
+    throw SceneError(path, 0, 0, "(file)", "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw SceneError(path, 0, 0, "(file)", "cannot read file");
+  return parse_scene(text.str(), path, overrides);
+}
+
+std::string emit_scene(const Scene& scene) {
+  Scene copy = scene;  // the visitors take what they describe by mutable reference
+  YAML::Emitter out;
+  Writer(out).mapping(copy);
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace pinblast

@@ -1,0 +1,464 @@
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "interfaces/output/progress.hpp"
+#include "interfaces/output/writers.hpp"
+
+namespace fs = std::filesystem;
+using namespace pinblast;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A fresh folder per test, removed afterwards, so tests can run in parallel and leave nothing behind.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("pinblast_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot open " << path;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::set<std::string> names_in(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(s);
+  while (std::getline(in, part, sep)) parts.push_back(part);
+  return parts;
+}
+
+double parse(const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  EXPECT_EQ(*end, '\0') << "not a number: '" << s << "'";
+  return v;
+}
+
+// Owns the grid and field arrays a Frame points into; not copyable so those pointers stay valid.
+// Ghost cells hold NaN: writers must never read them.
+class FrameSource {
+ public:
+  FrameSource(int nx, int ny, double length, double height, std::vector<std::string> names)
+      : grid_(nx, ny, length, height, 1.0), names_(std::move(names)) {
+    for (std::size_t k = 0; k < names_.size(); ++k) data_.push_back(grid_.make_field(kNaN));
+  }
+  FrameSource(const FrameSource&) = delete;
+  FrameSource& operator=(const FrameSource&) = delete;
+
+  [[nodiscard]] const Grid& grid() const { return grid_; }
+  Field& field(std::size_t k) { return data_[k]; }
+
+  [[nodiscard]] Frame frame(double t, long step, bool last = false) const {
+    Frame f;
+    f.t = t;
+    f.step = step;
+    f.dt = 1e-3;
+    f.last = last;
+    f.grid = &grid_;
+    f.scalars = {{"t", t}, {"step", static_cast<double>(step)}, {"dt", 1e-3},
+                 {"mass_gas", 1.5 + t}, {"energy_gas", 2.5e5 - t}};
+    for (std::size_t k = 0; k < names_.size(); ++k) f.fields.push_back({names_[k], &data_[k]});
+    return f;
+  }
+
+ private:
+  Grid grid_;
+  std::vector<std::string> names_;
+  std::vector<Field> data_;
+};
+
+void fill_interior(FrameSource& src, std::size_t k, double (*value)(int i, int j)) {
+  for (int j = 1; j <= src.grid().ny; ++j) {
+    for (int i = 1; i <= src.grid().nx; ++i) src.field(k)(i, j) = value(i, j);
+  }
+}
+
+}  // namespace
+
+TEST(OutputWriters, atomic_write_leaves_no_temporary_file) {
+  TempDir dir;
+  const fs::path target = dir.path() / "a.txt";
+  write_file_atomic(target, "hello\n");
+  EXPECT_EQ(read_text(target), "hello\n");
+  EXPECT_EQ(names_in(dir.path()), (std::set<std::string>{"a.txt"}));
+
+  // A rename that fails (a non-empty folder is in the way) must not strand the temporary file.
+  const fs::path blocked = dir.path() / "blocked";
+  fs::create_directories(blocked / "inside");
+  try {
+    write_file_atomic(blocked, "x");
+    FAIL() << "writing over a folder did not throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(blocked.string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(names_in(dir.path()), (std::set<std::string>{"a.txt", "blocked"}));
+  EXPECT_EQ(names_in(blocked), (std::set<std::string>{"inside"}));
+
+  const fs::path nowhere = dir.path() / "missing" / "b.txt";
+  try {
+    write_file_atomic(nowhere, "x");
+    FAIL() << "writing into a missing folder did not throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(nowhere.string()), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(names_in(dir.path()), (std::set<std::string>{"a.txt", "blocked"}));
+}
+
+TEST(OutputWriters, atomic_write_replaces_existing_file_whole) {
+  TempDir dir;
+  const fs::path target = dir.path() / "series.csv";
+  const std::string old_content(100000, 'o');
+  write_file_atomic(target, old_content);
+
+  // A reader that opened the old file keeps reading the old file whole: the new content arrives
+  // as a different file, never by rewriting the old one in place.
+  std::ifstream reader(target, std::ios::binary);
+  ASSERT_TRUE(reader);
+  write_file_atomic(target, "new\n");
+
+  EXPECT_EQ(read_text(target), "new\n");
+  std::ostringstream seen;
+  seen << reader.rdbuf();
+  EXPECT_EQ(seen.str(), old_content);
+  EXPECT_EQ(names_in(dir.path()), (std::set<std::string>{"series.csv"}));
+}
+
+TEST(OutputWriters, series_csv_has_a_row_per_frame_with_header) {
+  TempDir dir;
+  FrameSource src(2, 2, 1.0, 1.0, {"alpha_gas"});
+  fill_interior(src, 0, [](int, int) { return 1.0; });
+  OutputWriter writer(dir.path() / "out", false);
+
+  const std::vector<double> times = {0.0, 0.1, 0.1 + 0.2};
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    writer.on_frame(src.frame(times[k], static_cast<long>(10 * k), k + 1 == times.size()));
+    const auto lines = split(read_text(dir.path() / "out" / "series.csv"), '\n');
+    ASSERT_EQ(lines.size(), k + 2) << "after frame " << k;
+    EXPECT_EQ(lines[0], "t,step,dt,mass_gas,energy_gas");
+    for (std::size_t r = 0; r <= k; ++r) {
+      const Frame expected = src.frame(times[r], static_cast<long>(10 * r));
+      const auto cols = split(lines[r + 1], ',');
+      ASSERT_EQ(cols.size(), expected.scalars.size());
+      for (std::size_t c = 0; c < cols.size(); ++c) {
+        EXPECT_EQ(parse(cols[c]), expected.scalars[c].value) << "row " << r << " column " << c;
+      }
+    }
+  }
+  // Shortest round-trip text, not a rounded %g.
+  EXPECT_EQ(split(read_text(dir.path() / "out" / "series.csv"), '\n')[3],
+            "0.30000000000000004,20,0.001,1.8,249999.7");
+  EXPECT_TRUE(fs::is_empty(dir.path() / "out" / "fields"));
+  EXPECT_TRUE(fs::exists(dir.path() / "out" / "final.csv"));
+}
+
+TEST(OutputWriters, series_header_change_is_refused) {
+  TempDir dir;
+  FrameSource src(2, 2, 1.0, 1.0, {});
+  OutputWriter writer(dir.path(), false);
+  writer.on_frame(src.frame(0.0, 0));
+  const std::string before = read_text(dir.path() / "series.csv");
+
+  Frame renamed = src.frame(0.5, 5);
+  renamed.scalars[3].name = "mass";
+  EXPECT_THROW(writer.on_frame(renamed), std::logic_error);
+  Frame longer = src.frame(0.5, 5);
+  longer.scalars.push_back({"extra", 1.0});
+  EXPECT_THROW(writer.on_frame(longer), std::logic_error);
+
+  EXPECT_EQ(read_text(dir.path() / "series.csv"), before);
+}
+
+TEST(OutputWriters, final_csv_has_a_row_per_cell_with_cell_centres) {
+  TempDir dir;
+  FrameSource src(4, 3, 2.0, 0.7, {"alpha_gas", "p_gas"});
+  fill_interior(src, 0, [](int i, int j) { return 10.0 * i + j; });
+  fill_interior(src, 1, [](int i, int j) { return 1.0 / (i + 3.0 * j); });
+  OutputWriter writer(dir.path(), false);
+
+  writer.on_frame(src.frame(0.0, 0));
+  EXPECT_FALSE(fs::exists(dir.path() / "final.csv")) << "final.csv before the last frame";
+  writer.on_frame(src.frame(1.0, 7, true));
+
+  const auto lines = split(read_text(dir.path() / "final.csv"), '\n');
+  const Grid& g = src.grid();
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(g.cells()) + 1);
+  EXPECT_EQ(lines[0], "x,y,alpha_gas,p_gas");
+  std::size_t row = 1;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i, ++row) {
+      const auto cols = split(lines[row], ',');
+      ASSERT_EQ(cols.size(), 4U) << lines[row];
+      EXPECT_EQ(parse(cols[0]), g.xc(i)) << "row " << row;
+      EXPECT_EQ(parse(cols[1]), g.yc(j)) << "row " << row;
+      EXPECT_EQ(parse(cols[2]), src.field(0)(i, j)) << "row " << row;
+      EXPECT_EQ(parse(cols[3]), src.field(1)(i, j)) << "row " << row;
+    }
+  }
+  EXPECT_EQ(format_cells_csv(src.frame(1.0, 7, true)), read_text(dir.path() / "final.csv"));
+}
+
+TEST(OutputWriters, non_finite_value_is_refused) {
+  TempDir dir;
+  FrameSource src(3, 2, 1.0, 1.0, {"rho_gas", "p_gas"});
+  fill_interior(src, 0, [](int, int) { return 1.2; });
+  fill_interior(src, 1, [](int, int) { return 1e5; });
+
+  const auto expect_refused = [](const auto& call, const std::string& column) {
+    try {
+      call();
+      ADD_FAILURE() << "no exception for a non-finite " << column;
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find("'" + column + "'"), std::string::npos) << e.what();
+    }
+  };
+
+  Frame bad_scalar = src.frame(0.0, 0, true);
+  bad_scalar.scalars[4].value = kNaN;
+  OutputWriter writer(dir.path(), true);
+  expect_refused([&] { writer.on_frame(bad_scalar); }, "energy_gas");
+  // Refused before anything was written.
+  EXPECT_FALSE(fs::exists(dir.path() / "series.csv"));
+  EXPECT_TRUE(fs::is_empty(dir.path() / "fields"));
+
+  src.field(1)(2, 2) = -kInf;
+  const Frame bad_field = src.frame(0.0, 0, true);
+  expect_refused([&] { writer.on_frame(bad_field); }, "p_gas");
+  expect_refused([&] { (void)format_vtr(bad_field); }, "p_gas");
+  expect_refused([&] { (void)format_cells_csv(bad_field); }, "p_gas");
+  EXPECT_FALSE(fs::exists(dir.path() / "series.csv"));
+
+  // Ghost cells are NaN throughout this test and are not written, so they are not refused.
+  src.field(1)(2, 2) = 1e5;
+  EXPECT_NO_THROW(writer.on_frame(src.frame(0.0, 0, true)));
+  EXPECT_EQ(read_text(dir.path() / "series.csv").find("nan"), std::string::npos);
+  EXPECT_EQ(read_text(dir.path() / "fields" / "000000.vtr").find("nan"), std::string::npos);
+}
+
+TEST(OutputWriters, vtr_snapshot_reads_back_with_vtk) {
+  TempDir dir;
+  FrameSource src(5, 3, 1.0, 0.7, {"f", "g"});
+  fill_interior(src, 0, [](int i, int j) { return 10.0 * i + j; });
+  fill_interior(src, 1, [](int i, int j) { return std::exp(-0.3 * i) / j; });
+  const double t = 0.0123456789;
+  OutputWriter writer(dir.path(), true);
+  writer.on_frame(src.frame(t, 3));
+
+  const fs::path vtr = dir.path() / "fields" / "000000.vtr";
+  const std::string cmd = std::string("/usr/bin/python3 '") + PINBLAST_SOURCE_DIR +
+                          "/tests/unit/read_vtr.py' '" + vtr.string() + "' 2>&1";
+  std::FILE* pipe = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) output.append(buf, n);
+  const int status = ::pclose(pipe);
+  ASSERT_EQ(status, 0) << cmd << "\n" << output;
+
+  std::map<std::string, std::vector<std::string>> seen;
+  std::vector<std::string> arrays;
+  for (const std::string& line : split(output, '\n')) {
+    auto words = split(line, ' ');
+    if (words.empty()) continue;
+    std::string key = words[0];
+    words.erase(words.begin());
+    if (key == "coords" || key == "array") {
+      key += " " + words[0];
+      if (words[0] != "x" && words[0] != "y" && words[0] != "z") arrays.push_back(words[0]);
+      words.erase(words.begin());
+    }
+    seen[key] = words;
+  }
+
+  const Grid& g = src.grid();
+  EXPECT_EQ(seen["dimensions"], (std::vector<std::string>{"6", "4", "1"})) << output;
+  EXPECT_EQ(seen["cells"], (std::vector<std::string>{"15"})) << output;
+  ASSERT_EQ(seen["time"].size(), 1U) << output;
+  EXPECT_EQ(parse(seen["time"][0]), t);
+
+  const std::vector<double> bounds = {0.0, g.nx * g.dx, 0.0, g.ny * g.dy, 0.0, 0.0};
+  ASSERT_EQ(seen["bounds"].size(), bounds.size()) << output;
+  for (std::size_t k = 0; k < bounds.size(); ++k) EXPECT_EQ(parse(seen["bounds"][k]), bounds[k]) << k;
+
+  const auto expect_coords = [&](const std::string& axis, int n, double d) {
+    const auto& v = seen["coords " + axis];
+    ASSERT_EQ(v.size(), static_cast<std::size_t>(n) + 1) << output;
+    for (int k = 0; k <= n; ++k) EXPECT_EQ(parse(v[k]), k * d) << axis << k;
+  };
+  expect_coords("x", g.nx, g.dx);
+  expect_coords("y", g.ny, g.dy);
+  expect_coords("z", 0, 0.0);
+
+  ASSERT_EQ(arrays, (std::vector<std::string>{"f", "g"})) << output;
+  for (std::size_t k = 0; k < arrays.size(); ++k) {
+    const auto& v = seen["array " + arrays[k]];
+    ASSERT_EQ(v.size(), 16U) << output;  // the count, then one value per cell
+    EXPECT_EQ(v[0], "15");
+    for (int cell = 0; cell < 15; ++cell) {
+      const int i = cell % g.nx + 1;
+      const int j = cell / g.nx + 1;
+      EXPECT_EQ(parse(v[cell + 1]), src.field(k)(i, j)) << arrays[k] << " cell " << cell;
+    }
+  }
+}
+
+TEST(OutputWriters, pvd_lists_every_snapshot_with_its_time) {
+  TempDir dir;
+  FrameSource src(2, 2, 1.0, 1.0, {"p_gas"});
+  fill_interior(src, 0, [](int i, int j) { return 1.0 * i * j; });
+  OutputWriter writer(dir.path(), true);
+
+  const std::vector<double> times = {0.0, 1.0 / 3.0, 0.7};
+  const std::regex dataset(R"re(<DataSet\s+timestep="([^"]*)"[^>]*\sfile="([^"]*)")re");
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    writer.on_frame(src.frame(times[k], static_cast<long>(k), k + 1 == times.size()));
+
+    const std::string pvd = read_text(dir.path() / "fields" / "run.pvd");
+    EXPECT_NE(pvd.find("type=\"Collection\""), std::string::npos);
+    std::vector<std::pair<double, std::string>> listed;
+    for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), dataset); it != std::sregex_iterator(); ++it) {
+      listed.emplace_back(parse((*it)[1]), (*it)[2]);
+    }
+    ASSERT_EQ(listed.size(), k + 1) << pvd;
+    for (std::size_t r = 0; r <= k; ++r) {
+      char name[16];
+      std::snprintf(name, sizeof name, "%06zu.vtr", r);
+      EXPECT_EQ(listed[r].first, times[r]);
+      EXPECT_EQ(listed[r].second, name);
+      EXPECT_TRUE(fs::exists(dir.path() / "fields" / listed[r].second));
+    }
+  }
+  EXPECT_EQ(names_in(dir.path() / "fields"),
+            (std::set<std::string>{"000000.vtr", "000001.vtr", "000002.vtr", "run.pvd"}));
+  EXPECT_EQ(names_in(dir.path()), (std::set<std::string>{"fields", "series.csv", "final.csv"}));
+}
+
+namespace {
+
+// Everything the far side of a pseudo-terminal has been sent, waiting briefly for it to arrive.
+std::string drain(int fd) {
+  std::string out;
+  char buf[1024];
+  pollfd p{fd, POLLIN, 0};
+  while (::poll(&p, 1, 200) > 0 && (p.revents & POLLIN) != 0) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n <= 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  return out;
+}
+
+void run_steps(ProgressReporter& progress, int steps, double end_time) {
+  for (int k = 1; k <= steps; ++k) {
+    progress.on_step(end_time * k / (2.0 * steps), k, 1e-3);
+    if (k % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+}  // namespace
+
+TEST(Progress, progress_is_quiet_off_a_terminal_and_early_in_a_run) {
+  std::FILE* file = std::tmpfile();
+  ASSERT_NE(file, nullptr);
+  {
+    ProgressReporter progress(1.0, file, std::chrono::seconds(0));
+    run_steps(progress, 1000, 1.0);
+    progress.finish();
+  }
+  EXPECT_EQ(std::ftell(file), 0L);
+  std::fclose(file);
+
+  int master = -1;
+  int slave = -1;
+  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) GTEST_SKIP() << "no pseudo-terminal";
+  std::FILE* tty = ::fdopen(slave, "w");
+  ASSERT_NE(tty, nullptr);
+  {
+    ProgressReporter progress(1.0, tty, std::chrono::hours(1));
+    run_steps(progress, 1000, 1.0);
+  }
+  std::fflush(tty);
+  EXPECT_EQ(drain(master), "");
+  std::fclose(tty);
+  ::close(master);
+}
+
+TEST(Progress, progress_rewrites_one_line_on_a_terminal) {
+  int master = -1;
+  int slave = -1;
+  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) GTEST_SKIP() << "no pseudo-terminal";
+  std::FILE* tty = ::fdopen(slave, "w");
+  ASSERT_NE(tty, nullptr);
+
+  ProgressReporter progress(2.0, tty, std::chrono::seconds(0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  run_steps(progress, 1000, 2.0);
+  const std::string shown = drain(master);
+  progress.finish();
+  const std::string cleared = drain(master);
+  progress.on_step(1.9, 2000, 1e-3);  // nothing after finish()
+
+  ASSERT_FALSE(shown.empty());
+  EXPECT_EQ(shown[0], '\r');
+  EXPECT_EQ(shown.find('\n'), std::string::npos) << "the report must stay on one line";
+  EXPECT_NE(shown.find('%'), std::string::npos) << shown;
+  EXPECT_NE(shown.find("steps/s"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("ETA"), std::string::npos) << shown;
+  // finish() blanks the line and leaves the cursor at its start for whatever is printed next.
+  ASSERT_GE(cleared.size(), 2U);
+  EXPECT_EQ(cleared.front(), '\r');
+  EXPECT_EQ(cleared.back(), '\r');
+  EXPECT_EQ(cleared.find_first_not_of(" \r"), std::string::npos) << cleared;
+  std::fflush(tty);
+  EXPECT_EQ(drain(master), "");
+
+  std::fclose(tty);
+  ::close(master);
+}
