@@ -2,6 +2,7 @@
 add_library(pinblast_sim
   gas/large_particles.cpp
   gas/initial.cpp
+  continuum/two_fluid.cpp
   run.cpp
 )
 target_include_directories(pinblast_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,10 +1,13 @@
 #include "sim/run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "sim/continuum/two_fluid.hpp"
 #include "sim/gas/initial.hpp"
 #include "sim/gas/large_particles.hpp"
 
@@ -12,73 +15,200 @@ namespace pinblast {
 
 namespace {
 
-// Output-time bookkeeping shared by every model: frames at t = 0, every output_every_s, and at
-// the end; steps are shortened to land on those times exactly.
-class OutputClock {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Times at which something happens (outputs, firings, probe readings); steps are shortened to
+// land on them exactly.
+class EventTimes {
  public:
-  explicit OutputClock(const TimeSpec& t) : every_(t.output_every_s), end_(t.end_s) {}
-  double next() const { return std::min(static_cast<double>(k_) * every_, end_); }
-  // Clamp dt so the step lands on the next output time if it would reach or nearly reach it.
-  double clamp(double t, double dt, bool& hit) const {
-    const double target = next();
-    hit = t + dt >= target || target - (t + dt) < 1e-6 * dt;
-    return hit ? target - t : dt;
+  EventTimes() = default;
+  EventTimes(double every, double end) {
+    for (long k = 1; every * k < end * (1.0 - 1e-12); ++k) t_.push_back(every * k);
+    t_.push_back(end);
   }
-  void advance() { ++k_; }
-  bool at_end(double t) const { return t >= end_; }
+  explicit EventTimes(std::vector<double> t) : t_(std::move(t)) { std::sort(t_.begin(), t_.end()); }
+  double next() const { return k_ < t_.size() ? t_[k_] : kInf; }
+  // True (and advances) if the next time is at or before t.
+  bool due(double t) {
+    if (k_ < t_.size() && t_[k_] <= t) {
+      ++k_;
+      return true;
+    }
+    return false;
+  }
 
  private:
-  double every_;
-  double end_;
-  long k_ = 1;
+  std::vector<double> t_;
+  std::size_t k_ = 0;
 };
 
-class GasFrames {
- public:
-  explicit GasFrames(const Grid& g) : alpha_(g.make_field(1.0)), T_(g.make_field()) {}
+Grid make_grid(const Scene& s) {
+  return Grid(s.grid.nx, s.grid.ny, s.domain.length_m, s.domain.height_m, s.domain.thickness_m);
+}
 
-  Frame make(const GasSolver& solver, const GasProperties& gas, double t, long step, double dt,
-             bool last) {
-    const GasState& s = solver.state();
-    T_ = s.p / (s.rho * gas.R_j_per_kg_k);
-    Frame f;
-    f.t = t;
-    f.step = step;
-    f.dt = dt;
-    f.last = last;
-    f.grid = &solver.grid();
+// The pure gas model (issue scenes sod, blast2d).
+class GasModel {
+ public:
+  explicit GasModel(const Scene& s)
+      : scene_(s), grid_(make_grid(s)), solver_(grid_, s, initial_gas_state(s, grid_)),
+        alpha_(grid_.make_field(1.0)), T_(grid_.make_field()) {}
+  const Grid& grid() const { return grid_; }
+  double stable_dt() const { return solver_.stable_dt(); }
+  std::optional<NumericalFailure> step(double dt) { return solver_.step(dt); }
+  double next_event() const { return kInf; }
+  void at_time(double, RunObserver&) {}
+
+  Frame frame(double t, long step, double dt, bool last) {
+    const GasState& s = solver_.state();
+    T_ = s.p / (s.rho * scene_.gas.R_j_per_kg_k);
+    Frame f{t, step, dt, last, &grid_, {}, {}};
     f.scalars = {{"t", t},
                  {"step", static_cast<double>(step)},
                  {"dt", dt},
-                 {"mass_gas", solver.mass()},
-                 {"energy_gas", solver.energy()}};
+                 {"mass_gas", solver_.mass()},
+                 {"energy_gas", solver_.energy()}};
     f.fields = {{"alpha_gas", &alpha_}, {"rho_gas", &s.rho}, {"u_gas", &s.u},
                 {"v_gas", &s.v},        {"p_gas", &s.p},     {"T_gas", &T_}};
     return f;
   }
 
  private:
-  Field alpha_;
-  Field T_;
+  const Scene& scene_;
+  Grid grid_;
+  GasSolver solver_;
+  Field alpha_, T_;
 };
 
-RunSummary run_gas(const Scene& scene, RunObserver& observer) {
-  const Grid g(scene.grid.nx, scene.grid.ny, scene.domain.length_m, scene.domain.height_m,
-               scene.domain.thickness_m);
-  GasSolver solver(g, scene, initial_gas_state(scene, g));
-  GasFrames frames(g);
-  OutputClock clock(scene.time);
-  RunSummary sum;
-  sum.cells = g.cells();
+// The two-fluid continuum model with its sources, metrics and probes.
+class ContinuumModel {
+ public:
+  explicit ContinuumModel(const Scene& s)
+      : scene_(s), grid_(make_grid(s)),
+        solver_(grid_, s, initial_two_fluid_state(s, grid_, make_material(s.layer))),
+        probes_(s.output.probe_every_s, s.time.end_s) {
+    for (Field* f : {&alpha_gas_, &rho_gas_, &T_gas_, &rho_solid_, &sxx_, &syy_, &sxy_}) {
+      *f = grid_.make_field();
+    }
+    // Firing sequence: a travelling wave along x, forward (increasing x) or reverse.
+    std::vector<double> xs = s.sources.x_m;
+    std::sort(xs.begin(), xs.end());
+    if (s.sources.order == FiringOrder::reverse) std::reverse(xs.begin(), xs.end());
+    std::vector<double> times;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      fire_.push_back({s.sources.first_fire_s + k * s.sources.delay_s, xs[k]});
+      times.push_back(fire_.back().t);
+    }
+    fire_times_ = EventTimes(times);
+    // Transport is measured across the cell face nearest the plane midway between the first two
+    // sources to fire, counted positive against the direction in which the firing proceeds.
+    if (xs.size() >= 2) {
+      const int face = static_cast<int>(std::lround(0.5 * (xs[0] + xs[1]) / grid_.dx));
+      solver_.set_measuring_plane(std::clamp(face, 0, grid_.nx), xs[1] > xs[0] ? -1.0 : 1.0);
+    }
+    for (const Probe& p : s.output.probes) {
+      const int i = std::clamp(static_cast<int>(p.x_m / grid_.dx) + 1, 1, grid_.nx);
+      const int j = std::clamp(static_cast<int>(p.y_m / grid_.dy) + 1, 1, grid_.ny);
+      probe_cells_.push_back({i, j});
+      readings_.push_back(ProbeReading{&p.name});
+    }
+  }
 
+  const Grid& grid() const { return grid_; }
+  double stable_dt() const { return solver_.stable_dt(); }
+  std::optional<NumericalFailure> step(double dt) { return solver_.step(dt); }
+  double next_event() const {
+    return std::min(fire_times_.next(), probe_cells_.empty() ? kInf : probes_.next());
+  }
+
+  void at_time(double t, RunObserver& obs) {
+    while (fire_times_.due(t)) solver_.fire_source(fire_[fired_++].x);
+    if (!probe_cells_.empty() && probes_.due(t)) {
+      const TwoFluidState& s = solver_.state();
+      for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
+        const auto [i, j] = probe_cells_[k];
+        ProbeReading& r = readings_[k];
+        const double a1 = 1.0 - s.solid.alpha(i, j);
+        r.p_gas = s.gas.p(i, j);
+        r.T_gas = s.gas.p(i, j) * a1 / (s.gas.rho(i, j) * scene_.gas.R_j_per_kg_k);
+        r.u_gas = s.gas.u(i, j);
+        r.v_gas = s.gas.v(i, j);
+        r.alpha_solid = s.solid.alpha(i, j);
+        r.u_solid = s.solid.u(i, j);
+        r.v_solid = s.solid.v(i, j);
+      }
+      obs.on_probes(t, readings_);
+    }
+  }
+
+  Frame frame(double t, long step, double dt, bool last) {
+    const TwoFluidState& s = solver_.state();
+    alpha_gas_ = 1.0 - s.solid.alpha;
+    rho_gas_ = s.gas.rho / alpha_gas_;
+    T_gas_ = s.gas.p / (rho_gas_ * scene_.gas.R_j_per_kg_k);
+    rho_solid_.setConstant(solver_.material().rho_grain);
+    solver_.cell_stress(sxx_, syy_, sxy_);
+    const TwoFluidTotals& tot = solver_.totals();
+    const double per_m = 1.0 / grid_.thickness;
+    const bool pair = fire_.size() >= 2;
+    Frame f{t, step, dt, last, &grid_, {}, {}};
+    f.scalars = {{"t", t},
+                 {"step", static_cast<double>(step)},
+                 {"dt", dt},
+                 {"mass_gas", solver_.mass_gas()},
+                 {"energy_gas", solver_.energy_gas()},
+                 {"mass_gas_injected", tot.mass_gas_injected},
+                 {"mass_solid", solver_.mass_solid()},
+                 {"mass_solid_out", tot.mass_solid_out},
+                 {"x_cm_solid", solver_.x_cm_solid()},
+                 {"transported_mass_kg_per_m", tot.transported * per_m},
+                 {"transport_rate_kg_per_s_per_m",
+                  pair && scene_.sources.delay_s > 0.0
+                      ? tot.transported * per_m / scene_.sources.delay_s
+                      : 0.0}};
+    f.fields = {{"alpha_gas", &alpha_gas_}, {"rho_gas", &rho_gas_},      {"u_gas", &s.gas.u},
+                {"v_gas", &s.gas.v},        {"p_gas", &s.gas.p},         {"T_gas", &T_gas_},
+                {"alpha_solid", &s.solid.alpha}, {"rho_solid", &rho_solid_}, {"u_solid", &s.solid.u},
+                {"v_solid", &s.solid.v},    {"sigma_xx", &sxx_},         {"sigma_yy", &syy_},
+                {"sigma_xy", &sxy_},        {"T_solid", &s.solid.T}};
+    return f;
+  }
+
+ private:
+  struct Firing {
+    double t, x;
+  };
+  const Scene& scene_;
+  Grid grid_;
+  TwoFluidSolver solver_;
+  std::vector<Firing> fire_;
+  std::size_t fired_ = 0;
+  EventTimes fire_times_;
+  EventTimes probes_;
+  std::vector<std::pair<int, int>> probe_cells_;
+  std::vector<ProbeReading> readings_;
+  Field alpha_gas_, rho_gas_, T_gas_, rho_solid_, sxx_, syy_, sxy_;
+};
+
+// The time loop every model shares: frames at t = 0, every output time and the end; model events
+// (firings, probes) at their exact times; a numerical failure stops the run with the last good
+// state as the final frame.
+template <class Model>
+RunSummary run_model(const Scene& scene, Model& model, RunObserver& observer) {
+  EventTimes outputs(scene.time.output_every_s, scene.time.end_s);
+  RunSummary sum;
+  sum.cells = model.grid().cells();
   double t = 0.0, dt = 0.0;
   long step = 0;
-  observer.on_frame(frames.make(solver, scene.gas, t, step, dt, false));
-  while (!clock.at_end(t)) {
+  model.at_time(t, observer);
+  observer.on_frame(model.frame(t, step, dt, false));
+  while (t < scene.time.end_s) {
     if (scene.time.max_steps > 0 && step >= scene.time.max_steps) break;
-    bool hit = false;
-    const double dt_try = clock.clamp(t, solver.stable_dt(), hit);
-    if (auto failure = solver.step(dt_try)) {
+    const double target = std::min(outputs.next(), model.next_event());
+    double dt_try = model.stable_dt();
+    // Land on the next event, and never leave a sliver of a step before it.
+    const bool hit = t + dt_try >= target || target - (t + dt_try) < 1e-6 * dt_try;
+    if (hit) dt_try = target - t;
+    if (auto failure = model.step(dt_try)) {
       failure->t = t + dt_try;
       failure->step = step + 1;
       sum.ok = false;
@@ -86,17 +216,15 @@ RunSummary run_gas(const Scene& scene, RunObserver& observer) {
       break;
     }
     dt = dt_try;
-    t = hit ? clock.next() : t + dt;
+    t = hit ? target : t + dt;
     ++step;
     observer.on_step(t, step, dt);
-    if (hit) {
-      clock.advance();
-      if (!clock.at_end(t)) observer.on_frame(frames.make(solver, scene.gas, t, step, dt, false));
-    }
+    model.at_time(t, observer);
+    if (outputs.due(t) && t < scene.time.end_s) observer.on_frame(model.frame(t, step, dt, false));
   }
   sum.t = t;
   sum.steps = step;
-  observer.on_frame(frames.make(solver, scene.gas, t, step, dt, true));
+  observer.on_frame(model.frame(t, step, dt, true));
   return sum;
 }
 
@@ -106,9 +234,16 @@ RunSummary run_scene(const Scene& scene, RunObserver& observer) {
   const auto start = std::chrono::steady_clock::now();
   RunSummary sum;
   switch (scene.model) {
-    case Model::gas:
-      sum = run_gas(scene, observer);
+    case Model::gas: {
+      GasModel m(scene);
+      sum = run_model(scene, m, observer);
       break;
+    }
+    case Model::continuum: {
+      ContinuumModel m(scene);
+      sum = run_model(scene, m, observer);
+      break;
+    }
     default:
       throw std::invalid_argument("model is not available in this build of pinblast");
   }

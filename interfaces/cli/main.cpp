@@ -96,8 +96,8 @@ int cmd_run(const std::vector<std::string>& args) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
   }
-  if (scene.model != Model::gas) {
-    std::cerr << scene_path << ": model: not available in this build (allowed: gas)\n";
+  if (scene.model != Model::gas && scene.model != Model::continuum) {
+    std::cerr << scene_path << ": model: not available in this build (allowed: gas, continuum)\n";
     return kExitBadInput;
   }
   if (out_dir.empty()) out_dir = (fs::path("out") / fs::path(scene_path).stem()).string();

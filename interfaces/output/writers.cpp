@@ -203,8 +203,29 @@ void OutputWriter::on_frame(const Frame& frame) {
     snapshots_ = std::move(snapshots);
   }
 
+  if (!probes_.empty()) {
+    write_file_atomic(dir_ / "probes.csv",
+                      "t,probe,p_gas,T_gas,u_gas,v_gas,alpha_solid,u_solid,v_solid\n" + probes_);
+  }
   if (frame.last) write_file_atomic(dir_ / "final.csv", format_cells_csv(frame));
   ++frames_;
+}
+
+void OutputWriter::on_probes(double t, const std::vector<ProbeReading>& readings) {
+  for (const ProbeReading& r : readings) {
+    const double values[] = {r.p_gas, r.T_gas, r.u_gas, r.v_gas, r.alpha_solid, r.u_solid, r.v_solid};
+    for (double v : values) {
+      if (!std::isfinite(v)) throw std::logic_error("pinblast output: non-finite probe value at " + *r.name);
+    }
+    append_number(probes_, t);
+    probes_ += ',';
+    probes_ += *r.name;
+    for (double v : values) {
+      probes_ += ',';
+      append_number(probes_, v);
+    }
+    probes_ += '\n';
+  }
 }
 
 std::string format_cells_csv(const Frame& frame) {

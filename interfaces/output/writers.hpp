@@ -21,14 +21,19 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 //   DIR/final.csv           a row per cell of the last frame: x, y, then the frame's fields
 //   DIR/fields/NNNNNN.vtr   a snapshot per frame (if write_fields), cell data, RectilinearGrid
 //   DIR/fields/run.pvd      the time collection, rewritten after every snapshot
+//   DIR/probes.csv          probe readings, for scenes with probes
 // series.csv is rewritten atomically at every frame (it is small), so it always holds every
 // frame so far.
 class OutputWriter : public RunObserver {
  public:
   OutputWriter(std::filesystem::path dir, bool write_fields);
   void on_frame(const Frame& frame) override;
+  // Buffers probe rows; DIR/probes.csv is rewritten with every frame (and so holds every reading
+  // up to the last frame): t, probe, p_gas, T_gas, u_gas, v_gas, alpha_solid, u_solid, v_solid.
+  void on_probes(double t, const std::vector<ProbeReading>& readings) override;
 
  private:
+  std::string probes_;  // accumulated probes.csv rows
   std::filesystem::path dir_;
   bool write_fields_;
   std::string series_;  // accumulated series.csv text

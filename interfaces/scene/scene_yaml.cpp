@@ -270,9 +270,36 @@ constexpr Range kVelocity{-1e4, 1e4};
 constexpr Range kCoordinate{};
 constexpr Range kViscosity{0, 10};
 constexpr Range kThreads{1, 256};
+constexpr Range kInflowVelocity{0, 100, true};
+constexpr Range kAlphaSolid{0, 0.9, true};
+constexpr Range kLayerHeight{0, 1e3};  // 0: no layer; below the top: a rule across sections
+constexpr Range kOpenUnit{0, 1, true, true};
+constexpr Range kUnit{0, 1};
+constexpr Range kGrainDiameter{0, 0.1, true};
+constexpr Range kGrainDensity{0, 3e4, true};
+constexpr Range kPoissonRatio{0, 0.5, false, true};
+constexpr Range kThermalExpansion{0, 1e-3};
+constexpr Range kChargePressure{0, 1e9, true};
+constexpr Range kGravity{0, 100};
+constexpr Range kFrictionAngle{0, 60};
 
 struct Flag {};
 constexpr Flag kFlag;
+
+// A name that is safe in file names and CSV headers: [A-Za-z0-9_-]+.
+struct Name {};
+constexpr Name kName;
+
+// A side of the tray: wall or outflow; the bottom may instead be a gas distributor, a mapping
+// described by describe(v, BoundarySpec, Distributor).
+struct Side {
+  bool distributor = false;
+};
+constexpr Side kSide{false};
+constexpr Side kBottom{true};
+struct Distributor {};
+constexpr Distributor kDistributor;
+constexpr std::string_view kDistributorText = "a gas distributor {inflow_superficial_m_s, T_k}";
 
 template <class E>
 using Names = std::pair<std::string_view, E>;
@@ -285,6 +312,9 @@ constexpr Names<BoundaryKind> kBoundaryKinds[] = {{"wall", BoundaryKind::wall},
                                                   {"outflow", BoundaryKind::outflow}};
 constexpr Names<FaceInterpolation> kFaceInterpolations[] = {{"donor", FaceInterpolation::donor},
                                                             {"minmod", FaceInterpolation::minmod}};
+constexpr Names<FiringOrder> kFiringOrders[] = {{"forward", FiringOrder::forward},
+                                                {"reverse", FiringOrder::reverse}};
+constexpr Names<DragLaw> kDragLaws[] = {{"seed", DragLaw::seed}, {"ergun", DragLaw::ergun}};
 
 enum class Need { optional, required };
 
@@ -292,7 +322,9 @@ enum class Need { optional, required };
 //
 // v.field(key, member, rule[, need]): a value. v.section(key, member, args...): a mapping, an
 // optional mapping or a list of mappings, described by describe(v, element, args...).
-// v.one_of / v.require: rules across keys, checked once the mapping's keys are read.
+// v.one_of / v.require / v.unique: rules across keys, checked once the mapping's keys are read;
+// require's key may be a path below the mapping ("layer.height_m", "probes[1].x_m"), so that a rule
+// across sections is reported where the offending value was given.
 
 template <class V>
 void describe(V& v, Domain& d) {
@@ -326,14 +358,22 @@ void describe(V& v, GasProperties& g) {
   v.field("gamma", g.gamma, kGamma);
   v.field("R_j_per_kg_k", g.R_j_per_kg_k, kPositive);
   v.field("mu_pa_s", g.mu_pa_s, kNonNegative);
+  v.field("conductivity_w_per_m_k", g.conductivity_w_per_m_k, kPositive);
+}
+
+// The mapping form of a side; a side given as a mapping is a wall for the solid.
+template <class V>
+void describe(V& v, BoundarySpec& b, Distributor) {
+  v.field("inflow_superficial_m_s", b.inflow_superficial_m_s, kInflowVelocity, Need::required);
+  v.field("T_k", b.inflow_T_k, kPositive);
 }
 
 template <class V>
 void describe(V& v, Boundaries& b) {
-  v.field("left", b.left.kind, kBoundaryKinds);
-  v.field("right", b.right.kind, kBoundaryKinds);
-  v.field("bottom", b.bottom.kind, kBoundaryKinds);
-  v.field("top", b.top.kind, kBoundaryKinds);
+  v.field("left", b.left, kSide);
+  v.field("right", b.right, kSide);
+  v.field("bottom", b.bottom, kBottom);
+  v.field("top", b.top, kSide);
 }
 
 // `need` is required for a region's state: it has no background state to inherit from.
@@ -356,6 +396,13 @@ void describe(V& v, Region& r) {
            joined(b, number_text<double>) + "])";
   });
   v.section("gas", r.gas, Need::required);
+  v.section("solid", r.solid);
+  v.require("", r.gas || r.solid, [] { return "give gas, solid or both (neither given)"; });
+}
+
+template <class V>
+void describe(V& v, SolidStateSpec& s) {
+  v.field("alpha_solid", s.alpha_solid, kAlphaSolid);
 }
 
 template <class V>
@@ -373,8 +420,64 @@ void describe(V& v, Numerics& n) {
 }
 
 template <class V>
+void describe(V& v, LayerSpec& l) {
+  v.field("height_m", l.height_m, kLayerHeight);
+  v.field("porosity", l.porosity, kOpenUnit);
+  v.field("grain_diameter_m", l.grain_diameter_m, kGrainDiameter);
+  v.field("grain_density_kg_m3", l.grain_density_kg_m3, kGrainDensity);
+  v.field("young_modulus_pa", l.young_modulus_pa, kPositive);
+  v.field("poisson_ratio", l.poisson_ratio, kPoissonRatio);
+  v.field("grain_young_modulus_pa", l.grain_young_modulus_pa, kPositive);
+  v.field("grain_poisson_ratio", l.grain_poisson_ratio, kPoissonRatio);
+  v.field("thermal_expansion_per_k", l.thermal_expansion_per_k, kThermalExpansion);
+  v.field("specific_heat_j_per_kg_k", l.specific_heat_j_per_kg_k, kPositive);
+  v.field("conductivity_w_per_m_k", l.conductivity_w_per_m_k, kPositive);
+  v.field("nusselt_solid", l.nusselt_solid, kPositive);
+  v.field("temperature_k", l.temperature_k, kPositive);
+  v.field("friction_angle_deg", l.friction_angle_deg, kFrictionAngle);
+  v.field("restitution", l.restitution, kUnit);
+}
+
+template <class V>
+void describe(V& v, SourcesSpec& s) {
+  v.field("x_m", s.x_m, kCoordinate);  // inside the tray: a rule across sections
+  v.field("pressure_pa", s.pressure_pa, kChargePressure);
+  v.field("energy_j", s.energy_j, kPositive);
+  v.field("delay_s", s.delay_s, kNonNegative);
+  v.field("first_fire_s", s.first_fire_s, kNonNegative);
+  v.field("order", s.order, kFiringOrders);
+  v.field("T_k", s.T_k, kPositive);
+}
+
+template <class V>
+void describe(V& v, PhysicsSpec& p) {
+  v.field("added_mass", p.added_mass, kFlag);
+  v.field("heat_exchange", p.heat_exchange, kFlag);
+  v.field("effective_stress", p.effective_stress, kFlag);
+  v.field("drag", p.drag, kDragLaws);
+  v.field("gravity_m_s2", p.gravity_m_s2, kGravity);
+  v.field("added_mass_coefficient", p.added_mass_coefficient, kUnit);
+}
+
+template <class V>
+void describe(V& v, Probe& p) {
+  v.field("name", p.name, kName, Need::required);
+  v.field("x_m", p.x_m, kCoordinate, Need::required);  // inside the domain: a rule across sections
+  v.field("y_m", p.y_m, kCoordinate, Need::required);
+}
+
+template <class V>
 void describe(V& v, OutputSpec& o) {
   v.field("fields", o.fields, kFlag);
+  v.field("probe_every_s", o.probe_every_s, kPositive);
+  v.section("probes", o.probes);
+  v.unique("probes", o.probes, "name", &Probe::name);
+}
+
+// A bound that another key sets: "must be a number in [0, 0.5) = [0, domain.height_m) (got 0.6)".
+std::string outside(const Range& range, std::string_view symbolic, double got) {
+  return "must be " + range.text(false) + " = " + std::string(symbolic) + " (got " +
+         number_text(got) + ")";
 }
 
 template <class V>
@@ -385,9 +488,39 @@ void describe(V& v, Scene& s) {
   v.section("time", s.time);
   v.section("gas", s.gas);
   v.section("boundaries", s.boundaries);
+  v.section("layer", s.layer);
+  v.section("sources", s.sources);
   v.section("initial", s.initial);
+  v.section("physics", s.physics);
   v.section("numerics", s.numerics);
   v.section("output", s.output);
+
+  // Rules across sections, each reported at the key that places something.
+  const Domain& d = s.domain;
+  const Range below_top{0, d.height_m, false, true};
+  v.require("layer.height_m", below_top.contains(s.layer.height_m),
+            [&] { return outside(below_top, "[0, domain.height_m)", s.layer.height_m); });
+  const Range in_tray{0, d.length_m, true, true};
+  for (std::size_t k = 0; k < s.sources.x_m.size(); ++k)
+    v.require(at_item("sources.x_m", k), in_tray.contains(s.sources.x_m[k]), [&] {
+      return "a source outside the tray: " +
+             outside(in_tray, "(0, domain.length_m)", s.sources.x_m[k]);
+    });
+  v.require("sources.x_m", s.sources.x_m.empty() || s.layer.height_m > 0, [&] {
+    return "sources sit at the bottom of the layer: layer.height_m must be > 0 (got " +
+           number_text(s.layer.height_m) + ")";
+  });
+  const Range across{0, d.length_m}, up{0, d.height_m};
+  for (std::size_t k = 0; k < s.output.probes.size(); ++k) {
+    const Probe& p = s.output.probes[k];
+    const std::string at = at_item("output.probes", k);
+    v.require(at + ".x_m", across.contains(p.x_m), [&] {
+      return "a probe outside the domain: " + outside(across, "[0, domain.length_m]", p.x_m);
+    });
+    v.require(at + ".y_m", up.contains(p.y_m), [&] {
+      return "a probe outside the domain: " + outside(up, "[0, domain.height_m]", p.y_m);
+    });
+  }
 }
 
 // --- visitors ----------------------------------------------------------------------------------
@@ -409,7 +542,9 @@ constexpr bool is_array<std::array<T, N>> = true;
 struct Visitor {
   void one_of(const char*, std::optional<double>&, const char*, std::optional<double>&, Need) {}
   template <class Message>
-  void require(const char*, bool, Message&&) {}
+  void require(std::string_view, bool, Message&&) {}
+  template <class T, class M>
+  void unique(const char*, const std::vector<T>&, const char*, M T::*) {}
 };
 
 struct KeyNames : Visitor {
@@ -516,20 +651,89 @@ void read(const Tree& t, bool& out, Flag, const std::string& path) {
 }
 
 template <class E, std::size_t N>
-void read(const Tree& t, E& out, const Names<E> (&names)[N], const std::string& path) {
+const E* named(const Tree& t, const Names<E> (&names)[N]) {
   if (t.kind == Tree::Kind::scalar)
     for (const auto& [name, value] : names)
-      if (t.text == name) {
-        out = value;
-        return;
-      }
-  fail(t.pos, path,
-       "must be one of " + joined(names, [](const auto& n) { return n.first; }) + " (got " +
-           shown(t) + ")");
+      if (t.text == name) return &value;
+  return nullptr;
+}
+
+template <class E, std::size_t N>
+std::string name_list(const Names<E> (&names)[N]) {
+  return joined(names, [](const auto& n) { return n.first; });
+}
+
+template <class E, std::size_t N>
+void read(const Tree& t, E& out, const Names<E> (&names)[N], const std::string& path) {
+  const E* e = named(t, names);
+  if (!e) fail(t.pos, path, "must be one of " + name_list(names) + " (got " + shown(t) + ")");
+  out = *e;
+}
+
+void read(const Tree& t, std::vector<double>& out, const Range& range, const std::string& path) {
+  if (t.kind != Tree::Kind::list)
+    fail(t.pos, path,
+         "must be a list of numbers, each " + range.text(false) + " (got " + shown(t) + ")");
+  out.assign(t.items.size(), 0.0);
+  for (std::size_t k = 0; k < out.size(); ++k) read(t.items[k], out[k], range, at_item(path, k));
+}
+
+void read(const Tree& t, std::string& out, Name, const std::string& path) {
+  const auto allowed = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  };
+  if (t.kind != Tree::Kind::scalar || t.text.empty() ||
+      !std::all_of(t.text.begin(), t.text.end(), allowed))
+    fail(t.pos, path, "must be a name of letters, digits, '_' and '-' (got " + shown(t) + ")");
+  out = t.text;
 }
 
 template <class T, class... Args>
 void read_mapping(const Tree& t, T& obj, const std::string& path, Args... args);
+
+void read(const Tree& t, BoundarySpec& out, Side side, const std::string& path) {
+  out = BoundarySpec{};
+  if (t.kind == Tree::Kind::map && side.distributor) {
+    out.kind = BoundaryKind::wall;
+    read_mapping(t, out, path, kDistributor);
+    return;
+  }
+  if (const BoundaryKind* kind = named(t, kBoundaryKinds)) {
+    out.kind = *kind;
+    return;
+  }
+  const std::string kinds = "must be one of " + name_list(kBoundaryKinds);
+  const std::string got = " (got " + shown(t) + ")";
+  if (side.distributor) fail(t.pos, path, kinds + ", or " + std::string(kDistributorText) + got);
+  if (t.kind == Tree::Kind::map)
+    fail(t.pos, path, kinds + got + "; only the bottom takes " + std::string(kDistributorText));
+  fail(t.pos, path, kinds + got);
+}
+
+// The node at `key`, a path below `t` such as "layer.height_m" or "probes[1].name"; of a path the
+// document leaves partly out, the deepest node it gives.
+const Tree& deepest(const Tree& t, std::string_view key) {
+  const Tree* node = &t;
+  std::size_t i = 0;
+  while (i < key.size()) {
+    const Tree* next = nullptr;
+    if (key[i] == '[') {
+      const std::size_t close = key.find(']', i);
+      std::size_t k = 0;
+      parse_number(key.substr(i + 1, close - i - 1), k);
+      if (node->kind == Tree::Kind::list && k < node->items.size()) next = &node->items[k];
+      i = close + 1;
+    } else {
+      if (key[i] == '.') ++i;
+      const std::size_t end = std::min(key.find_first_of(".[", i), key.size());
+      if (node->kind == Tree::Kind::map) next = node->find(key.substr(i, end - i));
+      i = end;
+    }
+    if (!next) break;
+    node = next;
+  }
+  return *node;
+}
 
 struct Reader : Visitor {
   const Tree& map;
@@ -580,10 +784,25 @@ struct Reader : Visitor {
   }
 
   template <class Message>
-  void require(const char* key, bool ok, Message&& message) {
+  void require(std::string_view key, bool ok, Message&& message) {
     if (ok) return;
-    const Tree* t = *key ? map.find(key) : nullptr;
-    fail(t ? t->pos : map.pos, *key ? at_key(path, key) : path, message());
+    fail(deepest(map, key).pos, key.empty() ? path : at_key(path, key), message());
+  }
+
+  template <class T, class M>
+  void unique(const char* list, const std::vector<T>& items, const char* key, M T::*member) {
+    const auto at = [&](std::size_t k) { return at_key(at_item(list, k), key); };
+    for (std::size_t k = 0; k < items.size(); ++k)
+      for (std::size_t j = 0; j < k; ++j) {
+        if (!(items[j].*member == items[k].*member)) continue;
+        const Pos first = deepest(map, at(j)).pos;
+        fail(deepest(map, at(k)).pos, at_key(path, at(k)),
+             "duplicate " + std::string(key) + " (first given at " + at_key(path, at(j)) +
+                 (first.line > 0 ? ", line " + std::to_string(first.line) + ", column " +
+                                       std::to_string(first.column)
+                                 : std::string()) +
+                 ")");
+      }
   }
 };
 
@@ -618,7 +837,17 @@ void put(YAML::Emitter& out, const std::array<double, N>& xs, const Range& range
   out << YAML::EndSeq;
 }
 
+void put(YAML::Emitter& out, const std::vector<double>& xs, const Range& range) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (const double x : xs) put(out, x, range);
+  out << YAML::EndSeq;
+}
+
 void put(YAML::Emitter& out, bool b, Flag) { out << b; }
+
+void put(YAML::Emitter& out, const std::string& name, Name) { out << name; }
+
+void put(YAML::Emitter& out, BoundarySpec side, Side);  // needs the Writer, below
 
 template <class E, std::size_t N>
 void put(YAML::Emitter& out, E e, const Names<E> (&names)[N]) {
@@ -668,6 +897,15 @@ struct Writer : Visitor {
   }
 };
 
+// The string form unless the side is a distributor. Only the bottom reads the mapping back, so a
+// distributor elsewhere fails loudly when read.
+void put(YAML::Emitter& out, BoundarySpec side, Side) {
+  if (side.inflow_superficial_m_s)
+    Writer(out).mapping(side, kDistributor);
+  else
+    put(out, side.kind, kBoundaryKinds);
+}
+
 // --- overrides ---------------------------------------------------------------------------------
 
 struct Segment {
@@ -698,13 +936,25 @@ struct PathCheck : Visitor {
   }
 
   template <class T, class Rule>
-  void field(const char* name, T&, const Rule&, Need = Need::optional) {
+  void field(const char* name, T& member, const Rule& rule, Need = Need::optional) {
     if (!matches(name)) return;
     const auto after = rest.subspan(1);
     if (after.empty()) return;
+    const std::string here = at_key(path, name);
+    const bool one_index = after.size() == 1 && after[0].is_index();
     if constexpr (is_array<T>)
-      if (after.size() == 1 && after[0].is_index() && after[0].index < std::tuple_size_v<T>) return;
-    fail({kSetFile}, at_key(path, name), "is a single value; nothing can be set inside it");
+      if (one_index && after[0].index < std::tuple_size_v<T>) return;
+    if constexpr (is_vector<T>)
+      if (one_index) return;  // past the end: apply() says how long the list is
+    if constexpr (std::is_same_v<Rule, Side>) {
+      if (!rule.distributor)
+        fail({kSetFile}, here,
+             "is wall or outflow; only the bottom takes " + std::string(kDistributorText));
+      if (after[0].is_index()) fail({kSetFile}, here, "is a value or a mapping, not a list");
+      check_path(member, after, here, kDistributor);
+      return;
+    }
+    fail({kSetFile}, here, "is a single value; nothing can be set inside it");
   }
 
   template <class T, class... Args>

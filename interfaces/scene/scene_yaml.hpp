@@ -34,7 +34,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 Scene parse_scene(const std::string& yaml_text, const std::string& name,
                   const std::vector<std::string>& overrides = {});
 
-// The resolved scene as YAML: every key, defaults filled in. parse_scene(emit_scene(s)) == s.
+// The resolved scene as YAML: every key, defaults filled in. parse_scene(emit_scene(s)) == s for
+// every scene parse_scene can return (so e.g. a boundary's inflow_T_k counts only with a distributor,
+// which only the bottom takes, and whose kind is wall).
 std::string emit_scene(const Scene& scene);
 
 }  // namespace pinblast

@@ -39,6 +39,13 @@ struct NumericalFailure {
   double value = 0.0;
 };
 
+// One probe's reading: what a plant's gauge at that point would see (the cell holding it).
+struct ProbeReading {
+  const std::string* name = nullptr;
+  double p_gas = 0.0, T_gas = 0.0, u_gas = 0.0, v_gas = 0.0;
+  double alpha_solid = 0.0, u_solid = 0.0, v_solid = 0.0;
+};
+
 // Receives frames while a run goes on. The run calls on_frame at t = 0, at every output time and
 // once with last = true; on_step after every accepted step (cheap; for progress reports).
 class RunObserver {
@@ -46,6 +53,8 @@ class RunObserver {
   virtual ~RunObserver() = default;
   virtual void on_frame(const Frame& /*frame*/) {}
   virtual void on_step(double /*t*/, long /*step*/, double /*dt*/) {}
+  // Every output.probe_every_s, for scenes with probes.
+  virtual void on_probes(double /*t*/, const std::vector<ProbeReading>& /*readings*/) {}
 };
 
 }  // namespace pinblast

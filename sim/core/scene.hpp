@@ -39,17 +39,23 @@ struct GasProperties {
   double gamma = 1.4;
   double R_j_per_kg_k = 287.0;
   double mu_pa_s = 1.7e-5;
+  double conductivity_w_per_m_k = 0.0257;  // lambda_1 of (1.18), (1.21): air at 293 K
 };
 
 struct BoundarySpec {
   BoundaryKind kind = BoundaryKind::outflow;
+  // A gas distributor (bottom only, continuum model): gas enters at this superficial velocity
+  // and temperature while the solid sees a wall. Set when the scene gives
+  // `bottom: {inflow_superficial_m_s: U, T_k: T}`; kind is then wall for the solid.
+  std::optional<double> inflow_superficial_m_s;
+  double inflow_T_k = 293.0;
 };
 
 struct Boundaries {
-  BoundarySpec left{BoundaryKind::outflow};
-  BoundarySpec right{BoundaryKind::outflow};
-  BoundarySpec bottom{BoundaryKind::wall};
-  BoundarySpec top{BoundaryKind::outflow};
+  BoundarySpec left{BoundaryKind::outflow, std::nullopt, 293.0};
+  BoundarySpec right{BoundaryKind::outflow, std::nullopt, 293.0};
+  BoundarySpec bottom{BoundaryKind::wall, std::nullopt, 293.0};
+  BoundarySpec top{BoundaryKind::outflow, std::nullopt, 293.0};
 };
 
 // A gas state is (T_k or rho_kg_m3) + p_pa, with a velocity. Exactly one of T_k and rho_kg_m3 is set
@@ -64,9 +70,14 @@ struct GasStateSpec {
 
 // An axis-aligned box [x0, y0, x1, y1] painted over the background; cells whose centre lies inside
 // (x0 <= x < x1, y0 <= y < y1) take its state. Later regions paint over earlier ones.
+struct SolidStateSpec {
+  double alpha_solid = 0.7;  // volume fraction of grains of the layer's material
+};
+
 struct Region {
   std::array<double, 4> box_m{0.0, 0.0, 0.0, 0.0};
   std::optional<GasStateSpec> gas;
+  std::optional<SolidStateSpec> solid;
 };
 
 struct Initial {
@@ -90,8 +101,64 @@ struct Numerics {
   int threads = 1;  // OpenMP threads for the cell loops
 };
 
+// The poured layer of granular material on the tray bottom and the properties of its material
+// (defaults: quartz sand, the seed's values where it gives them).
+struct LayerSpec {
+  double height_m = 0.0;  // 0: no bottom layer
+  double porosity = 0.3;  // alpha_gas of the poured layer
+  double grain_diameter_m = 1.0e-3;
+  double grain_density_kg_m3 = 2650.0;
+  double young_modulus_pa = 1.2e7;         // sand mass (seed, after (1.26))
+  double poisson_ratio = 0.3;              // seed: 0.25-0.3
+  double grain_young_modulus_pa = 96.4e9;  // quartz grains (seed), for the cohesion modulus (1.25)
+  double grain_poisson_ratio = 0.17;       // quartz
+  double thermal_expansion_per_k = 3.5e-5; // volumetric, quartz; (1.24) thermal term
+  double specific_heat_j_per_kg_k = 800.0; // c_2 of quartz sand
+  double conductivity_w_per_m_k = 3.0;     // lambda_2 of quartz grains
+  double nusselt_solid = 10.0;             // Nu_2 of (1.19), seed: ~10
+  double temperature_k = 293.0;
+  double friction_angle_deg = 30.0;        // internal friction of the dry sand: caps shear stress
+  double restitution = 0.6;                // particle model: normal restitution, quartz sand
+};
+
+enum class FiringOrder { forward, reverse };
+
+// Gas sources at the bottom of the layer, fired as a travelling wave.
+struct SourcesSpec {
+  std::vector<double> x_m;     // centres along the tray bottom; empty: no sources
+  double pressure_pa = 5.0e5;  // charge pressure
+  double energy_j = 40.0;      // total energy of the charge with allowance for expansion
+  double delay_s = 0.03;       // between successive sources
+  double first_fire_s = 0.0;
+  FiringOrder order = FiringOrder::forward;  // forward: increasing x
+  double T_k = 293.0;          // charge temperature
+};
+
+enum class DragLaw {
+  seed,   // (1.6)-(1.10), blended regimes, Re* of (1.9) in the dilute regime (README)
+  ergun,  // the dense-regime law (1.8) at every concentration
+};
+
+// Physics switches: each removes its work from the step when false.
+struct PhysicsSpec {
+  bool added_mass = true;        // (1.5)
+  bool heat_exchange = true;     // (1.16)-(1.22)
+  bool effective_stress = true;  // (1.23)-(1.26)
+  DragLaw drag = DragLaw::seed;
+  double gravity_m_s2 = 9.81;
+  double added_mass_coefficient = 0.5;  // chi_m
+};
+
+struct Probe {
+  std::string name;
+  double x_m = 0.0;
+  double y_m = 0.0;
+};
+
 struct OutputSpec {
   bool fields = true;  // write VTK snapshots at every output time
+  double probe_every_s = 2.0e-5;
+  std::vector<Probe> probes;  // DIR/probes.csv: the cell that holds each point
 };
 
 struct Scene {
@@ -104,6 +171,9 @@ struct Scene {
   Initial initial;
   Numerics numerics;
   OutputSpec output;
+  LayerSpec layer;
+  SourcesSpec sources;
+  PhysicsSpec physics;
 };
 
 }  // namespace pinblast

@@ -1,5 +1,7 @@
 #include "sim/gas/large_particles.hpp"
 
+#include "sim/core/kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -9,46 +11,28 @@ namespace pinblast {
 
 namespace {
 
-// Interior loop over rows j = 1..ny, each row a contiguous run i = 1..nx at k = i + j * sy.
-template <class Body>
-inline void for_rows(const Grid& g, int threads, Body&& body) {
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 1; j <= g.ny; ++j) body(j);
-}
-
-// Fill the fictitious cells of one side. `mirror` negates (a wall's normal velocity).
-void fill_x_side(Field& f, int ghost, int inner, bool mirror) {
-  const double s = mirror ? -1.0 : 1.0;
-  for (int j = 0; j < f.cols(); ++j) f(ghost, j) = s * f(inner, j);
-}
-void fill_y_side(Field& f, int ghost, int inner, bool mirror) {
-  const double s = mirror ? -1.0 : 1.0;
-  for (int i = 0; i < f.rows(); ++i) f(i, ghost) = s * f(i, inner);
-}
-
 // Boundary fill of a set of scalar fields and one velocity pair, used for the full state and for
-// the Eulerian-stage velocities alike.
+// the Eulerian-stage velocities alike: scalars zero-gradient, the normal velocity mirrored at a wall.
 void fill_boundaries(const Grid& g, const Boundaries& b, std::initializer_list<Field*> scalars,
                      Field* u, Field* v) {
-  const bool wl = b.left.kind == BoundaryKind::wall, wr = b.right.kind == BoundaryKind::wall;
-  const bool wb = b.bottom.kind == BoundaryKind::wall, wt = b.top.kind == BoundaryKind::wall;
+  auto sign = [](const BoundarySpec& side) { return side.kind == BoundaryKind::wall ? -1.0 : 1.0; };
   for (Field* f : scalars) {
-    fill_x_side(*f, 0, 1, false);
-    fill_x_side(*f, g.nx + 1, g.nx, false);
-    fill_y_side(*f, 0, 1, false);
-    fill_y_side(*f, g.ny + 1, g.ny, false);
+    fill_x_side(*f, 0, 1, 1.0);
+    fill_x_side(*f, g.nx + 1, g.nx, 1.0);
+    fill_y_side(*f, 0, 1, 1.0);
+    fill_y_side(*f, g.ny + 1, g.ny, 1.0);
   }
   if (u) {
-    fill_x_side(*u, 0, 1, wl);
-    fill_x_side(*u, g.nx + 1, g.nx, wr);
-    fill_y_side(*u, 0, 1, false);
-    fill_y_side(*u, g.ny + 1, g.ny, false);
+    fill_x_side(*u, 0, 1, sign(b.left));
+    fill_x_side(*u, g.nx + 1, g.nx, sign(b.right));
+    fill_y_side(*u, 0, 1, 1.0);
+    fill_y_side(*u, g.ny + 1, g.ny, 1.0);
   }
   if (v) {
-    fill_x_side(*v, 0, 1, false);
-    fill_x_side(*v, g.nx + 1, g.nx, false);
-    fill_y_side(*v, 0, 1, wb);
-    fill_y_side(*v, g.ny + 1, g.ny, wt);
+    fill_x_side(*v, 0, 1, 1.0);
+    fill_x_side(*v, g.nx + 1, g.nx, 1.0);
+    fill_y_side(*v, 0, 1, sign(b.bottom));
+    fill_y_side(*v, g.ny + 1, g.ny, sign(b.top));
   }
 }
 
@@ -102,10 +86,10 @@ void artificial_viscosity(const Grid& g, const GasProperties& gas, const Numeric
     }
   }
   // The fictitious cells carry the neighbouring cell's q: a wall reflects the full P of the cell.
-  fill_x_side(w.px, 0, 1, false);
-  fill_x_side(w.px, g.nx + 1, g.nx, false);
-  fill_y_side(w.py, 0, 1, false);
-  fill_y_side(w.py, g.ny + 1, g.ny, false);
+  fill_x_side(w.px, 0, 1, 1.0);
+  fill_x_side(w.px, g.nx + 1, g.nx, 1.0);
+  fill_y_side(w.py, 0, 1, 1.0);
+  fill_y_side(w.py, g.ny + 1, g.ny, 1.0);
 }
 
 void euler_velocity_stage(const Grid& g, const GasState& s, const Field& px, const Field& py,
@@ -147,71 +131,12 @@ void euler_energy_stage(const Grid& g, const GasState& s, const Field& px, const
 
 namespace {
 
-// Branch-free, and odd: minmod(-a, -b) = -minmod(a, b) exactly, which keeps mirror symmetry.
-inline double minmod(double a, double b) {
-  return 0.5 * (std::copysign(1.0, a) + std::copysign(1.0, b)) * std::min(std::abs(a), std::abs(b));
-}
-
-// Value carried across the face between cells k and n = k + s (s the stride of the direction):
-// the donor's, plus for Limited its minmod-limited slope over the half cell the fluid crosses in
-// dt; c = uf dt / h is the face Courant number.
-template <bool Limited>
-inline double face_value(const double* q, int k, int s, double uf, double c) {
-  const int n = k + s;
-  if constexpr (!Limited) {
-    return uf > 0.0 ? q[k] : q[n];
-  } else {
-    const double from_k = q[k] + 0.5 * (1.0 - c) * minmod(q[k] - q[k - s], q[n] - q[k]);
-    const double from_n = q[n] - 0.5 * (1.0 + c) * minmod(q[n] - q[k], q[n + s] - q[n]);
-    return uf > 0.0 ? from_k : from_n;
-  }
-}
-
-// Mass, momentum and energy crossing the face between k and k + s.
-template <bool Limited>
-inline void face_flux(const double* rho, const double* ut, const double* vt, const double* Et,
-                      const double* un, int k, int s, double ch, double* fm, double* fu,
-                      double* fv, double* fe) {
-  const double uf = 0.5 * (un[k] + un[k + s]);
-  const double c = uf * ch;
-  const double m = face_value<Limited>(rho, k, s, uf, c) * c;
-  fm[k] = m;
-  fu[k] = m * face_value<Limited>(ut, k, s, uf, c);
-  fv[k] = m * face_value<Limited>(vt, k, s, uf, c);
-  fe[k] = m * face_value<Limited>(Et, k, s, uf, c);
-}
-
 template <bool Limited>
 void lagrange_fluxes_impl(const Grid& g, const GasState& s, double dt, GasWork& w, int threads) {
-  const int sy = g.nx + 2;
-  const double cx = dt / g.dx, cy = dt / g.dy;
-  const double* rho = s.rho.data();
-  const double *ut = w.ut.data(), *vt = w.vt.data(), *Et = w.Et.data();
-  double *fmx = w.fm_x.data(), *fux = w.fu_x.data(), *fvx = w.fv_x.data(), *fex = w.fe_x.data();
-  double *fmy = w.fm_y.data(), *fuy = w.fu_y.data(), *fvy = w.fv_y.data(), *fey = w.fe_y.data();
-  // x faces i+1/2 of rows 1..ny. The boundary faces i = 0 and i = nx take donor values: the
-  // fictitious cell has no neighbour beyond it to form a slope.
-  for_rows(g, threads, [&](int j) {
-    const int row = j * sy;
-    face_flux<false>(rho, ut, vt, Et, ut, row, 1, cx, fmx, fux, fvx, fex);
-    for (int i = 1; i < g.nx; ++i) {
-      face_flux<Limited>(rho, ut, vt, Et, ut, row + i, 1, cx, fmx, fux, fvx, fex);
-    }
-    face_flux<false>(rho, ut, vt, Et, ut, row + g.nx, 1, cx, fmx, fux, fvx, fex);
-  });
-  // y faces j+1/2, j = 0..ny, of columns 1..nx; likewise donor values on j = 0 and j = ny.
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 0; j <= g.ny; ++j) {
-    const bool boundary = j == 0 || j == g.ny;
-    for (int i = 1; i <= g.nx; ++i) {
-      const int k = i + j * sy;
-      if (boundary) {
-        face_flux<false>(rho, ut, vt, Et, vt, k, sy, cy, fmy, fuy, fvy, fey);
-      } else {
-        face_flux<Limited>(rho, ut, vt, Et, vt, k, sy, cy, fmy, fuy, fvy, fey);
-      }
-    }
-  }
+  transport_fluxes<Limited, 3>(g, s.rho.data(), {w.ut.data(), w.vt.data(), w.Et.data()},
+                               w.ut.data(), w.vt.data(), dt, w.fm_x.data(),
+                               {w.fu_x.data(), w.fv_x.data(), w.fe_x.data()}, w.fm_y.data(),
+                               {w.fu_y.data(), w.fv_y.data(), w.fe_y.data()}, threads);
 }
 
 }  // namespace
@@ -242,11 +167,10 @@ bool final_stage(const Grid& g, const GasProperties& gas, const GasState& s, con
   for (int j = 1; j <= g.ny; ++j) {
     for (int i = 1; i <= g.nx; ++i) {
       const int k = i + j * sy;
-      // Net inflow of each direction first, then the sum: mirror- and swap-exact.
-      const double r = rho[k] + ((fmx[k - 1] - fmx[k]) + (fmy[k - sy] - fmy[k]));
-      const double mu = rho[k] * ut[k] + ((fux[k - 1] - fux[k]) + (fuy[k - sy] - fuy[k]));
-      const double mv = rho[k] * vt[k] + ((fvx[k - 1] - fvx[k]) + (fvy[k - sy] - fvy[k]));
-      const double me = rho[k] * Et[k] + ((fex[k - 1] - fex[k]) + (fey[k - sy] - fey[k]));
+      const double r = rho[k] + net_inflow(fmx, fmy, k, sy);
+      const double mu = rho[k] * ut[k] + net_inflow(fux, fuy, k, sy);
+      const double mv = rho[k] * vt[k] + net_inflow(fvx, fvy, k, sy);
+      const double me = rho[k] * Et[k] + net_inflow(fex, fey, k, sy);
       const double uu = mu / r, vv = mv / r;
       const double pp = gm1 * (me - 0.5 * (mu * uu + mv * vv));
       rn[k] = r;

@@ -46,6 +46,12 @@ void expect_same(const GasStateSpec& a, const GasStateSpec& b) {
   EXPECT_EQ(bits(a.v_m_s), bits(b.v_m_s));
 }
 
+void expect_same(const BoundarySpec& a, const BoundarySpec& b) {
+  EXPECT_EQ(a.kind, b.kind);
+  expect_same(a.inflow_superficial_m_s, b.inflow_superficial_m_s);
+  EXPECT_EQ(bits(a.inflow_T_k), bits(b.inflow_T_k));
+}
+
 void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.model, b.model);
   EXPECT_EQ(bits(a.domain.length_m), bits(b.domain.length_m));
@@ -60,10 +66,11 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(bits(a.gas.gamma), bits(b.gas.gamma));
   EXPECT_EQ(bits(a.gas.R_j_per_kg_k), bits(b.gas.R_j_per_kg_k));
   EXPECT_EQ(bits(a.gas.mu_pa_s), bits(b.gas.mu_pa_s));
-  EXPECT_EQ(a.boundaries.left.kind, b.boundaries.left.kind);
-  EXPECT_EQ(a.boundaries.right.kind, b.boundaries.right.kind);
-  EXPECT_EQ(a.boundaries.bottom.kind, b.boundaries.bottom.kind);
-  EXPECT_EQ(a.boundaries.top.kind, b.boundaries.top.kind);
+  EXPECT_EQ(bits(a.gas.conductivity_w_per_m_k), bits(b.gas.conductivity_w_per_m_k));
+  expect_same(a.boundaries.left, b.boundaries.left);
+  expect_same(a.boundaries.right, b.boundaries.right);
+  expect_same(a.boundaries.bottom, b.boundaries.bottom);
+  expect_same(a.boundaries.top, b.boundaries.top);
   expect_same(a.initial.gas, b.initial.gas);
   ASSERT_EQ(a.initial.regions.size(), b.initial.regions.size());
   for (std::size_t k = 0; k < a.initial.regions.size(); ++k) {
@@ -73,12 +80,48 @@ void expect_same(const Scene& a, const Scene& b) {
     if (a.initial.regions[k].gas) {
       expect_same(*a.initial.regions[k].gas, *b.initial.regions[k].gas);
     }
+    ASSERT_EQ(a.initial.regions[k].solid.has_value(), b.initial.regions[k].solid.has_value());
+    if (a.initial.regions[k].solid) {
+      EXPECT_EQ(bits(a.initial.regions[k].solid->alpha_solid),
+                bits(b.initial.regions[k].solid->alpha_solid));
+    }
   }
+  const LayerSpec &la = a.layer, &lb = b.layer;
+  for (const double LayerSpec::*m :
+       {&LayerSpec::height_m, &LayerSpec::porosity, &LayerSpec::grain_diameter_m,
+        &LayerSpec::grain_density_kg_m3, &LayerSpec::young_modulus_pa, &LayerSpec::poisson_ratio,
+        &LayerSpec::grain_young_modulus_pa, &LayerSpec::grain_poisson_ratio,
+        &LayerSpec::thermal_expansion_per_k, &LayerSpec::specific_heat_j_per_kg_k,
+        &LayerSpec::conductivity_w_per_m_k, &LayerSpec::nusselt_solid, &LayerSpec::temperature_k,
+        &LayerSpec::friction_angle_deg, &LayerSpec::restitution})
+    EXPECT_EQ(bits(la.*m), bits(lb.*m));
+  ASSERT_EQ(a.sources.x_m.size(), b.sources.x_m.size());
+  for (std::size_t k = 0; k < a.sources.x_m.size(); ++k)
+    EXPECT_EQ(bits(a.sources.x_m[k]), bits(b.sources.x_m[k]));
+  EXPECT_EQ(bits(a.sources.pressure_pa), bits(b.sources.pressure_pa));
+  EXPECT_EQ(bits(a.sources.energy_j), bits(b.sources.energy_j));
+  EXPECT_EQ(bits(a.sources.delay_s), bits(b.sources.delay_s));
+  EXPECT_EQ(bits(a.sources.first_fire_s), bits(b.sources.first_fire_s));
+  EXPECT_EQ(a.sources.order, b.sources.order);
+  EXPECT_EQ(bits(a.sources.T_k), bits(b.sources.T_k));
+  EXPECT_EQ(a.physics.added_mass, b.physics.added_mass);
+  EXPECT_EQ(a.physics.heat_exchange, b.physics.heat_exchange);
+  EXPECT_EQ(a.physics.effective_stress, b.physics.effective_stress);
+  EXPECT_EQ(a.physics.drag, b.physics.drag);
+  EXPECT_EQ(bits(a.physics.gravity_m_s2), bits(b.physics.gravity_m_s2));
+  EXPECT_EQ(bits(a.physics.added_mass_coefficient), bits(b.physics.added_mass_coefficient));
   EXPECT_EQ(a.numerics.face_interpolation, b.numerics.face_interpolation);
   EXPECT_EQ(bits(a.numerics.viscosity_quadratic), bits(b.numerics.viscosity_quadratic));
   EXPECT_EQ(bits(a.numerics.viscosity_linear), bits(b.numerics.viscosity_linear));
   EXPECT_EQ(a.numerics.threads, b.numerics.threads);
   EXPECT_EQ(a.output.fields, b.output.fields);
+  EXPECT_EQ(bits(a.output.probe_every_s), bits(b.output.probe_every_s));
+  ASSERT_EQ(a.output.probes.size(), b.output.probes.size());
+  for (std::size_t k = 0; k < a.output.probes.size(); ++k) {
+    EXPECT_EQ(a.output.probes[k].name, b.output.probes[k].name);
+    EXPECT_EQ(bits(a.output.probes[k].x_m), bits(b.output.probes[k].x_m));
+    EXPECT_EQ(bits(a.output.probes[k].y_m), bits(b.output.probes[k].y_m));
+  }
 }
 
 // A scene in which every key differs from its default.
@@ -86,16 +129,49 @@ constexpr const char* kFull = R"(model: particles
 domain: {length_m: 2.5, height_m: 0.75, thickness_m: 0.03}
 grid: {nx: 120, ny: 40}
 time: {end_s: 0.5, courant: 0.3, output_every_s: 0.01, max_steps: 1000}
-gas: {gamma: 1.3, R_j_per_kg_k: 296.8, mu_pa_s: 1.8e-5}
-boundaries: {left: wall, right: wall, bottom: outflow, top: wall}
+gas: {gamma: 1.3, R_j_per_kg_k: 296.8, mu_pa_s: 1.8e-5, conductivity_w_per_m_k: 0.03}
+boundaries: {left: wall, right: wall, bottom: {inflow_superficial_m_s: 0.1, T_k: 310.0}, top: wall}
 initial:
   gas: {rho_kg_m3: 1.2, p_pa: 2.0e5, u_m_s: 3.0, v_m_s: -4.0}
   regions:
     - {box_m: [0.0, 0.0, 0.5, 0.5], gas: {rho_kg_m3: 1.0, u_m_s: 0.5, v_m_s: 0.25, p_pa: 1.0}}
     - box_m: [0.1, 0.2, 0.3, 0.4]
       gas: {T_k: 600, p_pa: 5.0e5}
+      solid: {alpha_solid: 0.5}
+    - {box_m: [0.0, 0.0, 2.5, 0.17], solid: {alpha_solid: 0.65}}
 numerics: {face_interpolation: donor, viscosity_quadratic: 1.5, viscosity_linear: 0.2, threads: 4}
-output: {fields: false}
+layer:
+  height_m: 0.17
+  porosity: 0.35
+  grain_diameter_m: 5.0e-4
+  grain_density_kg_m3: 2500.0
+  young_modulus_pa: 2.0e7
+  poisson_ratio: 0.25
+  grain_young_modulus_pa: 7.0e10
+  grain_poisson_ratio: 0.2
+  thermal_expansion_per_k: 1.0e-5
+  specific_heat_j_per_kg_k: 830.0
+  conductivity_w_per_m_k: 2.5
+  nusselt_solid: 12.0
+  temperature_k: 300.0
+  friction_angle_deg: 33.0
+  restitution: 0.8
+sources:
+  {x_m: [0.425, 0.575], pressure_pa: 6.0e5, energy_j: 50.0, delay_s: 0.02, first_fire_s: 0.01,
+   order: reverse, T_k: 400.0}
+physics:
+  added_mass: false
+  heat_exchange: false
+  effective_stress: false
+  drag: ergun
+  gravity_m_s2: 0.0
+  added_mass_coefficient: 0.25
+output:
+  fields: false
+  probe_every_s: 1.0e-4
+  probes:
+    - {name: upstream, x_m: 1.24, y_m: 0.001}
+    - {name: Top-2_b, x_m: 2.5, y_m: 0.75}
 )";
 
 TEST(SceneYaml, defaults_fill_missing_keys) {
@@ -111,6 +187,10 @@ TEST(SceneYaml, defaults_fill_missing_keys) {
   EXPECT_EQ(*s.initial.gas.T_k, 293.0);
   EXPECT_FALSE(s.initial.gas.rho_kg_m3.has_value());
   EXPECT_TRUE(s.output.fields);
+  EXPECT_FALSE(s.boundaries.bottom.inflow_superficial_m_s.has_value());
+  EXPECT_EQ(s.layer.height_m, 0.0);
+  EXPECT_TRUE(s.sources.x_m.empty());
+  EXPECT_TRUE(s.output.probes.empty());
 }
 
 TEST(SceneYaml, every_documented_key_is_read) {
@@ -128,17 +208,22 @@ TEST(SceneYaml, every_documented_key_is_read) {
   EXPECT_EQ(s.gas.gamma, 1.3);
   EXPECT_EQ(s.gas.R_j_per_kg_k, 296.8);
   EXPECT_EQ(s.gas.mu_pa_s, 1.8e-5);
+  EXPECT_EQ(s.gas.conductivity_w_per_m_k, 0.03);
   EXPECT_EQ(s.boundaries.left.kind, BoundaryKind::wall);
   EXPECT_EQ(s.boundaries.right.kind, BoundaryKind::wall);
-  EXPECT_EQ(s.boundaries.bottom.kind, BoundaryKind::outflow);
+  EXPECT_FALSE(s.boundaries.left.inflow_superficial_m_s.has_value());
+  EXPECT_EQ(s.boundaries.bottom.kind, BoundaryKind::wall) << "a distributor: a wall for the solid";
+  EXPECT_EQ(s.boundaries.bottom.inflow_superficial_m_s, 0.1);
+  EXPECT_EQ(s.boundaries.bottom.inflow_T_k, 310.0);
   EXPECT_EQ(s.boundaries.top.kind, BoundaryKind::wall);
   EXPECT_EQ(s.initial.gas.rho_kg_m3, 1.2);
   EXPECT_FALSE(s.initial.gas.T_k.has_value()) << "rho_kg_m3 must replace the default T_k";
   EXPECT_EQ(s.initial.gas.p_pa, 2.0e5);
   EXPECT_EQ(s.initial.gas.u_m_s, 3.0);
   EXPECT_EQ(s.initial.gas.v_m_s, -4.0);
-  ASSERT_EQ(s.initial.regions.size(), 2u);
+  ASSERT_EQ(s.initial.regions.size(), 3u);
   EXPECT_EQ(s.initial.regions[0].box_m, (std::array<double, 4>{0.0, 0.0, 0.5, 0.5}));
+  EXPECT_FALSE(s.initial.regions[0].solid.has_value());
   ASSERT_TRUE(s.initial.regions[0].gas.has_value());
   EXPECT_EQ(s.initial.regions[0].gas->rho_kg_m3, 1.0);
   EXPECT_EQ(s.initial.regions[0].gas->u_m_s, 0.5);
@@ -149,11 +234,60 @@ TEST(SceneYaml, every_documented_key_is_read) {
   EXPECT_EQ(s.initial.regions[1].gas->T_k, 600.0);
   EXPECT_FALSE(s.initial.regions[1].gas->rho_kg_m3.has_value());
   EXPECT_EQ(s.initial.regions[1].gas->u_m_s, 0.0);
+  ASSERT_TRUE(s.initial.regions[1].solid.has_value());
+  EXPECT_EQ(s.initial.regions[1].solid->alpha_solid, 0.5);
+  EXPECT_EQ(s.initial.regions[2].box_m, (std::array<double, 4>{0.0, 0.0, 2.5, 0.17}));
+  EXPECT_FALSE(s.initial.regions[2].gas.has_value());
+  ASSERT_TRUE(s.initial.regions[2].solid.has_value());
+  EXPECT_EQ(s.initial.regions[2].solid->alpha_solid, 0.65);
   EXPECT_EQ(s.numerics.face_interpolation, FaceInterpolation::donor);
   EXPECT_EQ(s.numerics.viscosity_quadratic, 1.5);
   EXPECT_EQ(s.numerics.viscosity_linear, 0.2);
   EXPECT_EQ(s.numerics.threads, 4);
+  EXPECT_EQ(s.layer.height_m, 0.17);
+  EXPECT_EQ(s.layer.porosity, 0.35);
+  EXPECT_EQ(s.layer.grain_diameter_m, 5.0e-4);
+  EXPECT_EQ(s.layer.grain_density_kg_m3, 2500.0);
+  EXPECT_EQ(s.layer.young_modulus_pa, 2.0e7);
+  EXPECT_EQ(s.layer.poisson_ratio, 0.25);
+  EXPECT_EQ(s.layer.grain_young_modulus_pa, 7.0e10);
+  EXPECT_EQ(s.layer.grain_poisson_ratio, 0.2);
+  EXPECT_EQ(s.layer.thermal_expansion_per_k, 1.0e-5);
+  EXPECT_EQ(s.layer.specific_heat_j_per_kg_k, 830.0);
+  EXPECT_EQ(s.layer.conductivity_w_per_m_k, 2.5);
+  EXPECT_EQ(s.layer.nusselt_solid, 12.0);
+  EXPECT_EQ(s.layer.temperature_k, 300.0);
+  EXPECT_EQ(s.layer.friction_angle_deg, 33.0);
+  EXPECT_EQ(s.layer.restitution, 0.8);
+  EXPECT_EQ(s.sources.x_m, (std::vector<double>{0.425, 0.575}));
+  EXPECT_EQ(s.sources.pressure_pa, 6.0e5);
+  EXPECT_EQ(s.sources.energy_j, 50.0);
+  EXPECT_EQ(s.sources.delay_s, 0.02);
+  EXPECT_EQ(s.sources.first_fire_s, 0.01);
+  EXPECT_EQ(s.sources.order, FiringOrder::reverse);
+  EXPECT_EQ(s.sources.T_k, 400.0);
+  EXPECT_FALSE(s.physics.added_mass);
+  EXPECT_FALSE(s.physics.heat_exchange);
+  EXPECT_FALSE(s.physics.effective_stress);
+  EXPECT_EQ(s.physics.drag, DragLaw::ergun);
+  EXPECT_EQ(s.physics.gravity_m_s2, 0.0);
+  EXPECT_EQ(s.physics.added_mass_coefficient, 0.25);
   EXPECT_FALSE(s.output.fields);
+  EXPECT_EQ(s.output.probe_every_s, 1.0e-4);
+  ASSERT_EQ(s.output.probes.size(), 2u);
+  EXPECT_EQ(s.output.probes[0].name, "upstream");
+  EXPECT_EQ(s.output.probes[0].x_m, 1.24);
+  EXPECT_EQ(s.output.probes[0].y_m, 0.001);
+  EXPECT_EQ(s.output.probes[1].name, "Top-2_b");
+  EXPECT_EQ(s.output.probes[1].x_m, 2.5);  // on the domain's edge: allowed
+  EXPECT_EQ(s.output.probes[1].y_m, 0.75);
+}
+
+TEST(SceneYaml, every_model_name_is_accepted) {
+  EXPECT_EQ(parse_scene("model: gas\n", "x.yaml").model, Model::gas);
+  EXPECT_EQ(parse_scene("model: continuum\n", "x.yaml").model, Model::continuum);
+  EXPECT_EQ(parse_scene("model: particles\n", "x.yaml").model, Model::particles);
+  EXPECT_EQ(parse_scene("model: reduced\n", "x.yaml").model, Model::reduced);
 }
 
 TEST(SceneYaml, unknown_key_names_nearest_valid_key) {
@@ -304,6 +438,84 @@ TEST(SceneYaml, each_range_is_enforced_at_its_bounds) {
        "numerics.face_interpolation: must be one of donor, minmod (got upwind)"},
       {"numerics: {threads: 0}", "numerics.threads: must be an integer in [1, 256] (got 0)"},
       {"numerics: {threads: 257}", "numerics.threads: must be an integer in [1, 256] (got 257)"},
+      {"gas: {conductivity_w_per_m_k: 0}",
+       "gas.conductivity_w_per_m_k: must be a finite number > 0 (got 0)"},
+      {"initial: {regions: [{box_m: [0, 0, 1, 1], solid: {alpha_solid: 0.9}}]}", ""},
+      {"initial: {regions: [{box_m: [0, 0, 1, 1], solid: {alpha_solid: 0.91}}]}",
+       "initial.regions[0].solid.alpha_solid: must be a number in (0, 0.9] (got 0.91)"},
+      {"initial: {regions: [{box_m: [0, 0, 1, 1], solid: {alpha_solid: 0}}]}",
+       "initial.regions[0].solid.alpha_solid: must be a number in (0, 0.9] (got 0)"},
+      {"layer: {height_m: 0}", ""},
+      {"layer: {height_m: -0.01}", "layer.height_m: must be a number in [0, 1000] (got -0.01)"},
+      {"layer: {grain_diameter_m: 0.1}", ""},
+      {"layer: {grain_diameter_m: 0}",
+       "layer.grain_diameter_m: must be a number in (0, 0.1] (got 0)"},
+      {"layer: {grain_diameter_m: 0.11}",
+       "layer.grain_diameter_m: must be a number in (0, 0.1] (got 0.11)"},
+      {"layer: {grain_density_kg_m3: 3e4}", ""},
+      {"layer: {grain_density_kg_m3: 3.1e4}",
+       "layer.grain_density_kg_m3: must be a number in (0, 30000] (got 3.1e4)"},
+      {"layer: {grain_density_kg_m3: 0}",
+       "layer.grain_density_kg_m3: must be a number in (0, 30000] (got 0)"},
+      {"layer: {young_modulus_pa: 0}",
+       "layer.young_modulus_pa: must be a finite number > 0 (got 0)"},
+      {"layer: {grain_young_modulus_pa: -1}",
+       "layer.grain_young_modulus_pa: must be a finite number > 0 (got -1)"},
+      {"layer: {poisson_ratio: 0, grain_poisson_ratio: 0.499}", ""},
+      {"layer: {poisson_ratio: 0.5}",
+       "layer.poisson_ratio: must be a number in [0, 0.5) (got 0.5)"},
+      {"layer: {grain_poisson_ratio: -0.1}",
+       "layer.grain_poisson_ratio: must be a number in [0, 0.5) (got -0.1)"},
+      {"layer: {thermal_expansion_per_k: 0}", ""},
+      {"layer: {thermal_expansion_per_k: 1e-3}", ""},
+      {"layer: {thermal_expansion_per_k: 1.1e-3}",
+       "layer.thermal_expansion_per_k: must be a number in [0, 0.001] (got 1.1e-3)"},
+      {"layer: {specific_heat_j_per_kg_k: 0}",
+       "layer.specific_heat_j_per_kg_k: must be a finite number > 0 (got 0)"},
+      {"layer: {conductivity_w_per_m_k: 0}",
+       "layer.conductivity_w_per_m_k: must be a finite number > 0 (got 0)"},
+      {"layer: {nusselt_solid: 0}", "layer.nusselt_solid: must be a finite number > 0 (got 0)"},
+      {"layer: {temperature_k: 0}", "layer.temperature_k: must be a finite number > 0 (got 0)"},
+      {"layer: {friction_angle_deg: 60}", ""},
+      {"layer: {friction_angle_deg: 60.5}",
+       "layer.friction_angle_deg: must be a number in [0, 60] (got 60.5)"},
+      {"layer: {friction_angle_deg: -1}",
+       "layer.friction_angle_deg: must be a number in [0, 60] (got -1)"},
+      {"layer: {restitution: 0}", ""},
+      {"layer: {restitution: 1}", ""},
+      {"layer: {restitution: 1.01}", "layer.restitution: must be a number in [0, 1] (got 1.01)"},
+      {"sources: {x_m: []}", ""},
+      {"sources: {x_m: 0.5}",
+       "sources.x_m: must be a list of numbers, each a finite number (got 0.5)"},
+      {"sources: {x_m: [fast]}", "sources.x_m[0]: must be a finite number (got fast)"},
+      {"sources: {pressure_pa: 1e9}", ""},
+      {"sources: {pressure_pa: 1.5e9}",
+       "sources.pressure_pa: must be a number in (0, 1000000000] (got 1.5e9)"},
+      {"sources: {pressure_pa: 0}",
+       "sources.pressure_pa: must be a number in (0, 1000000000] (got 0)"},
+      {"sources: {first_fire_s: 0, delay_s: 0}", ""},
+      {"sources: {first_fire_s: -1e-3}",
+       "sources.first_fire_s: must be a finite number >= 0 (got -1e-3)"},
+      {"sources: {T_k: 0}", "sources.T_k: must be a finite number > 0 (got 0)"},
+      {"sources: {order: backward}",
+       "sources.order: must be one of forward, reverse (got backward)"},
+      {"physics: {drag: stokes}", "physics.drag: must be one of seed, ergun (got stokes)"},
+      {"physics: {added_mass: yes}", "physics.added_mass: must be true or false (got yes)"},
+      {"physics: {gravity_m_s2: 0}", ""},
+      {"physics: {gravity_m_s2: 100}", ""},
+      {"physics: {gravity_m_s2: -9.81}",
+       "physics.gravity_m_s2: must be a number in [0, 100] (got -9.81)"},
+      {"physics: {gravity_m_s2: 101}",
+       "physics.gravity_m_s2: must be a number in [0, 100] (got 101)"},
+      {"physics: {added_mass_coefficient: 0}", ""},
+      {"physics: {added_mass_coefficient: 1}", ""},
+      {"physics: {added_mass_coefficient: 1.5}",
+       "physics.added_mass_coefficient: must be a number in [0, 1] (got 1.5)"},
+      {"output: {probe_every_s: 0}", "output.probe_every_s: must be a finite number > 0 (got 0)"},
+      {"output: {probes: []}", ""},
+      {"output: {probes: [{name: a, x_m: 0, y_m: 0}, {name: b, x_m: 1, y_m: 0.5}]}", ""},
+      {"output: {probes: [{name: a, x_m: 0}]}", "output.probes[0].y_m: required key is missing"},
+      {"output: {probes: [{x_m: 0, y_m: 0}]}", "output.probes[0].name: required key is missing"},
   };
   for (const Case& c : cases) {
     const std::string error = error_of(c.yaml);
@@ -326,6 +538,216 @@ TEST(SceneYaml, both_T_and_rho_rejected) {
 TEST(SceneYaml, region_state_needs_temperature_or_density) {
   EXPECT_EQ(error_of("initial:\n  regions:\n    - box_m: [0, 0, 1, 1]\n      gas: {p_pa: 1}\n"),
             "x.yaml:4:12: initial.regions[0].gas: give T_k or rho_kg_m3 (neither given)");
+}
+
+TEST(SceneYaml, region_needs_gas_or_solid) {
+  EXPECT_EQ(error_of("initial: {regions: [{box_m: [0, 0, 1, 1]}]}\n"),
+            "x.yaml:1:21: initial.regions[0]: give gas, solid or both (neither given)");
+  const Scene s =
+      parse_scene("initial:\n  regions:\n    - {box_m: [0, 0, 1, 0.1], solid: {}}\n", "x.yaml");
+  ASSERT_EQ(s.initial.regions.size(), 1u);
+  EXPECT_FALSE(s.initial.regions[0].gas.has_value());
+  ASSERT_TRUE(s.initial.regions[0].solid.has_value());
+  EXPECT_EQ(s.initial.regions[0].solid->alpha_solid, SolidStateSpec{}.alpha_solid);
+  EXPECT_EQ(error_of("initial: {regions: [{box_m: [0, 0, 1, 1], solid: {alpha_sloid: 0.5}}]}\n"),
+            "x.yaml:1:51: initial.regions[0].solid.alpha_sloid: unknown key; did you mean "
+            "'alpha_solid'?");
+}
+
+TEST(SceneYaml, distributor_only_at_the_bottom) {
+  const std::string kinds = "must be one of wall, outflow";
+  const std::string only_bottom =
+      "only the bottom takes a gas distributor {inflow_superficial_m_s, T_k}";
+  EXPECT_EQ(error_of("boundaries: {left: {inflow_superficial_m_s: 0.1}}\n"),
+            "x.yaml:1:20: boundaries.left: " + kinds + " (got a mapping); " + only_bottom);
+  EXPECT_EQ(error_of("boundaries: {bottom: open}\n"),
+            "x.yaml:1:22: boundaries.bottom: " + kinds +
+                ", or a gas distributor {inflow_superficial_m_s, T_k} (got open)");
+
+  const Scene s = parse_scene("boundaries:\n  bottom: {inflow_superficial_m_s: 0.25}\n", "x.yaml");
+  EXPECT_EQ(s.boundaries.bottom.kind, BoundaryKind::wall);
+  EXPECT_EQ(s.boundaries.bottom.inflow_superficial_m_s, 0.25);
+  EXPECT_EQ(s.boundaries.bottom.inflow_T_k, 293.0);
+  EXPECT_EQ(parse_scene("boundaries: {bottom: {inflow_superficial_m_s: 100, T_k: 350}}\n", "x.yaml")
+                .boundaries.bottom.inflow_T_k,
+            350.0);
+
+  EXPECT_EQ(error_of("boundaries: {bottom: {T_k: 300}}\n"),
+            "x.yaml:1:22: boundaries.bottom.inflow_superficial_m_s: required key is missing");
+  EXPECT_EQ(error_of("boundaries: {bottom: {inflow_superficial_m_s: 0.1, Tk: 300}}\n"),
+            "x.yaml:1:52: boundaries.bottom.Tk: unknown key; did you mean 'T_k'?");
+  EXPECT_EQ(error_of("boundaries: {bottom: {inflow_superficial_m_s: 0}}\n"),
+            "x.yaml:1:47: boundaries.bottom.inflow_superficial_m_s: must be a number in (0, 100] "
+            "(got 0)");
+  EXPECT_EQ(error_of("boundaries: {bottom: {inflow_superficial_m_s: 100.5}}\n"),
+            "x.yaml:1:47: boundaries.bottom.inflow_superficial_m_s: must be a number in (0, 100] "
+            "(got 100.5)");
+  EXPECT_EQ(error_of("boundaries: {bottom: {inflow_superficial_m_s: 1, T_k: 0}}\n"),
+            "x.yaml:1:55: boundaries.bottom.T_k: must be a finite number > 0 (got 0)");
+
+  // Overrides: the same rule, and a distributor can be made, changed or removed.
+  EXPECT_EQ(error_of("", {"boundaries.left.T_k=300"}),
+            "--set:0:0: boundaries.left: is wall or outflow; " + only_bottom);
+  EXPECT_EQ(error_of("", {"boundaries.right={inflow_superficial_m_s: 0.1}"}),
+            "--set:0:0: boundaries.right: " + kinds + " (got a mapping); " + only_bottom);
+  EXPECT_EQ(error_of("", {"boundaries.bottom.T_k=300"}),
+            "--set:0:0: boundaries.bottom.inflow_superficial_m_s: required key is missing");
+  EXPECT_EQ(error_of("", {"boundaries.bottom.inflow_superficial=1"}),
+            "--set:0:0: boundaries.bottom.inflow_superficial: unknown key; did you mean "
+            "'inflow_superficial_m_s'?");
+  EXPECT_EQ(parse_scene("", "x.yaml", {"boundaries.bottom.inflow_superficial_m_s=0.2"})
+                .boundaries.bottom.inflow_superficial_m_s,
+            0.2);
+  const Scene warmer = parse_scene(kFull, "x.yaml", {"boundaries.bottom.T_k=350"});
+  EXPECT_EQ(warmer.boundaries.bottom.inflow_superficial_m_s, 0.1);
+  EXPECT_EQ(warmer.boundaries.bottom.inflow_T_k, 350.0);
+  const Scene plain = parse_scene(kFull, "x.yaml", {"boundaries.bottom=outflow"});
+  EXPECT_EQ(plain.boundaries.bottom.kind, BoundaryKind::outflow);
+  EXPECT_FALSE(plain.boundaries.bottom.inflow_superficial_m_s.has_value());
+}
+
+TEST(SceneYaml, layer_taller_than_domain_is_rejected) {
+  EXPECT_EQ(error_of("domain: {height_m: 0.5}\nlayer: {height_m: 0.5}\n"),
+            "x.yaml:2:19: layer.height_m: must be a number in [0, 0.5) = [0, domain.height_m) "
+            "(got 0.5)");
+  EXPECT_EQ(error_of("layer: {height_m: 0.6}\n"),
+            "x.yaml:1:19: layer.height_m: must be a number in [0, 0.5) = [0, domain.height_m) "
+            "(got 0.6)");
+  EXPECT_EQ(error_of("layer: {height_m: 0.49}\n"), kParsed);
+  EXPECT_EQ(error_of("layer: {height_m: 0}\n"), kParsed);
+}
+
+TEST(SceneYaml, porosity_outside_unit_interval_is_rejected) {
+  for (const char* bad : {"0", "1", "1.5", "-0.1"})
+    EXPECT_EQ(
+        error_of(std::string("layer: {porosity: ") + bad + "}\n"),
+        std::string("x.yaml:1:19: layer.porosity: must be a number in (0, 1) (got ") + bad + ")");
+  EXPECT_EQ(error_of("layer: {porosity: 0.999}\n"), kParsed);
+  EXPECT_EQ(error_of("layer: {porosity: 1e-3}\n"), kParsed);
+}
+
+TEST(SceneYaml, source_outside_tray_is_rejected) {
+  const std::string tray =
+      "a source outside the tray: must be a number in (0, 1) = (0, domain.length_m)";
+  EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources:\n  x_m: [0.5, 1.0]\n"),
+            "x.yaml:3:14: sources.x_m[1]: " + tray + " (got 1)");
+  EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources: {x_m: [0]}\n"),
+            "x.yaml:2:17: sources.x_m[0]: " + tray + " (got 0)");
+  EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources: {x_m: [-0.1]}\n"),
+            "x.yaml:2:17: sources.x_m[0]: " + tray + " (got -0.1)");
+  EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources: {x_m: [1e-9, 0.999]}\n"), kParsed);
+}
+
+TEST(SceneYaml, sources_need_a_layer) {
+  EXPECT_EQ(error_of("sources: {x_m: [0.5]}\n"),
+            "x.yaml:1:16: sources.x_m: sources sit at the bottom of the layer: layer.height_m must "
+            "be > 0 (got 0)");
+  EXPECT_EQ(error_of("sources: {x_m: []}\n"), kParsed);  // no sources, no layer: a gas-only scene
+}
+
+TEST(SceneYaml, negative_delay_is_rejected) {
+  EXPECT_EQ(error_of("sources: {delay_s: -0.01}\n"),
+            "x.yaml:1:20: sources.delay_s: must be a finite number >= 0 (got -0.01)");
+  EXPECT_EQ(error_of("sources: {delay_s: 0}\n"), kParsed);  // all at once
+}
+
+TEST(SceneYaml, negative_energy_is_rejected) {
+  EXPECT_EQ(error_of("sources: {energy_j: -40}\n"),
+            "x.yaml:1:21: sources.energy_j: must be a finite number > 0 (got -40)");
+  EXPECT_EQ(error_of("sources: {energy_j: 0}\n"),
+            "x.yaml:1:21: sources.energy_j: must be a finite number > 0 (got 0)");
+}
+
+TEST(SceneYaml, probe_outside_domain_is_rejected) {
+  EXPECT_EQ(error_of("output: {probes: [{name: a, x_m: 1.24, y_m: 0.001}]}\n"),
+            "x.yaml:1:34: output.probes[0].x_m: a probe outside the domain: must be a number in "
+            "[0, 1] = [0, domain.length_m] (got 1.24)");
+  EXPECT_EQ(error_of("output: {probes: [{name: a, x_m: -0.1, y_m: 0.001}]}\n"),
+            "x.yaml:1:34: output.probes[0].x_m: a probe outside the domain: must be a number in "
+            "[0, 1] = [0, domain.length_m] (got -0.1)");
+  EXPECT_EQ(error_of("output: {probes: [{name: a, x_m: 0.5, y_m: 0.6}]}\n"),
+            "x.yaml:1:44: output.probes[0].y_m: a probe outside the domain: must be a number in "
+            "[0, 0.5] = [0, domain.height_m] (got 0.6)");
+}
+
+TEST(SceneYaml, probe_name_must_be_a_plain_name) {
+  const std::string rule = "must be a name of letters, digits, '_' and '-'";
+  EXPECT_EQ(error_of("output: {probes: [{name: up stream, x_m: 0, y_m: 0}]}\n"),
+            "x.yaml:1:26: output.probes[0].name: " + rule + " (got up stream)");
+  EXPECT_EQ(error_of("output: {probes: [{name: \"\", x_m: 0, y_m: 0}]}\n"),
+            "x.yaml:1:26: output.probes[0].name: " + rule + " (got \"\")");
+  EXPECT_EQ(error_of("output: {probes: [{name: a/b, x_m: 0, y_m: 0}]}\n"),
+            "x.yaml:1:26: output.probes[0].name: " + rule + " (got a/b)");
+  EXPECT_EQ(error_of("output: {probes: [{name: [a], x_m: 0, y_m: 0}]}\n"),
+            "x.yaml:1:26: output.probes[0].name: " + rule + " (got a list of 1 items)");
+  EXPECT_EQ(parse_scene("output: {probes: [{name: \"42\", x_m: 0, y_m: 0}]}\n", "x.yaml")
+                .output.probes[0]
+                .name,
+            "42");
+}
+
+constexpr const char* kProbes = R"(output:
+  probes:
+    - {name: upstream, x_m: 0.1, y_m: 0.1}
+    - {name: downstream, x_m: 0.2, y_m: 0.1}
+)";
+
+TEST(SceneYaml, duplicate_probe_name_is_rejected) {
+  EXPECT_EQ(error_of(std::string(kProbes) + "    - {name: upstream, x_m: 0.3, y_m: 0.1}\n"),
+            "x.yaml:5:14: output.probes[2].name: duplicate name (first given at "
+            "output.probes[0].name, line 3, column 14)");
+  EXPECT_EQ(error_of(kProbes, {"output.probes[2]={name: downstream, x_m: 0.5, y_m: 0.1}"}),
+            "--set:0:0: output.probes[2].name: duplicate name (first given at "
+            "output.probes[1].name, line 4, column 14)");
+  EXPECT_EQ(error_of(kProbes, {"output.probes[0].name=downstream"}),
+            "x.yaml:4:14: output.probes[1].name: duplicate name (first given at "
+            "output.probes[0].name)");
+  EXPECT_EQ(error_of(kProbes, {"output.probes[0].name=Upstream"}), kParsed);  // case matters
+}
+
+// A scene whose layer, sources and probe each fit the domain, but only just a smaller one.
+constexpr const char* kPlaced = R"(domain: {length_m: 1.5, height_m: 0.5}
+layer: {height_m: 0.17}
+sources: {x_m: [0.425, 0.575]}
+output:
+  probes:
+    - {name: upstream, x_m: 1.24, y_m: 0.001}
+)";
+
+TEST(SceneYaml, override_reruns_cross_checks) {
+  EXPECT_EQ(error_of(kPlaced), kParsed);
+  // A --set changes one side of a rule; the error is at the other side, where it was given.
+  EXPECT_EQ(error_of(kPlaced, {"domain.height_m=0.1"}),
+            "x.yaml:2:19: layer.height_m: must be a number in [0, 0.1) = [0, domain.height_m) "
+            "(got 0.17)");
+  EXPECT_EQ(error_of(kPlaced, {"domain.height_m=0.17"}),
+            "x.yaml:2:19: layer.height_m: must be a number in [0, 0.17) = [0, domain.height_m) "
+            "(got 0.17)");
+  EXPECT_EQ(error_of(kPlaced, {"domain.length_m=1.0"}),
+            "x.yaml:6:29: output.probes[0].x_m: a probe outside the domain: must be a number in "
+            "[0, 1] = [0, domain.length_m] (got 1.24)");
+  EXPECT_EQ(error_of(kPlaced, {"domain.length_m=0.5"}),
+            "x.yaml:3:24: sources.x_m[1]: a source outside the tray: must be a number in (0, 0.5) "
+            "= (0, domain.length_m) (got 0.575)");
+  EXPECT_EQ(error_of(kPlaced, {"layer.height_m=0"}),
+            "x.yaml:3:16: sources.x_m: sources sit at the bottom of the layer: layer.height_m "
+            "must be > 0 (got 0)");
+  EXPECT_EQ(error_of(kPlaced, {"layer.height_m=0", "sources.x_m=[]"}), kParsed);
+  // The value given on the command line is the one out of place.
+  EXPECT_EQ(error_of(kPlaced, {"layer.height_m=0.6"}),
+            "--set:0:0: layer.height_m: must be a number in [0, 0.5) = [0, domain.height_m) "
+            "(got 0.6)");
+  EXPECT_EQ(error_of(kPlaced, {"sources.x_m[2]=1.5"}),
+            "--set:0:0: sources.x_m[2]: a source outside the tray: must be a number in (0, 1.5) "
+            "= (0, domain.length_m) (got 1.5)");
+  EXPECT_EQ(error_of(kPlaced, {"sources.x_m[5]=1"}),
+            "--set:0:0: sources.x_m[5]: no such item (the list has 2; [2] appends one)");
+  EXPECT_EQ(error_of(kPlaced, {"output.probes[0].y_m=0.5"}), kParsed);  // on the top edge
+  EXPECT_EQ(error_of(kPlaced, {"output.probes[0].y_m=0.51"}),
+            "--set:0:0: output.probes[0].y_m: a probe outside the domain: must be a number in "
+            "[0, 0.5] = [0, domain.height_m] (got 0.51)");
+  const Scene s = parse_scene(kPlaced, "x.yaml", {"sources.x_m[1]=0.6", "sources.x_m[2]=0.7"});
+  EXPECT_EQ(s.sources.x_m, (std::vector<double>{0.425, 0.6, 0.7}));
 }
 
 TEST(SceneYaml, wrong_node_kind_is_rejected) {
@@ -392,6 +814,12 @@ TEST(SceneYaml, override_of_unknown_key_is_rejected) {
             "initial.regions[0].box_m)");
   EXPECT_EQ(error_of("", {"grid.nx.value=4"}),
             "--set:0:0: grid.nx: is a single value; nothing can be set inside it");
+  EXPECT_EQ(error_of("", {"sources.x_m.first=4"}),
+            "--set:0:0: sources.x_m: is a single value; nothing can be set inside it");
+  EXPECT_EQ(error_of("", {"layer.heigth_m=0.1"}),
+            "--set:0:0: layer.heigth_m: unknown key; did you mean 'height_m'?");
+  EXPECT_EQ(error_of("", {"output.probes[0].nmae=a"}),
+            "--set:0:0: output.probes[0].nmae: unknown key; did you mean 'name'?");
   EXPECT_EQ(error_of("", {"initial.regions.gas=4"}),
             "--set:0:0: initial.regions: is a list; pick an item with [k]");
   EXPECT_EQ(error_of("", {"initial.regions[1].box_m=[0, 0, 1, 1]"}),
@@ -414,16 +842,51 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
   s.gas.gamma = 5.0 / 3.0;
   s.gas.R_j_per_kg_k = 8314.462618 / 28.9647;
   s.gas.mu_pa_s = 0.0;
+  s.gas.conductivity_w_per_m_k = 1.0 / 39.0;
   s.boundaries.left.kind = BoundaryKind::wall;
-  s.boundaries.bottom.kind = BoundaryKind::outflow;
+  s.boundaries.right.kind = BoundaryKind::wall;
+  s.boundaries.bottom.inflow_superficial_m_s = 1.0 / 11.0;  // a distributor: kind stays wall
+  s.boundaries.bottom.inflow_T_k = 293.15;
   s.initial.gas = GasStateSpec{std::nullopt, 1.225, 101325.0, -0.0, 1e4};
-  s.initial.regions.push_back({{-1.0 / 7.0, 0.0, 0.25, 1e3}, GasStateSpec{350.5, std::nullopt, 3e5, 1.0 / 9.0, -1e4}});
-  s.initial.regions.push_back({{0.0, 0.0, 1e-9, 2e-9}, std::nullopt});
+  s.initial.regions.push_back({{-1.0 / 7.0, 0.0, 0.25, 1e3},
+                               GasStateSpec{350.5, std::nullopt, 3e5, 1.0 / 9.0, -1e4},
+                               SolidStateSpec{0.9}});
+  s.initial.regions.push_back({{0.0, 0.0, 1e-9, 2e-9}, std::nullopt, SolidStateSpec{0.1 + 0.2}});
+  s.layer = {.height_m = 0.1 + 0.05,  // below the domain's 0.30000000000000004
+             .porosity = 1.0 / 3.0,
+             .grain_diameter_m = 1e-5,
+             .grain_density_kg_m3 = 2650.0 / 3.0,
+             .young_modulus_pa = 1.2e7 / 7.0,
+             .poisson_ratio = std::nextafter(0.5, 0.0),
+             .grain_young_modulus_pa = 96.4e9,
+             .grain_poisson_ratio = 0.0,
+             .thermal_expansion_per_k = 1e-3,
+             .specific_heat_j_per_kg_k = 810.1,
+             .conductivity_w_per_m_k = 2.0 / 3.0,
+             .nusselt_solid = 10.5,
+             .temperature_k = 293.15,
+             .friction_angle_deg = 30.0 + 0.1,
+             .restitution = 0.0};
+  s.sources = {.x_m = {1.0 / 7.0, 0.2, std::nextafter(1.0 / 3.0, 0.0)},  // inside (0, 1/3)
+               .pressure_pa = 1e9,
+               .energy_j = 1.0 / 3.0,
+               .delay_s = 0.0,
+               .first_fire_s = 2.5e-3,
+               .order = FiringOrder::reverse,
+               .T_k = 1e-3};
+  s.physics = {.added_mass = false,
+               .heat_exchange = true,
+               .effective_stress = false,
+               .drag = DragLaw::ergun,
+               .gravity_m_s2 = 9.80665,
+               .added_mass_coefficient = 1.0 / 3.0};
   s.numerics.face_interpolation = FaceInterpolation::donor;
   s.numerics.viscosity_quadratic = std::nextafter(10.0, 0.0);
   s.numerics.viscosity_linear = 1e-17;
   s.numerics.threads = 3;
   s.output.fields = false;
+  s.output.probe_every_s = 1e-7 / 3.0;
+  s.output.probes = {{"upstream", 1.0 / 3.0, 0.0}, {"7", 0.1, 0.1 + 0.2}, {"-", 0.0, 0.0}};
 
   const std::string text = emit_scene(s);
   const Scene back = parse_scene(text, "emitted");
@@ -440,15 +903,37 @@ TEST(SceneYaml, emitted_scene_names_every_key) {
         "end_s: 0.2", "courant: 0.4", "output_every_s: 0.005", "max_steps: 0", "gamma: 1.4",
         "R_j_per_kg_k: 287", "mu_pa_s: 1.7e-05", "left: outflow", "right: outflow",
         "bottom: wall", "top: outflow", "T_k: 293", "p_pa: 100000", "u_m_s: 0", "v_m_s: 0",
-        "regions:", "face_interpolation: minmod", "viscosity_quadratic: 0", "viscosity_linear: 0", "threads: 1",
-        "fields: true"})
+        "regions:", "face_interpolation: minmod", "viscosity_quadratic: 0", "viscosity_linear: 0",
+        "threads: 1", "fields: true", "conductivity_w_per_m_k: 0.0257", "layer:", "height_m: 0\n",
+        "porosity: 0.3", "grain_diameter_m: 0.001", "grain_density_kg_m3: 2650",
+        "young_modulus_pa: 12000000", "poisson_ratio: 0.3", "grain_young_modulus_pa: 96400000000",
+        "grain_poisson_ratio: 0.17", "thermal_expansion_per_k: 3.5e-05",
+        "specific_heat_j_per_kg_k: 800", "conductivity_w_per_m_k: 3", "nusselt_solid: 10",
+        "temperature_k: 293", "friction_angle_deg: 30", "restitution: 0.6", "sources:",
+        "x_m: []", "pressure_pa: 500000", "energy_j: 40", "delay_s: 0.03", "first_fire_s: 0",
+        "order: forward", "physics:", "added_mass: true", "heat_exchange: true",
+        "effective_stress: true", "drag: seed", "gravity_m_s2: 9.81",
+        "added_mass_coefficient: 0.5", "probe_every_s: 2e-05", "probes:"})
     EXPECT_NE(text.find(key), std::string::npos) << "no '" << key << "' in\n" << text;
   EXPECT_EQ(text.find("rho_kg_m3"), std::string::npos) << "an unset state variable was emitted";
+  EXPECT_EQ(text.find("inflow"), std::string::npos) << "a plain bottom emitted as a distributor";
+  EXPECT_EQ(text.find(" solid:"), std::string::npos) << "an unset solid state was emitted";
 
   Scene with_region;
-  with_region.initial.regions.push_back({{0, 0, 1, 1}, GasStateSpec{300.0, std::nullopt, 1.0, 0, 0}});
+  with_region.initial.regions.push_back(
+      {{0, 0, 1, 1}, GasStateSpec{300.0, std::nullopt, 1.0, 0, 0}, std::nullopt});
   EXPECT_NE(emit_scene(with_region).find("- box_m: [0, 0, 1, 1]"), std::string::npos)
       << emit_scene(with_region);
+
+  Scene distributor;
+  distributor.boundaries.bottom.inflow_superficial_m_s = 0.1;
+  distributor.output.probes = {{"upstream", 0.5, 0.25}};
+  const std::string d = emit_scene(distributor);
+  EXPECT_NE(d.find("  bottom:\n    inflow_superficial_m_s: 0.1\n    T_k: 293\n"), std::string::npos)
+      << d;
+  EXPECT_NE(d.find("  probes:\n    - name: upstream\n      x_m: 0.5\n      y_m: 0.25\n"),
+            std::string::npos)
+      << d;
 }
 
 TEST(SceneYaml, missing_file_is_an_error) {

@@ -1,0 +1,700 @@
+#include "sim/continuum/two_fluid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+#include "sim/continuum/drag.hpp"
+#include "sim/core/kernels.hpp"
+#include "sim/gas/initial.hpp"
+
+namespace pinblast {
+
+namespace {
+
+constexpr double kEmpty = 1e-9;  // alpha2 below this: no grains, V2 follows the gas
+constexpr double kDensestPacking = 0.7405;  // pi / sqrt(18): face-centred cubic / hexagonal
+
+double sign_of(const BoundarySpec& b) { return b.kind == BoundaryKind::wall ? -1.0 : 1.0; }
+
+// Fill the fictitious cells of a vector pair (u, v) and any scalars: x-normal u takes the per-row
+// sign on the left/right sides, y-normal v the side sign at bottom/top; tangential and scalars copy.
+void fill_vector(const Grid& g, Field& u, Field& v, const std::vector<double>& left,
+                 const std::vector<double>& right, double bottom, double top) {
+  for (int j = 0; j < g.ny + 2; ++j) {
+    u(0, j) = left[j] * u(1, j);
+    u(g.nx + 1, j) = right[j] * u(g.nx, j);
+    v(0, j) = v(1, j);
+    v(g.nx + 1, j) = v(g.nx, j);
+  }
+  fill_y_side(u, 0, 1, 1.0);
+  fill_y_side(u, g.ny + 1, g.ny, 1.0);
+  fill_y_side(v, 0, 1, bottom);
+  fill_y_side(v, g.ny + 1, g.ny, top);
+}
+
+void fill_scalar(const Grid& g, Field& f) {
+  fill_x_side(f, 0, 1, 1.0);
+  fill_x_side(f, g.nx + 1, g.nx, 1.0);
+  fill_y_side(f, 0, 1, 1.0);
+  fill_y_side(f, g.ny + 1, g.ny, 1.0);
+}
+
+}  // namespace
+
+TwoFluidWork::TwoFluidWork(const Grid& g)
+    : u1(g.make_field()), v1(g.make_field()), E1(g.make_field()), u2(g.make_field()),
+      v2(g.make_field()), hx(g.make_field()), hy(g.make_field()), src(g.make_field()),
+      sxx_x(g.make_field()), sxy_x(g.make_field()), rep(g.make_field()), sxy_y(g.make_field()), syy_y(g.make_field()),
+      fa_x(g.make_field()), fa_y(g.make_field()), fm_x(g.make_field()), fm_y(g.make_field()) {
+  for (auto& f : fs_x) f = g.make_field();
+  for (auto& f : fs_y) f = g.make_field();
+  for (auto& f : fg_x) f = g.make_field();
+  for (auto& f : fg_y) f = g.make_field();
+}
+
+double charge_volume(double energy, double pressure, double p0, double gamma) {
+  const double expansion = 1.0 - std::pow(p0 / pressure, (gamma - 1.0) / gamma);
+  if (!(expansion > 0.0)) throw std::invalid_argument("charge pressure must exceed the ambient");
+  return energy * (gamma - 1.0) / (pressure * expansion);
+}
+
+TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const Material& m) {
+  TwoFluidState s(g);
+  s.gas = initial_gas_state(scene, g);  // material density rho1^0 so far
+  const double a2_layer = 1.0 - scene.layer.porosity;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const double x = g.xc(i), y = g.yc(j);
+      double a2 = y < scene.layer.height_m ? a2_layer : 0.0;
+      for (const Region& r : scene.initial.regions) {
+        if (r.solid && x >= r.box_m[0] && x < r.box_m[2] && y >= r.box_m[1] && y < r.box_m[3]) {
+          a2 = r.solid->alpha_solid;
+        }
+      }
+      s.solid.alpha(i, j) = a2;
+      s.solid.T(i, j) = scene.layer.temperature_k;
+      s.gas.rho(i, j) *= 1.0 - a2;  // bulk gas density alpha1 rho1^0
+    }
+  }
+  // Skeleton in equilibrium with gravity (K0 state): on every y face the compaction carries the
+  // weight of the grains above it (the gas's own weight is neglected, README): the packing gives
+  // the volumetric strain e and the displacement the same strain along y, none along x, so
+  //   sigma_yy = alpha2f (lambda + 2 mu) e = -W,   alpha2f = alpha_ref exp(-e)
+  // with alpha2f the face average the stress stage forms. Solved column by column from the bottom.
+  const PhysicsSpec& ph = scene.physics;
+  const double modulus = ph.effective_stress ? m.lambda_f + 2.0 * m.mu_f : m.lambda_f + m.mu_f;
+  const double gdy = ph.gravity_m_s2 * g.dy * m.rho_grain;
+  for (int i = 1; i <= g.nx; ++i) {
+    std::vector<double> weight(g.ny + 1, 0.0);  // on face j+1/2, j = 0..ny
+    for (int j = g.ny; j >= 1; --j) weight[j - 1] = weight[j] + s.solid.alpha(i, j) * gdy;
+    double a_below = s.solid.alpha(i, 1);  // the fictitious cell below the wall copies cell 1
+    double hy = 0.0;
+    for (int j = 0; j < g.ny; ++j) {
+      const double a_above = s.solid.alpha(i, j + 1);
+      if (!(a_above > 0.0 && a_below > 0.0 && weight[j] > 0.0)) break;
+      double e = 0.0;
+      for (int it = 0; it < 4; ++it) e = -weight[j] / (m.alpha_ref * std::exp(-e) * modulus);
+      const double af = m.alpha_ref * std::exp(-e);
+      // Face average af: the wall face fixes cell 1, each further face the next cell.
+      const double a_new = j == 0 ? af : 2.0 * af - a_below;
+      s.solid.alpha(i, j + 1) = a_new;
+      hy += (j == 0 ? 0.5 : 1.0) * g.dy * e;
+      s.solid.hy(i, j + 1) = hy;
+      a_below = a_new;
+    }
+  }
+  return s;
+}
+
+TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState initial)
+    : grid_(g), scene_(scene), mat_(make_material(scene.layer)), p_ref_(scene.initial.gas.p_pa),
+      rho_ambient_(state_density(scene.initial.gas, scene.gas)), charge_side_(0.0),
+      charge_rho_(0.0), state_(std::move(initial)), next_(g), work_(g) {
+  const Boundaries& b = scene.boundaries;
+  bounds_.gas = b;
+  bounds_.inflow_superficial = b.bottom.inflow_superficial_m_s;
+  bounds_.inflow_T = b.bottom.inflow_T_k;
+  bounds_.solid_left_sign.assign(g.ny + 2, sign_of(b.left));
+  bounds_.solid_right_sign.assign(g.ny + 2, sign_of(b.right));
+  // Open sides hold the layer in below its surface: the tray's side walls.
+  for (int j = 0; j < g.ny + 2; ++j) {
+    if ((j - 0.5) * g.dy < scene.layer.height_m) {
+      bounds_.solid_left_sign[j] = -1.0;
+      bounds_.solid_right_sign[j] = -1.0;
+    }
+  }
+  bounds_.solid_bottom_sign = b.bottom.inflow_superficial_m_s ? -1.0 : sign_of(b.bottom);
+  bounds_.solid_top_sign = sign_of(b.top);
+
+  if (!scene.sources.x_m.empty()) {
+    const double v = charge_volume(scene.sources.energy_j, scene.sources.pressure_pa, p_ref_,
+                                   scene.gas.gamma);
+    // The pocket's gas fills the pores of a square footprint at the bottom of the layer.
+    charge_side_ = std::sqrt(v / (scene.layer.porosity * g.thickness));
+    charge_rho_ = scene.sources.pressure_pa / (scene.gas.R_j_per_kg_k * scene.sources.T_k);
+  }
+  apply_boundaries(state_);
+}
+
+void TwoFluidSolver::fill_gas_velocity(Field& u, Field& v, const GasState& s) const {
+  const Boundaries& b = bounds_.gas;
+  std::vector<double> left(grid_.ny + 2, sign_of(b.left)), right(grid_.ny + 2, sign_of(b.right));
+  fill_vector(grid_, u, v, left, right, sign_of(b.bottom), sign_of(b.top));
+  if (bounds_.inflow_superficial) {
+    // Distributor: the face velocity is the interstitial inflow velocity of the bottom cell.
+    for (int i = 1; i <= grid_.nx; ++i) {
+      const double w_in = *bounds_.inflow_superficial / (1.0 - state_.solid.alpha(i, 1));
+      v(i, 0) = 2.0 * w_in - v(i, 1);
+    }
+  }
+  (void)s;
+}
+
+void TwoFluidSolver::open_to_ambient(TwoFluidState& s) const {
+  // An open side is a far-field pressure outlet: unless the gas leaves faster than sound, the
+  // fictitious cell holds the ambient pressure (and, where gas enters, the ambient density), so a
+  // blast in an open tray neither reflects from the sides nor drains the tray below ambient.
+  const Grid& g = grid_;
+  GasState& gs = s.gas;
+  const double gamma = scene_.gas.gamma, gm1 = gamma - 1.0;
+  auto side = [&](int gi, int gj, int ii, int jj, double outward_u, double outward_v) {
+    const double a1 = 1.0 - s.solid.alpha(ii, jj);
+    const double rho0 = gs.rho(ii, jj) / a1;
+    const double un = outward_u * gs.u(ii, jj) + outward_v * gs.v(ii, jj);
+    if (un >= std::sqrt(gamma * gs.p(ii, jj) / rho0)) return;  // supersonic outflow: extrapolate
+    const double a1g = 1.0 - s.solid.alpha(gi, gj);
+    const double rho_g = un > 0.0 ? rho0 : rho_ambient_;
+    const double u = gs.u(gi, gj), v = gs.v(gi, gj);
+    gs.p(gi, gj) = p_ref_;
+    gs.rho(gi, gj) = a1g * rho_g;
+    gs.E(gi, gj) = p_ref_ / (gm1 * rho_g) + 0.5 * (u * u + v * v);
+  };
+  const Boundaries& b = bounds_.gas;
+  for (int j = 1; j <= g.ny; ++j) {
+    if (b.left.kind == BoundaryKind::outflow) side(0, j, 1, j, -1.0, 0.0);
+    if (b.right.kind == BoundaryKind::outflow) side(g.nx + 1, j, g.nx, j, 1.0, 0.0);
+  }
+  for (int i = 1; i <= g.nx; ++i) {
+    if (b.bottom.kind == BoundaryKind::outflow && !bounds_.inflow_superficial) side(i, 0, i, 1, 0.0, -1.0);
+    if (b.top.kind == BoundaryKind::outflow) side(i, g.ny + 1, i, g.ny, 0.0, 1.0);
+  }
+}
+
+void TwoFluidSolver::fill_solid_volume(Field& a) const {
+  // Nothing lies outside an open side: grains leave through it but never enter.
+  const Grid& g = grid_;
+  for (int j = 0; j < g.ny + 2; ++j) {
+    a(0, j) = bounds_.solid_left_sign[j] < 0.0 ? a(1, j) : 0.0;
+    a(g.nx + 1, j) = bounds_.solid_right_sign[j] < 0.0 ? a(g.nx, j) : 0.0;
+  }
+  for (int i = 0; i < g.nx + 2; ++i) {
+    a(i, 0) = bounds_.solid_bottom_sign < 0.0 ? a(i, 1) : 0.0;
+    a(i, g.ny + 1) = bounds_.solid_top_sign < 0.0 ? a(i, g.ny) : 0.0;
+  }
+}
+
+void TwoFluidSolver::fill_solid_velocity(Field& u, Field& v) const {
+  fill_vector(grid_, u, v, bounds_.solid_left_sign, bounds_.solid_right_sign,
+              bounds_.solid_bottom_sign, bounds_.solid_top_sign);
+}
+
+void TwoFluidSolver::apply_boundaries(TwoFluidState& s) const {
+  GasState& gs = s.gas;
+  SolidState& ss = s.solid;
+  fill_solid_volume(ss.alpha);
+  fill_scalar(grid_, ss.T);
+  fill_solid_velocity(ss.u, ss.v);
+  fill_solid_velocity(ss.hx, ss.hy);
+  fill_scalar(grid_, gs.rho);
+  fill_scalar(grid_, gs.E);
+  fill_scalar(grid_, gs.p);
+  fill_gas_velocity(gs.u, gs.v, gs);
+  open_to_ambient(s);
+  if (bounds_.inflow_superficial) {
+    const double cv = scene_.gas.R_j_per_kg_k / (scene_.gas.gamma - 1.0);
+    for (int i = 1; i <= grid_.nx; ++i) {
+      const double a1 = 1.0 - ss.alpha(i, 1);
+      gs.rho(i, 0) = a1 * gs.p(i, 1) / (scene_.gas.R_j_per_kg_k * bounds_.inflow_T);
+      gs.E(i, 0) = cv * bounds_.inflow_T + 0.5 * (gs.u(i, 0) * gs.u(i, 0) + gs.v(i, 0) * gs.v(i, 0));
+    }
+  }
+}
+
+double TwoFluidSolver::stable_dt() const {
+  const Grid& g = grid_;
+  const GasState& gs = state_.gas;
+  const SolidState& ss = state_.solid;
+  const double gamma = scene_.gas.gamma;
+  const double cs = mat_.wave_speed;
+  double smax = 0.0;
+  const int nt = scene_.numerics.threads;
+#pragma omp parallel for num_threads(nt) if (nt > 1) reduction(max : smax)
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const double a1 = 1.0 - ss.alpha(i, j);
+      const double a = std::sqrt(gamma * gs.p(i, j) * a1 / gs.rho(i, j));
+      const double s1 = a + std::hypot(gs.u(i, j), gs.v(i, j));
+      const double s2 = ss.alpha(i, j) > kEmpty ? cs + std::hypot(ss.u(i, j), ss.v(i, j)) : 0.0;
+      smax = std::max(smax, std::max(s1, s2));
+    }
+  }
+  double h = std::numeric_limits<double>::infinity();
+  if (g.nx > 1) h = std::min(h, g.dx);
+  if (g.ny > 1) h = std::min(h, g.dy);
+  if (!std::isfinite(h)) h = std::min(g.dx, g.dy);
+  return scene_.time.courant * h / smax;
+}
+
+namespace {
+
+// Effective stress on every face, seed (1.23)-(1.26), split into its volumetric and deviatoric
+// parts (README): the volumetric strain from the packing, e_vol = ln(alpha_ref / alpha2), which
+// mass conservation keeps exact however far the grains travel; the deviatoric strain from the
+// tracked displacement h2 by compact differences across the face. A loose medium carries no
+// tension (the mean stress is cut at zero) and its shear is bounded by dry friction,
+// |s_dev| <= sin(phi) |s_mean|, so no principal stress is ever tensile.
+template <bool Deviatoric>
+void effective_stress(const Grid& g, const Material& m, const SolidState& s, const Field& p,
+                      double p_ref, TwoFluidWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double *a2 = s.alpha.data(), *hx = s.hx.data(), *hy = s.hy.data(), *T2 = s.T.data();
+  const double* P = p.data();
+  const double idx = 1.0 / g.dx, idy = 1.0 / g.dy;
+  const double kvol = m.lambda_f + m.mu_f;  // plane-strain bulk modulus
+  const double mu = m.mu_f, th = m.theta_f, thermal = m.theta_f * m.bulk_f * m.beta_T;
+  const double a_ref = m.alpha_ref, friction = m.sin_friction;
+  // Beyond the densest packing of equal spheres the grains themselves would have to deform: each
+  // cell then resists its own compaction, so a one-cell spike of packing (which face averages
+  // do not see) is pushed apart.
+  double* rep = w.rep.data();
+  for (int k = 0; k < (g.nx + 2) * (g.ny + 2); ++k) {
+    rep[k] = a2[k] > kDensestPacking ? -a2[k] * kvol * std::log(a2[k] / kDensestPacking) : 0.0;
+  }
+  // Stress at the face between k and n.
+  auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy) {
+    const double a2f = 0.5 * (a2[k] + a2[n]);
+    if (a2f <= 0.0) {
+      sxx = syy = sxy = 0.0;
+      return;
+    }
+    const double pf = 0.5 * (P[k] + P[n]) - p_ref;
+    const double dT = 0.5 * (T2[k] + T2[n]) - m.T0;
+    const double mean = a2f * std::min(0.0, kvol * std::log(a_ref / a2f) + th * pf - thermal * dT) +
+                        0.5 * (rep[k] + rep[n]);
+    double dxx = 0.0, dxy = 0.0;
+    if constexpr (Deviatoric) {
+      double exx, eyy, gxy;
+      if (xface) {
+        exx = (hx[n] - hx[k]) * idx;
+        eyy = 0.25 * ((hy[k + sy] - hy[k - sy]) + (hy[n + sy] - hy[n - sy])) * idy;
+        gxy = (hy[n] - hy[k]) * idx +
+              0.25 * ((hx[k + sy] - hx[k - sy]) + (hx[n + sy] - hx[n - sy])) * idy;
+      } else {
+        eyy = (hy[n] - hy[k]) * idy;
+        exx = 0.25 * ((hx[k + 1] - hx[k - 1]) + (hx[n + 1] - hx[n - 1])) * idx;
+        gxy = (hx[n] - hx[k]) * idy +
+              0.25 * ((hy[k + 1] - hy[k - 1]) + (hy[n + 1] - hy[n - 1])) * idx;
+      }
+      dxx = a2f * mu * (exx - eyy);  // s_xx - s_mean = 2 mu (e_xx - e_mm / 2)
+      dxy = a2f * mu * gxy;
+      const double dev = std::sqrt(dxx * dxx + dxy * dxy), cap = -friction * mean;
+      if (dev > cap) {
+        const double scale = dev > 0.0 ? cap / dev : 0.0;
+        dxx *= scale;
+        dxy *= scale;
+      }
+    }
+    sxx = mean + dxx;
+    syy = mean - dxx;
+    sxy = dxy;
+  };
+  double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
+  double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 0; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      double sxx, syy, sxy;
+      face(k, k + 1, true, sxx, syy, sxy);
+      sxx_x[k] = sxx;
+      sxy_x[k] = sxy;
+    }
+  }
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 0; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      double sxx, syy, sxy;
+      face(k, k + sy, false, sxx, syy, sxy);
+      sxy_y[k] = sxy;
+      syy_y[k] = syy;
+    }
+  }
+}
+
+struct VelocityParams {
+  double dt, gravity, chi, mu_gas, d, rho_grain;
+  bool stress;
+};
+
+// Eulerian stage of both phases in one cell loop. With r the explicit impulses over dt (pressure,
+// stress, gravity), m = chi alpha2 rho1 the added mass and M = m + dt K (drag implicit):
+//   (rho1 + M) d1 - M d2 = r1 - dt K w,   -M d1 + (rho2 + M) d2 = r2 + dt K w,
+// solved exactly; rho1 d1 + rho2 d2 = r1 + r2, so the exchange conserves momentum to round-off.
+template <DragLaw Law>
+void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
+                    const SolidState& ss, TwoFluidWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double dt = vp.dt, idx = 1.0 / g.dx, idy = 1.0 / g.dy;
+  const double *P = gs.p.data(), *r1p = gs.rho.data(), *u1 = gs.u.data(), *v1 = gs.v.data();
+  const double *a2p = ss.alpha.data(), *u2 = ss.u.data(), *v2 = ss.v.data();
+  const double *hx = ss.hx.data(), *hy = ss.hy.data();
+  const double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
+  const double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
+  double *u1t = w.u1.data(), *v1t = w.v1.data(), *u2t = w.u2.data(), *v2t = w.v2.data();
+  double *hxt = w.hx.data(), *hyt = w.hy.data(), *src = w.src.data();
+  for_rows(g, threads, [&](int j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      const double a2 = a2p[k], a1 = 1.0 - a2;
+      const double r1 = r1p[k], r2 = a2 * vp.rho_grain;
+      const double gpx = (0.5 * (P[k] + P[k + 1]) - 0.5 * (P[k - 1] + P[k])) * idx;
+      const double gpy = (0.5 * (P[k] + P[k + sy]) - 0.5 * (P[k - sy] + P[k])) * idy;
+      if (a2 < kEmpty) {  // no grains: the gas alone; the solid velocity follows the gas
+        u1t[k] = u2t[k] = u1[k] - dt * a1 * gpx / r1;
+        v1t[k] = v2t[k] = v1[k] - dt * a1 * gpy / r1;
+        hxt[k] = hx[k];
+        hyt[k] = hy[k];
+        src[k] = 0.0;
+        continue;
+      }
+      double dsx = 0.0, dsy = 0.0;
+      if (vp.stress) {
+        dsx = (sxx_x[k] - sxx_x[k - 1]) * idx + (sxy_y[k] - sxy_y[k - sy]) * idy;
+        dsy = (sxy_x[k] - sxy_x[k - 1]) * idx + (syy_y[k] - syy_y[k - sy]) * idy;
+      }
+      const double wx = u1[k] - u2[k], wy = v1[k] - v2[k];
+      const double K = drag_coefficient<Law>({a2, r1 / a1, std::hypot(wx, wy), vp.mu_gas, vp.d});
+      const double m = vp.chi * a2 * r1;
+      const double M = m + dt * K;
+      const double det = r1 * r2 + M * (r1 + r2);
+      const double r1x = -dt * (a1 * gpx + K * wx), r1y = -dt * (a1 * gpy + K * wy);
+      const double r2x = dt * (-a2 * gpx + dsx + K * wx);
+      const double r2y = dt * (-a2 * gpy + dsy + K * wy - r2 * vp.gravity);
+      const double d1x = ((r2 + M) * r1x + M * r2x) / det, d1y = ((r2 + M) * r1y + M * r2y) / det;
+      const double d2x = (M * r1x + (r1 + M) * r2x) / det, d2y = (M * r1y + (r1 + M) * r2y) / det;
+      const double U1 = u1[k] + d1x, V1 = v1[k] + d1y, U2 = u2[k] + d2x, V2 = v2[k] + d2y;
+      u1t[k] = U1;
+      v1t[k] = V1;
+      u2t[k] = U2;
+      v2t[k] = V2;
+      hxt[k] = hx[k] + dt * U2;
+      hyt[k] = hy[k] + dt * V2;
+      // Gas energy over dt from drag (-F.V2) and added mass (-Fm.V1), with midpoint velocities;
+      // the gas then gains exactly the dissipation F.w as internal energy.
+      const double Fx = K * (U1 - U2), Fy = K * (V1 - V2);
+      const double Fmx = m * (d1x - d2x), Fmy = m * (d1y - d2y);  // Fm dt
+      src[k] = -dt * 0.5 * (Fx * (u2[k] + U2) + Fy * (v2[k] + V2)) -
+               0.5 * (Fmx * (u1[k] + U1) + Fmy * (v1[k] + V1));
+    }
+  });
+}
+
+// Eulerian stage of the gas energy: rho1 E1~ = rho1 E1 - dt div(alpha1 P V1~) + P dAlpha2 + src,
+// dAlpha2 the solid volume the Lagrangian stage moves into the cell (-P d(alpha1)/dt dt).
+void gas_energy_stage(const Grid& g, const GasState& gs, const SolidState& ss, double dt,
+                      TwoFluidWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double cx = dt / g.dx, cy = dt / g.dy;
+  const double *P = gs.p.data(), *r1 = gs.rho.data(), *E = gs.E.data(), *a2 = ss.alpha.data();
+  const double *ut = w.u1.data(), *vt = w.v1.data(), *src = w.src.data();
+  const double *fax = w.fa_x.data(), *fay = w.fa_y.data();
+  double* Et = w.E1.data();
+  auto a1p = [&](int k) { return (1.0 - a2[k]) * P[k]; };
+  for_rows(g, threads, [&](int j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      const double wr = 0.5 * (a1p(k) + a1p(k + 1)) * (0.5 * (ut[k] + ut[k + 1]));
+      const double wl = 0.5 * (a1p(k - 1) + a1p(k)) * (0.5 * (ut[k - 1] + ut[k]));
+      const double wt = 0.5 * (a1p(k) + a1p(k + sy)) * (0.5 * (vt[k] + vt[k + sy]));
+      const double wb = 0.5 * (a1p(k - sy) + a1p(k)) * (0.5 * (vt[k - sy] + vt[k]));
+      const double work = -(cx * (wr - wl) + cy * (wt - wb)) + P[k] * net_inflow(fax, fay, k, sy);
+      Et[k] = E[k] + (work + src[k]) / r1[k];
+    }
+  });
+}
+
+}  // namespace
+
+void TwoFluidSolver::fire_source(double xc) {
+  const Grid& g = grid_;
+  const double half = 0.5 * charge_side_;
+  const double x0 = xc - half, x1 = xc + half, y0 = 0.0, y1 = charge_side_;
+  const double R = scene_.gas.R_j_per_kg_k, gm1 = scene_.gas.gamma - 1.0;
+  const double e_charge = R * scene_.sources.T_k / gm1;
+  GasState& gs = state_.gas;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const double ox = std::min(x1, i * g.dx) - std::max(x0, (i - 1) * g.dx);
+      const double oy = std::min(y1, j * g.dy) - std::max(y0, (j - 1) * g.dy);
+      if (ox <= 0.0 || oy <= 0.0) continue;
+      const double f = ox * oy / (g.dx * g.dy);
+      const double a1 = 1.0 - state_.solid.alpha(i, j);
+      const double r_old = gs.rho(i, j);
+      const double ke = 0.5 * (gs.u(i, j) * gs.u(i, j) + gs.v(i, j) * gs.v(i, j));
+      const double e_old = gs.E(i, j) - ke;
+      const double rho0_old = r_old / a1;
+      const double rho0_new = (1.0 - f) * rho0_old + f * charge_rho_;
+      const double r_new = a1 * rho0_new;
+      const double e_new = ((1.0 - f) * rho0_old * e_old + f * charge_rho_ * e_charge) / rho0_new;
+      const double scale = r_old / r_new;  // the charge's gas is at rest: momentum is kept
+      gs.u(i, j) *= scale;
+      gs.v(i, j) *= scale;
+      gs.rho(i, j) = r_new;
+      gs.E(i, j) = e_new + 0.5 * (gs.u(i, j) * gs.u(i, j) + gs.v(i, j) * gs.v(i, j));
+      gs.p(i, j) = gm1 * rho0_new * e_new;
+      totals_.mass_gas_injected += (r_new - r_old) * g.cell_volume();
+    }
+  }
+  apply_boundaries(state_);
+}
+
+std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
+  const Grid& g = grid_;
+  const int nt = scene_.numerics.threads;
+  const PhysicsSpec& ph = scene_.physics;
+  GasState& gs = state_.gas;
+  SolidState& ss = state_.solid;
+  TwoFluidWork& w = work_;
+
+  if (ph.effective_stress) {
+    effective_stress<true>(g, mat_, ss, gs.p, p_ref_, w, nt);
+  } else {
+    effective_stress<false>(g, mat_, ss, gs.p, p_ref_, w, nt);
+  }
+  const VelocityParams vp{dt,
+                          ph.gravity_m_s2,
+                          ph.added_mass ? ph.added_mass_coefficient : 0.0,
+                          scene_.gas.mu_pa_s,
+                          mat_.d,
+                          mat_.rho_grain,
+                          true};
+  if (ph.drag == DragLaw::ergun) {
+    velocity_stage<DragLaw::ergun>(g, vp, gs, ss, w, nt);
+  } else {
+    velocity_stage<DragLaw::seed>(g, vp, gs, ss, w, nt);
+  }
+  fill_gas_velocity(w.u1, w.v1, gs);
+  fill_solid_velocity(w.u2, w.v2);
+  fill_solid_velocity(w.hx, w.hy);
+
+  const bool limited = scene_.numerics.face_interpolation == FaceInterpolation::minmod;
+  auto solid_fluxes = [&]<bool L>() {
+    transport_fluxes<L, 5>(g, ss.alpha.data(),
+                           {w.u2.data(), w.v2.data(), w.hx.data(), w.hy.data(), ss.T.data()},
+                           w.u2.data(), w.v2.data(), dt, w.fa_x.data(),
+                           {w.fs_x[0].data(), w.fs_x[1].data(), w.fs_x[2].data(), w.fs_x[3].data(),
+                            w.fs_x[4].data()},
+                           w.fa_y.data(),
+                           {w.fs_y[0].data(), w.fs_y[1].data(), w.fs_y[2].data(), w.fs_y[3].data(),
+                            w.fs_y[4].data()},
+                           nt);
+  };
+  auto gas_fluxes = [&]<bool L>() {
+    transport_fluxes<L, 3>(g, gs.rho.data(), {w.u1.data(), w.v1.data(), w.E1.data()},
+                           w.u1.data(), w.v1.data(), dt, w.fm_x.data(),
+                           {w.fg_x[0].data(), w.fg_x[1].data(), w.fg_x[2].data()}, w.fm_y.data(),
+                           {w.fg_y[0].data(), w.fg_y[1].data(), w.fg_y[2].data()}, nt);
+  };
+  if (limited) {
+    solid_fluxes.template operator()<true>();
+  } else {
+    solid_fluxes.template operator()<false>();
+  }
+  gas_energy_stage(g, gs, ss, dt, w, nt);
+  fill_scalar(g, w.E1);
+  if (bounds_.inflow_superficial) {
+    for (int i = 1; i <= g.nx; ++i) w.E1(i, 0) = gs.E(i, 0);
+  }
+  if (limited) {
+    gas_fluxes.template operator()<true>();
+  } else {
+    gas_fluxes.template operator()<false>();
+  }
+
+  // Final stage.
+  const int sy = g.nx + 2;
+  const double gm1 = scene_.gas.gamma - 1.0;
+  const double T0 = mat_.T0;
+  GasState& gn = next_.gas;
+  SolidState& sn = next_.solid;
+  int bad = 0;
+#pragma omp parallel for num_threads(nt) if (nt > 1) reduction(| : bad) schedule(static)
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      const double a2o = ss.alpha.data()[k];
+      const double a2 = a2o + net_inflow(w.fa_x.data(), w.fa_y.data(), k, sy);
+      const double q0 = a2o * w.u2.data()[k] + net_inflow(w.fs_x[0].data(), w.fs_y[0].data(), k, sy);
+      const double q1 = a2o * w.v2.data()[k] + net_inflow(w.fs_x[1].data(), w.fs_y[1].data(), k, sy);
+      const double q2 = a2o * w.hx.data()[k] + net_inflow(w.fs_x[2].data(), w.fs_y[2].data(), k, sy);
+      const double q3 = a2o * w.hy.data()[k] + net_inflow(w.fs_x[3].data(), w.fs_y[3].data(), k, sy);
+      const double q4 = a2o * ss.T.data()[k] + net_inflow(w.fs_x[4].data(), w.fs_y[4].data(), k, sy);
+      const double r1o = gs.rho.data()[k];
+      const double r1 = r1o + net_inflow(w.fm_x.data(), w.fm_y.data(), k, sy);
+      const double m1u = r1o * w.u1.data()[k] + net_inflow(w.fg_x[0].data(), w.fg_y[0].data(), k, sy);
+      const double m1v = r1o * w.v1.data()[k] + net_inflow(w.fg_x[1].data(), w.fg_y[1].data(), k, sy);
+      const double m1e = r1o * w.E1.data()[k] + net_inflow(w.fg_x[2].data(), w.fg_y[2].data(), k, sy);
+      const double U1 = m1u / r1, V1 = m1v / r1;
+      const double a1 = 1.0 - a2;
+      const double P = gm1 * (m1e - 0.5 * (m1u * U1 + m1v * V1)) / a1;
+      const bool empty = a2 < kEmpty;
+      const double inv = empty ? 0.0 : 1.0 / a2;
+      gn.rho.data()[k] = r1;
+      gn.u.data()[k] = U1;
+      gn.v.data()[k] = V1;
+      gn.E.data()[k] = m1e / r1;
+      gn.p.data()[k] = P;
+      sn.alpha.data()[k] = a2;
+      sn.u.data()[k] = empty ? U1 : q0 * inv;
+      sn.v.data()[k] = empty ? V1 : q1 * inv;
+      sn.hx.data()[k] = q2 * inv;
+      sn.hy.data()[k] = q3 * inv;
+      sn.T.data()[k] = empty ? T0 : q4 * inv;
+      const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
+                        std::abs(U1) + std::abs(V1) < 1e300 &&
+                        std::abs(sn.u.data()[k]) + std::abs(sn.v.data()[k]) < 1e300;
+      bad |= static_cast<int>(!good);
+    }
+  }
+  if (bad) {
+    NumericalFailure f;
+    for (int j = 1; j <= g.ny && f.field.empty(); ++j) {
+      for (int i = 1; i <= g.nx; ++i) {
+        const double a2 = sn.alpha(i, j), r = gn.rho(i, j), P = gn.p(i, j);
+        const char* field = nullptr;
+        double value = 0.0;
+        if (!(a2 > -1e-12 && a2 < 1.0)) {
+          field = "alpha_solid";
+          value = a2;
+        } else if (!(r > 0.0 && r < 1e300)) {
+          field = "rho_gas";
+          value = r / (1.0 - a2);
+        } else if (!(std::abs(gn.u(i, j)) + std::abs(gn.v(i, j)) < 1e300)) {
+          field = "u_gas";
+          value = gn.u(i, j);
+        } else if (!(std::abs(sn.u(i, j)) + std::abs(sn.v(i, j)) < 1e300)) {
+          field = "u_solid";
+          value = sn.u(i, j);
+        } else if (!(P > 0.0 && P < 1e300)) {
+          field = "p_gas";
+          value = P;
+        }
+        if (field) {
+          f.i = i - 1;
+          f.j = j - 1;
+          f.field = field;
+          f.value = value;
+          break;
+        }
+      }
+    }
+    if (f.field.empty()) f.field = "unknown";
+    return f;
+  }
+
+  // Bookkeeping of the solid that crossed the boundaries and the measuring plane.
+  const double solid_kg = mat_.rho_grain * g.cell_volume();
+  double out = 0.0;
+  for (int j = 1; j <= g.ny; ++j) out += w.fa_x(g.nx, j) - w.fa_x(0, j);
+  for (int i = 1; i <= g.nx; ++i) out += w.fa_y(i, g.ny) - w.fa_y(i, 0);
+  totals_.mass_solid_out += out * solid_kg;
+  if (plane_i_ >= 0) {
+    double across = 0.0;
+    for (int j = 1; j <= g.ny; ++j) across += w.fa_x(plane_i_, j);
+    totals_.transported += plane_sign_ * across * solid_kg;
+  }
+
+  std::swap(state_, next_);
+  if (ph.heat_exchange) {
+    // Interphase heat exchange (1.18)-(1.22), exact over dt for frozen coefficients: T1 and T2
+    // relax to their common mixture temperature, and the heat one phase loses the other gains.
+    const double R = scene_.gas.R_j_per_kg_k, cv = R / gm1;
+    const double lam1 = scene_.gas.conductivity_w_per_m_k, mu = scene_.gas.mu_pa_s;
+    const double pr033 = std::pow(scene_.gas.gamma * cv * mu / lam1, 0.33);
+    const double ln2 = mat_.lambda2 * mat_.nu2, d = mat_.d;
+    GasState& g2 = state_.gas;
+    SolidState& s2 = state_.solid;
+    const double rho_g = mat_.rho_grain, c2 = mat_.c2;
+#pragma omp parallel for num_threads(nt) if (nt > 1) schedule(static)
+    for (int j = 1; j <= g.ny; ++j) {
+      for (int i = 1; i <= g.nx; ++i) {
+        const double a2 = s2.alpha(i, j);
+        if (a2 < kEmpty) continue;
+        const double r1 = g2.rho(i, j), a1 = 1.0 - a2, rho0 = r1 / a1;
+        const double T1 = g2.p(i, j) / (rho0 * R), T2 = s2.T(i, j);
+        const double slip = std::hypot(g2.u(i, j) - s2.u(i, j), g2.v(i, j) - s2.v(i, j));
+        const double Re = d * rho0 * slip / mu;
+        const double ln1 = lam1 * (2.0 + 0.459 * std::pow(Re, 0.55) * pr033);
+        const double H = 6.0 * a2 / d * (ln1 * ln2 / (ln1 + ln2)) / d;  // S12 h, W/(m3 K)
+        const double C1 = r1 * cv, C2 = a2 * rho_g * c2;
+        const double Tm = (C1 * T1 + C2 * T2) / (C1 + C2);
+        const double decay = std::exp(-H * dt * (1.0 / C1 + 1.0 / C2));
+        const double T1n = Tm + (T1 - Tm) * decay;
+        g2.E(i, j) += cv * (T1n - T1);
+        g2.p(i, j) = rho0 * R * T1n;
+        s2.T(i, j) = Tm + (T2 - Tm) * decay;
+      }
+    }
+  }
+  apply_boundaries(state_);
+  return std::nullopt;
+}
+
+double TwoFluidSolver::mass_gas() const {
+  return state_.gas.rho.block(1, 1, grid_.nx, grid_.ny).sum() * grid_.cell_volume();
+}
+
+double TwoFluidSolver::energy_gas() const {
+  const auto r = state_.gas.rho.block(1, 1, grid_.nx, grid_.ny);
+  const auto e = state_.gas.E.block(1, 1, grid_.nx, grid_.ny);
+  return (r * e).sum() * grid_.cell_volume();
+}
+
+double TwoFluidSolver::mass_solid() const {
+  return state_.solid.alpha.block(1, 1, grid_.nx, grid_.ny).sum() * mat_.rho_grain *
+         grid_.cell_volume();
+}
+
+double TwoFluidSolver::x_cm_solid() const {
+  double m = 0.0, mx = 0.0;
+  for (int j = 1; j <= grid_.ny; ++j) {
+    for (int i = 1; i <= grid_.nx; ++i) {
+      m += state_.solid.alpha(i, j);
+      mx += state_.solid.alpha(i, j) * grid_.xc(i);
+    }
+  }
+  return m > 0.0 ? mx / m : 0.0;
+}
+
+void TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) const {
+  // The face stresses of the current state, averaged to cell centres.
+  TwoFluidWork& w = const_cast<TwoFluidWork&>(work_);
+  if (scene_.physics.effective_stress) {
+    effective_stress<true>(grid_, mat_, state_.solid, state_.gas.p, p_ref_, w, 1);
+  } else {
+    effective_stress<false>(grid_, mat_, state_.solid, state_.gas.p, p_ref_, w, 1);
+  }
+  for (int j = 1; j <= grid_.ny; ++j) {
+    for (int i = 1; i <= grid_.nx; ++i) {
+      sxx(i, j) = 0.5 * (w.sxx_x(i - 1, j) + w.sxx_x(i, j));
+      syy(i, j) = 0.5 * (w.syy_y(i, j - 1) + w.syy_y(i, j));
+      sxy(i, j) = 0.25 * (w.sxy_x(i - 1, j) + w.sxy_x(i, j) + w.sxy_y(i, j - 1) + w.sxy_y(i, j));
+    }
+  }
+}
+
+}  // namespace pinblast

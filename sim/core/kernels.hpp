@@ -1,0 +1,102 @@
+// Small inline kernels of the method of large particles shared by every phase: the row loop, the
+// fictitious-cell fill of one side, and the Lagrangian-stage face transport (donor cell, optionally
+// with a minmod-limited slope). Each is written so that mirroring the grid or exchanging x and y
+// maps its floating-point operations onto the same operations: the schemes built on them are
+// symmetric bit for bit.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "sim/core/grid.hpp"
+
+namespace pinblast {
+
+// Interior loop over rows j = 1..ny; body(j) handles the contiguous run i = 1..nx.
+template <class Body>
+inline void for_rows(const Grid& g, int threads, Body&& body) {
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 1; j <= g.ny; ++j) body(j);
+}
+
+// Fill the fictitious cells of one side from the adjacent interior cells; `sign` -1 mirrors (a
+// wall's normal velocity or displacement).
+inline void fill_x_side(Field& f, int ghost, int inner, double sign) {
+  for (int j = 0; j < f.cols(); ++j) f(ghost, j) = sign * f(inner, j);
+}
+inline void fill_y_side(Field& f, int ghost, int inner, double sign) {
+  for (int i = 0; i < f.rows(); ++i) f(i, ghost) = sign * f(i, inner);
+}
+
+// Branch-free and odd: minmod(-a, -b) = -minmod(a, b) exactly.
+inline double minmod(double a, double b) {
+  return 0.5 * (std::copysign(1.0, a) + std::copysign(1.0, b)) * std::min(std::abs(a), std::abs(b));
+}
+
+// Value carried across the face between cells k and n = k + s (s the stride of the direction):
+// the donor's, plus for Limited its minmod-limited slope over the part of the cell the material
+// crosses in dt; c = uf dt / h is the face Courant number.
+template <bool Limited>
+inline double face_value(const double* q, int k, int s, double uf, double c) {
+  const int n = k + s;
+  if constexpr (!Limited) {
+    return uf > 0.0 ? q[k] : q[n];
+  } else {
+    const double from_k = q[k] + 0.5 * (1.0 - c) * minmod(q[k] - q[k - s], q[n] - q[k]);
+    const double from_n = q[n] - 0.5 * (1.0 + c) * minmod(q[n] - q[k], q[n + s] - q[n]);
+    return uf > 0.0 ? from_k : from_n;
+  }
+}
+
+// Lagrangian stage at one face: the amount of a density (mass, or solid volume fraction) that
+// crosses the face between k and k + s in dt, per unit cell volume, with the face velocity
+// uf = (vel_k + vel_{k+s}) / 2, and the carried specific quantities that go with it.
+template <bool Limited, std::size_t N>
+inline void face_transport(const double* density, const std::array<const double*, N>& carried,
+                           const double* vel, int k, int s, double dt_over_h, double* f_density,
+                           const std::array<double*, N>& f_carried) {
+  const double uf = 0.5 * (vel[k] + vel[k + s]);
+  const double c = uf * dt_over_h;
+  const double m = face_value<Limited>(density, k, s, uf, c) * c;
+  f_density[k] = m;
+  for (std::size_t q = 0; q < N; ++q) f_carried[q][k] = m * face_value<Limited>(carried[q], k, s, uf, c);
+}
+
+// Face transport over the whole grid: x faces i+1/2 (i = 0..nx) of rows 1..ny, and y faces j+1/2
+// (j = 0..ny) of columns 1..nx, face i+1/2 stored at cell i. Boundary faces take donor values: the
+// fictitious cell has no neighbour beyond it to form a slope.
+template <bool Limited, std::size_t N>
+void transport_fluxes(const Grid& g, const double* density, const std::array<const double*, N>& q,
+                      const double* u, const double* v, double dt, double* fdx,
+                      const std::array<double*, N>& fqx, double* fdy,
+                      const std::array<double*, N>& fqy, int threads) {
+  const int sy = g.nx + 2;
+  const double cx = dt / g.dx, cy = dt / g.dy;
+  for_rows(g, threads, [&](int j) {
+    const int row = j * sy;
+    face_transport<false, N>(density, q, u, row, 1, cx, fdx, fqx);
+    for (int i = 1; i < g.nx; ++i) face_transport<Limited, N>(density, q, u, row + i, 1, cx, fdx, fqx);
+    face_transport<false, N>(density, q, u, row + g.nx, 1, cx, fdx, fqx);
+  });
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 0; j <= g.ny; ++j) {
+    const bool boundary = j == 0 || j == g.ny;
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy;
+      if (boundary) {
+        face_transport<false, N>(density, q, v, k, sy, cy, fdy, fqy);
+      } else {
+        face_transport<Limited, N>(density, q, v, k, sy, cy, fdy, fqy);
+      }
+    }
+  }
+}
+
+// Net inflow into cell k of a face-flux pair (x fluxes fx, y fluxes fy, stride sy): each
+// direction's difference first, then their sum, so that mirroring and x<->y exchange are exact.
+inline double net_inflow(const double* fx, const double* fy, int k, int sy) {
+  return (fx[k - 1] - fx[k]) + (fy[k - sy] - fy[k]);
+}
+
+}  // namespace pinblast
