@@ -116,13 +116,15 @@ class ContinuumModel {
   const Grid& grid() const { return grid_; }
   double stable_dt() const { return solver_.stable_dt(); }
   std::optional<NumericalFailure> step(double dt) { return solver_.step(dt); }
-  double next_event() const {
-    return std::min(fire_times_.next(), probe_cells_.empty() ? kInf : probes_.next());
-  }
+  // Probes do not shorten steps: a reading is taken at the end of the first step that reaches
+  // its time, and stamped with that step's time, as a sampling gauge would.
+  double next_event() const { return fire_times_.next(); }
 
   void at_time(double t, RunObserver& obs) {
     while (fire_times_.due(t)) solver_.fire_source(fire_[fired_++].x);
-    if (!probe_cells_.empty() && probes_.due(t)) {
+    bool read = false;
+    while (probes_.due(t)) read = true;
+    if (!probe_cells_.empty() && read) {
       const TwoFluidState& s = solver_.state();
       for (std::size_t k = 0; k < probe_cells_.size(); ++k) {
         const auto [i, j] = probe_cells_[k];

@@ -54,6 +54,10 @@ class Tee : public RunObserver {
     a_.on_step(t, step, dt);
     b_.on_step(t, step, dt);
   }
+  void on_probes(double t, const std::vector<ProbeReading>& r) override {
+    a_.on_probes(t, r);
+    b_.on_probes(t, r);
+  }
 
  private:
   RunObserver& a_;

@@ -1,0 +1,20 @@
+# The seed's Figs 2-3: a 0.17 m layer of quartz sand on a 1.0 x 0.5 x 0.02 m tray, two sources
+# 0.15 m apart at its bottom, 5e5 Pa and 40 J each, the second fired 0.03 s after the first.
+model: continuum
+domain: {length_m: 1.0, height_m: 0.5, thickness_m: 0.02}
+grid: {nx: 80, ny: 50}
+time: {end_s: 0.15, courant: 0.4, output_every_s: 0.005}
+gas: {gamma: 1.4, R_j_per_kg_k: 287.0, mu_pa_s: 1.7e-5}
+boundaries: {left: outflow, right: outflow, bottom: wall, top: outflow}
+initial:
+  gas: {T_k: 293.0, p_pa: 1.0e5, u_m_s: 0.0, v_m_s: 0.0}
+layer: {height_m: 0.17, porosity: 0.3, grain_diameter_m: 1.0e-3, grain_density_kg_m3: 2650.0}
+sources: {x_m: [0.425, 0.575], pressure_pa: 5.0e5, energy_j: 40.0, delay_s: 0.03,
+          first_fire_s: 0.0, order: forward}
+physics: {added_mass: true, heat_exchange: true, effective_stress: true}
+output:
+  probe_every_s: 2.0e-5
+  probes:
+    - {name: bottom_between, x_m: 0.5, y_m: 0.005}
+    - {name: bottom_upstream, x_m: 0.3, y_m: 0.005}
+    - {name: above_layer, x_m: 0.5, y_m: 0.3}
