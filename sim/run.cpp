@@ -148,7 +148,7 @@ class ContinuumModel {
     rho_gas_ = s.gas.rho / alpha_gas_;
     T_gas_ = s.gas.p / (rho_gas_ * scene_.gas.R_j_per_kg_k);
     rho_solid_.setConstant(solver_.material().rho_grain);
-    solver_.cell_stress(sxx_, syy_, sxy_);
+    const double bottom_stress = solver_.cell_stress(sxx_, syy_, sxy_);
     const TwoFluidTotals& tot = solver_.totals();
     const double per_m = 1.0 / grid_.thickness;
     const bool pair = fire_.size() >= 2;
@@ -166,7 +166,8 @@ class ContinuumModel {
                  {"transport_rate_kg_per_s_per_m",
                   pair && scene_.sources.delay_s > 0.0
                       ? tot.transported * per_m / scene_.sources.delay_s
-                      : 0.0}};
+                      : 0.0},
+                 {"bottom_stress_pa", bottom_stress}};
     f.fields = {{"alpha_gas", &alpha_gas_}, {"rho_gas", &rho_gas_},      {"u_gas", &s.gas.u},
                 {"v_gas", &s.gas.v},        {"p_gas", &s.gas.p},         {"T_gas", &T_gas_},
                 {"alpha_solid", &s.solid.alpha}, {"rho_solid", &rho_solid_}, {"u_solid", &s.solid.u},

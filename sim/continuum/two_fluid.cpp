@@ -76,7 +76,6 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
       }
       s.solid.alpha(i, j) = a2;
       s.solid.T(i, j) = scene.layer.temperature_k;
-      s.gas.rho(i, j) *= 1.0 - a2;  // bulk gas density alpha1 rho1^0
     }
   }
   // Skeleton in equilibrium with gravity (K0 state): on every y face the compaction carries the
@@ -87,25 +86,30 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
   const PhysicsSpec& ph = scene.physics;
   const double modulus = ph.effective_stress ? m.lambda_f + 2.0 * m.mu_f : m.lambda_f + m.mu_f;
   const double gdy = ph.gravity_m_s2 * g.dy * m.rho_grain;
+  const Field poured = s.solid.alpha;
   for (int i = 1; i <= g.nx; ++i) {
-    std::vector<double> weight(g.ny + 1, 0.0);  // on face j+1/2, j = 0..ny
-    for (int j = g.ny; j >= 1; --j) weight[j - 1] = weight[j] + s.solid.alpha(i, j) * gdy;
-    double a_below = s.solid.alpha(i, 1);  // the fictitious cell below the wall copies cell 1
-    double hy = 0.0;
-    for (int j = 0; j < g.ny; ++j) {
-      const double a_above = s.solid.alpha(i, j + 1);
-      if (!(a_above > 0.0 && a_below > 0.0 && weight[j] > 0.0)) break;
-      double e = 0.0;
-      for (int it = 0; it < 4; ++it) e = -weight[j] / (m.alpha_ref * std::exp(-e) * modulus);
-      const double af = m.alpha_ref * std::exp(-e);
-      // Face average af: the wall face fixes cell 1, each further face the next cell.
-      const double a_new = j == 0 ? af : 2.0 * af - a_below;
-      s.solid.alpha(i, j + 1) = a_new;
-      hy += (j == 0 ? 0.5 : 1.0) * g.dy * e;
-      s.solid.hy(i, j + 1) = hy;
-      a_below = a_new;
+    // The weight depends on the compacted packing it produces: a fixed point, reached to round-off
+    // in a few sweeps since compaction changes the packing by parts in 1e4.
+    for (int sweep = 0; sweep < 5; ++sweep) {
+      std::vector<double> weight(g.ny + 1, 0.0);  // on face j+1/2, j = 0..ny
+      for (int j = g.ny; j >= 1; --j) weight[j - 1] = weight[j] + s.solid.alpha(i, j) * gdy;
+      double a_below = poured(i, 1);  // the fictitious cell below the wall copies cell 1
+      double hy = 0.0;
+      for (int j = 0; j < g.ny; ++j) {
+        if (!(poured(i, j + 1) > 0.0 && a_below > 0.0 && weight[j] > 0.0)) break;
+        double e = 0.0;
+        for (int it = 0; it < 6; ++it) e = -weight[j] / (m.alpha_ref * std::exp(-e) * modulus);
+        const double af = m.alpha_ref * std::exp(-e);
+        // Face average af: the wall face fixes cell 1, each further face the next cell.
+        const double a_new = j == 0 ? af : 2.0 * af - a_below;
+        s.solid.alpha(i, j + 1) = a_new;
+        hy += (j == 0 ? 0.5 : 1.0) * g.dy * e;
+        s.solid.hy(i, j + 1) = hy;
+        a_below = a_new;
+      }
     }
   }
+  s.gas.rho *= 1.0 - s.solid.alpha;  // bulk gas density alpha1 rho1^0 of the final packing
   return s;
 }
 
@@ -680,7 +684,7 @@ double TwoFluidSolver::x_cm_solid() const {
   return m > 0.0 ? mx / m : 0.0;
 }
 
-void TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) const {
+double TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) const {
   // The face stresses of the current state, averaged to cell centres.
   TwoFluidWork& w = const_cast<TwoFluidWork&>(work_);
   if (scene_.physics.effective_stress) {
@@ -695,6 +699,9 @@ void TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) const {
       sxy(i, j) = 0.25 * (w.sxy_x(i - 1, j) + w.sxy_x(i, j) + w.sxy_y(i, j - 1) + w.sxy_y(i, j));
     }
   }
+  double bottom = 0.0;
+  for (int i = 1; i <= grid_.nx; ++i) bottom -= w.syy_y(i, 0);
+  return bottom / grid_.nx;
 }
 
 }  // namespace pinblast

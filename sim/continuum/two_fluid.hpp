@@ -108,8 +108,9 @@ class TwoFluidSolver {
   double energy_gas() const;
   double mass_solid() const;
   double x_cm_solid() const;
-  // Effective stress at cell centres (face averages), for output.
-  void cell_stress(Field& sxx, Field& syy, Field& sxy) const;
+  // Effective stress at cell centres (face averages), for output. Returns the mean effective
+  // stress on the tray bottom (the wall faces), compressive positive, Pa.
+  double cell_stress(Field& sxx, Field& syy, Field& sxy) const;
 
  private:
   void apply_boundaries(TwoFluidState& s) const;
