@@ -107,6 +107,11 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
         s.solid.hy(i, j + 1) = hy;
         a_below = a_new;
       }
+      // Above the layer the grid holds no grains; their displacement continues the top's, so
+      // that strains formed across the surface see no jump.
+      for (int j = 1; j <= g.ny; ++j) {
+        if (poured(i, j) <= 0.0 && j > 1) s.solid.hy(i, j) = s.solid.hy(i, j - 1);
+      }
     }
   }
   s.gas.rho *= 1.0 - s.solid.alpha;  // bulk gas density alpha1 rho1^0 of the final packing
@@ -565,8 +570,10 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
       sn.alpha.data()[k] = a2;
       sn.u.data()[k] = empty ? U1 : q0 * inv;
       sn.v.data()[k] = empty ? V1 : q1 * inv;
-      sn.hx.data()[k] = q2 * inv;
-      sn.hy.data()[k] = q3 * inv;
+      // A cell without grains keeps the displacement it had, so strains formed across a free
+      // surface see no jump.
+      sn.hx.data()[k] = empty ? w.hx.data()[k] : q2 * inv;
+      sn.hy.data()[k] = empty ? w.hy.data()[k] : q3 * inv;
       sn.T.data()[k] = empty ? T0 : q4 * inv;
       const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
                         std::abs(U1) + std::abs(V1) < 1e300 &&
