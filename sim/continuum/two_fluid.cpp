@@ -17,6 +17,9 @@ namespace {
 constexpr double kEmpty = 1e-9;  // alpha2 below this: no grains, V2 follows the gas
 constexpr double kDensestPacking = 0.7405;  // pi / sqrt(18): face-centred cubic / hexagonal
 
+// |(x, y)| without std::hypot's overflow guard, which costs more than the rest of a drag law.
+inline double norm(double x, double y) { return std::sqrt(x * x + y * y); }
+
 double sign_of(const BoundarySpec& b) { return b.kind == BoundaryKind::wall ? -1.0 : 1.0; }
 
 // Fill the fictitious cells of a vector pair (u, v) and any scalars: x-normal u takes the per-row
@@ -81,7 +84,7 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
   // Skeleton in equilibrium with gravity (K0 state): on every y face the compaction carries the
   // weight of the grains above it (the gas's own weight is neglected, README): the packing gives
   // the volumetric strain e and the displacement the same strain along y, none along x, so
-  //   sigma_yy = alpha2f (lambda + 2 mu) e = -W,   alpha2f = alpha_ref exp(-e)
+  //   sigma_yy = alpha2f (lambda + 2 mu) e = -W,   alpha2f = alpha_ref / (1 + e)
   // with alpha2f the face average the stress stage forms. Solved column by column from the bottom.
   const PhysicsSpec& ph = scene.physics;
   const double modulus = ph.effective_stress ? m.lambda_f + 2.0 * m.mu_f : m.lambda_f + m.mu_f;
@@ -98,8 +101,8 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
       for (int j = 0; j < g.ny; ++j) {
         if (!(poured(i, j + 1) > 0.0 && a_below > 0.0 && weight[j] > 0.0)) break;
         double e = 0.0;
-        for (int it = 0; it < 6; ++it) e = -weight[j] / (m.alpha_ref * std::exp(-e) * modulus);
-        const double af = m.alpha_ref * std::exp(-e);
+        for (int it = 0; it < 6; ++it) e = -weight[j] * (1.0 + e) / (m.alpha_ref * modulus);
+        const double af = m.alpha_ref / (1.0 + e);
         // Face average af: the wall face fixes cell 1, each further face the next cell.
         const double a_new = j == 0 ? af : 2.0 * af - a_below;
         s.solid.alpha(i, j + 1) = a_new;
@@ -245,8 +248,8 @@ double TwoFluidSolver::stable_dt() const {
     for (int i = 1; i <= g.nx; ++i) {
       const double a1 = 1.0 - ss.alpha(i, j);
       const double a = std::sqrt(gamma * gs.p(i, j) * a1 / gs.rho(i, j));
-      const double s1 = a + std::hypot(gs.u(i, j), gs.v(i, j));
-      const double s2 = ss.alpha(i, j) > kEmpty ? cs + std::hypot(ss.u(i, j), ss.v(i, j)) : 0.0;
+      const double s1 = a + norm(gs.u(i, j), gs.v(i, j));
+      const double s2 = ss.alpha(i, j) > kEmpty ? cs + norm(ss.u(i, j), ss.v(i, j)) : 0.0;
       smax = std::max(smax, std::max(s1, s2));
     }
   }
@@ -260,7 +263,8 @@ double TwoFluidSolver::stable_dt() const {
 namespace {
 
 // Effective stress on every face, seed (1.23)-(1.26), split into its volumetric and deviatoric
-// parts (README): the volumetric strain from the packing, e_vol = ln(alpha_ref / alpha2), which
+// parts (README): the volumetric strain from the packing, e_vol = alpha_ref / alpha2 - 1 (the
+// bulk volume per grain volume against the poured layer's), which
 // mass conservation keeps exact however far the grains travel; the deviatoric strain from the
 // tracked displacement h2 by compact differences across the face. A loose medium carries no
 // tension (the mean stress is cut at zero) and its shear is bounded by dry friction,
@@ -280,7 +284,7 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
   // do not see) is pushed apart.
   double* rep = w.rep.data();
   for (int k = 0; k < (g.nx + 2) * (g.ny + 2); ++k) {
-    rep[k] = a2[k] > kDensestPacking ? -a2[k] * kvol * std::log(a2[k] / kDensestPacking) : 0.0;
+    rep[k] = a2[k] > kDensestPacking ? -a2[k] * kvol * (a2[k] / kDensestPacking - 1.0) : 0.0;
   }
   // Stress at the face between k and n.
   auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy) {
@@ -291,7 +295,7 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
     }
     const double pf = 0.5 * (P[k] + P[n]) - p_ref;
     const double dT = 0.5 * (T2[k] + T2[n]) - m.T0;
-    const double mean = a2f * std::min(0.0, kvol * std::log(a_ref / a2f) + th * pf - thermal * dT) +
+    const double mean = a2f * std::min(0.0, kvol * (a_ref / a2f - 1.0) + th * pf - thermal * dT) +
                         0.5 * (rep[k] + rep[n]);
     double dxx = 0.0, dxy = 0.0;
     if constexpr (Deviatoric) {
@@ -386,7 +390,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
         dsy = (sxy_x[k] - sxy_x[k - 1]) * idx + (syy_y[k] - syy_y[k - sy]) * idy;
       }
       const double wx = u1[k] - u2[k], wy = v1[k] - v2[k];
-      const double K = drag_coefficient<Law>({a2, r1 / a1, std::hypot(wx, wy), vp.mu_gas, vp.d});
+      const double K = drag_coefficient<Law>({a2, r1 / a1, norm(wx, wy), vp.mu_gas, vp.d});
       const double m = vp.chi * a2 * r1;
       const double M = m + dt * K;
       const double det = r1 * r2 + M * (r1 + r2);
@@ -647,7 +651,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         if (a2 < kEmpty) continue;
         const double r1 = g2.rho(i, j), a1 = 1.0 - a2, rho0 = r1 / a1;
         const double T1 = g2.p(i, j) / (rho0 * R), T2 = s2.T(i, j);
-        const double slip = std::hypot(g2.u(i, j) - s2.u(i, j), g2.v(i, j) - s2.v(i, j));
+        const double slip = norm(g2.u(i, j) - s2.u(i, j), g2.v(i, j) - s2.v(i, j));
         const double Re = d * rho0 * slip / mu;
         const double ln1 = lam1 * (2.0 + 0.459 * std::pow(Re, 0.55) * pr033);
         const double H = 6.0 * a2 / d * (ln1 * ln2 / (ln1 + ln2)) / d;  // S12 h, W/(m3 K)
