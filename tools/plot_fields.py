@@ -45,7 +45,10 @@ def panels(fields):
     out = [("gas pressure, Pa", fields["p_gas"], "viridis")]
     out.append(("gas speed, m/s", np.hypot(fields["u_gas"], fields["v_gas"]), "magma"))
     if "alpha_solid" in fields:
-        out.append(("solid speed, m/s", np.hypot(fields["u_solid"], fields["v_solid"]), "magma"))
+        # Where there are no grains the solid velocity is a placeholder: masked.
+        speed = np.hypot(fields["u_solid"], fields["v_solid"])
+        out.append(("solid speed, m/s", np.ma.masked_where(fields["alpha_solid"] < 1e-3, speed),
+                    "magma"))
         if "sigma_yy" in fields:
             out.append(("effective stress -sigma_yy, Pa", -fields["sigma_yy"], "cividis"))
         out.append(("solid bulk density fraction alpha_solid", fields["alpha_solid"], "copper_r"))
@@ -63,7 +66,7 @@ def draw(t, path, png):
                              squeeze=False)
     for ax, (title, a, cmap) in zip(axes[:, 0], ps):
         m = ax.pcolormesh(x, y, a, cmap=cmap, shading="flat")
-        if np.ptp(a) > 0 and min(a.shape) > 1:
+        if np.ma.ptp(a) > 0 and min(a.shape) > 1:
             ax.contour(xc, yc, a, levels=10, colors="k", linewidths=0.4)
         ax.set_aspect("equal")
         ax.set_title(f"{title}   t = {t * 1e3:.3f} ms", fontsize=9)

@@ -586,39 +586,26 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
     }
   }
   if (bad) {
-    NumericalFailure f;
-    for (int j = 1; j <= g.ny && f.field.empty(); ++j) {
-      for (int i = 1; i <= g.nx; ++i) {
-        const double a2 = sn.alpha(i, j), r = gn.rho(i, j), P = gn.p(i, j);
-        const char* field = nullptr;
-        double value = 0.0;
-        if (!(a2 > -1e-12 && a2 < 1.0)) {
-          field = "alpha_solid";
-          value = a2;
-        } else if (!(r > 0.0 && r < 1e300)) {
-          field = "rho_gas";
-          value = r / (1.0 - a2);
-        } else if (!(std::abs(gn.u(i, j)) + std::abs(gn.v(i, j)) < 1e300)) {
-          field = "u_gas";
-          value = gn.u(i, j);
-        } else if (!(std::abs(sn.u(i, j)) + std::abs(sn.v(i, j)) < 1e300)) {
-          field = "u_solid";
-          value = sn.u(i, j);
-        } else if (!(P > 0.0 && P < 1e300)) {
-          field = "p_gas";
-          value = P;
-        }
-        if (field) {
-          f.i = i - 1;
-          f.j = j - 1;
-          f.field = field;
-          f.value = value;
-          break;
-        }
+    return first_bad_cell(g, [&](int i, int j, const char*& field, double& value) {
+      const double a2 = sn.alpha(i, j), r = gn.rho(i, j), P = gn.p(i, j);
+      if (!(a2 > -1e-12 && a2 < 1.0)) {
+        field = "alpha_solid";
+        value = a2;
+      } else if (!(r > 0.0 && r < 1e300)) {
+        field = "rho_gas";
+        value = r / (1.0 - a2);
+      } else if (!(std::abs(gn.u(i, j)) + std::abs(gn.v(i, j)) < 1e300)) {
+        field = "u_gas";
+        value = gn.u(i, j);
+      } else if (!(std::abs(sn.u(i, j)) + std::abs(sn.v(i, j)) < 1e300)) {
+        field = "u_solid";
+        value = sn.u(i, j);
+      } else if (!(P > 0.0 && P < 1e300)) {
+        field = "p_gas";
+        value = P;
       }
-    }
-    if (f.field.empty()) f.field = "unknown";
-    return f;
+      return field != nullptr;
+    });
   }
 
   // Bookkeeping of the solid that crossed the boundaries and the measuring plane.

@@ -39,6 +39,28 @@ struct NumericalFailure {
   double value = 0.0;
 };
 
+// The first interior cell (row by row) that `classify(i, j, field, value)` finds bad; i, j of the
+// result are 0-based. Every solver's stability guard reports through this.
+template <class Classify>
+NumericalFailure first_bad_cell(const Grid& g, Classify&& classify) {
+  NumericalFailure f;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const char* field = nullptr;
+      double value = 0.0;
+      if (classify(i, j, field, value)) {
+        f.i = i - 1;
+        f.j = j - 1;
+        f.field = field;
+        f.value = value;
+        return f;
+      }
+    }
+  }
+  f.field = "unknown";
+  return f;
+}
+
 // One probe's reading: what a plant's gauge at that point would see (the cell holding it).
 struct ProbeReading {
   const std::string* name = nullptr;

@@ -188,37 +188,23 @@ bool final_stage(const Grid& g, const GasProperties& gas, const GasState& s, con
 }
 
 NumericalFailure locate_failure(const Grid& g, const GasState& s) {
-  NumericalFailure f;
-  for (int j = 1; j <= g.ny; ++j) {
-    for (int i = 1; i <= g.nx; ++i) {
-      const double r = s.rho(i, j), u = s.u(i, j), v = s.v(i, j), p = s.p(i, j);
-      const char* field = nullptr;
-      double value = 0.0;
-      if (!(r > 0.0 && r < 1e300)) {
-        field = "rho_gas";
-        value = r;
-      } else if (!(std::abs(u) < 1e300)) {
-        field = "u_gas";
-        value = u;
-      } else if (!(std::abs(v) < 1e300)) {
-        field = "v_gas";
-        value = v;
-      } else if (!(p > 0.0 && p < 1e300)) {
-        // P <= 0 with rho > 0 is a negative internal energy.
-        field = "p_gas";
-        value = p;
-      }
-      if (field) {
-        f.i = i - 1;
-        f.j = j - 1;
-        f.field = field;
-        f.value = value;
-        return f;
-      }
+  return first_bad_cell(g, [&](int i, int j, const char*& field, double& value) {
+    const double r = s.rho(i, j), u = s.u(i, j), v = s.v(i, j), p = s.p(i, j);
+    if (!(r > 0.0 && r < 1e300)) {
+      field = "rho_gas";
+      value = r;
+    } else if (!(std::abs(u) < 1e300)) {
+      field = "u_gas";
+      value = u;
+    } else if (!(std::abs(v) < 1e300)) {
+      field = "v_gas";
+      value = v;
+    } else if (!(p > 0.0 && p < 1e300)) {
+      field = "p_gas";  // P <= 0 with rho > 0 is a negative internal energy
+      value = p;
     }
-  }
-  f.field = "unknown";
-  return f;
+    return field != nullptr;
+  });
 }
 
 GasSolver::GasSolver(const Grid& g, const Scene& scene, GasState initial)

@@ -136,36 +136,42 @@ TEST(ContinuumBedStatics, fixed_bed_pressure_drop_matches_ergun) {
 }
 
 TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
+  // U*: Ergun's drop over the layer equals its buoyant weight per unit area (rho at the bed's
+  // mean pressure, p0 + W/2). Below it the skeleton carries what the stream does not; above it
+  // no compression is left and the bed rises as a plug at about U - U* (the stream through the
+  // plug relative to it stays at U*).
   constexpr double end = 0.25, every = 0.005;
   const Scene ref = blown_column_scene(0.0, end);
   const double weight = buoyant_weight_pa(ref);
   const double rho = ideal_gas_density(ref, ref.initial.gas.p_pa + 0.5 * weight, 293.0);
   const double U_star = ergun(ref).velocity_for(weight, rho);
   const double dy = ref.domain.height_m / ref.grid.ny;
-  std::printf("[bed lift] buoyant weight %.2f Pa, Ergun gives it at U* = %.4f m/s (rho %.4f)\n",
+  std::printf("[bed lift] buoyant weight %.2f Pa; Ergun reaches it at U* = %.4f m/s (rho %.4f)\n",
               weight, U_star, rho);
-  struct Case {
-    double factor;
-    ColumnRun r;
-  };
-  std::vector<Case> cases = {{0.95, {}}, {1.05, {}}};
-  for (Case& c : cases) {
-    c.r = run_column(c.factor * U_star, end, every);
-    ASSERT_TRUE(c.r.sum.ok) << c.factor;
-    const ColumnRun& r = c.r;
+  for (const double factor : {0.95, 1.05}) {
+    const double U = factor * U_star;
+    const ColumnRun r = run_column(U, end, every);
+    ASSERT_TRUE(r.sum.ok) << factor;
     const double rise = r.ycm.back() - r.ycm.front();
     double vmax_late = 0.0;
     for (std::size_t k = 0; k < r.t.size(); ++k)
       if (r.t[k] >= end - 0.05 - 1e-12) vmax_late = std::max(vmax_late, r.vmax[k]);
+    const double v_end = r.vmean.back();
     std::printf(
-        "[bed lift] U = %.2f U* = %.4f m/s, t = %.3f s, %ld steps, %.2f s wall | rise of solid "
-        "centre of mass %.3e m (%.3f dy) | mean v_solid at end %.3e m/s | max solid speed over "
-        "last 50 ms %.3e m/s | dp %.1f Pa\n",
-        c.factor, c.factor * U_star, r.sum.t, r.sum.steps, r.sum.wall_s, rise, rise / dy,
-        r.vmean.back(), vmax_late, r.p.back().dp());
-    for (std::size_t k = 0; k < r.t.size(); k += 5)
-      std::printf("   t %.3f ycm %.6f vmean %.3e vmax %.3e dp %.1f\n", r.t[k], r.ycm[k], r.vmean[k],
-                  r.vmax[k], r.p[k].dp());
+        "[bed lift] U = %.2f U* = %.4f m/s, t = %.3f s, %ld steps, %.2f s wall | rise of the solid's "
+        "centre of mass %.3e m = %.3f dy | mass-mean v_solid at end %+.3e m/s (plug estimate U - U* "
+        "= %+.3e) | max solid speed over the last 50 ms %.3e m/s | dp(row 1 - row %d) %.1f Pa\n",
+        factor, U, r.sum.t, r.sum.steps, r.sum.wall_s, rise, rise / dy, v_end, U - U_star,
+        vmax_late, r.j_above, r.p.back().dp());
+    if (factor < 1.0) {
+      // Stays: limits 0.05 dy for the rise, 1 mm/s for any grain-holding cell's speed.
+      EXPECT_LT(std::abs(rise), 0.05 * dy) << "the bed below U* moved";
+      EXPECT_LT(vmax_late, 1e-3) << "the bed below U* is not at rest";
+    } else {
+      // Lifts: limits 0.1 dy for the rise, 0.1 (U - U*) for the mean upward velocity.
+      EXPECT_GT(rise, 0.1 * dy) << "the bed above U* did not rise";
+      EXPECT_GT(v_end, 0.1 * (U - U_star)) << "the bed above U* is not moving up";
+    }
   }
 }
 
