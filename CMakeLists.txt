@@ -20,7 +20,10 @@ if(PINBLAST_WERROR)
   add_compile_options(-Werror)
 endif()
 if(PINBLAST_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # GCC 12 reports false maybe-uninitialized warnings inside libstdc++ (std::regex, std::function)
+  # when the sanitizers instrument them.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

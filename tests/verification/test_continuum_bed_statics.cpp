@@ -46,22 +46,20 @@ TEST(ContinuumBedStatics, layer_without_sources_stays_at_rest) {
   const Grid& g = cap.grid();
 
   const double weight = buoyant_weight_pa(scene);
-  double stress = 0.0;
-  const char* source = nullptr;
-  if (end.has_scalar("bottom_stress_pa")) {
-    stress = end.scalar("bottom_stress_pa");
-    source = "series scalar bottom_stress_pa";
-  } else {
-    // -sigma_yy extrapolated linearly to the wall from the centres of the two bottom cells.
-    const Field& syy = end.field("sigma_yy");
-    stress = -(1.5 * row_mean(syy, g, 1) - 0.5 * row_mean(syy, g, 2));
-    source = "-sigma_yy extrapolated to the wall from rows 1, 2";
-  }
+  // The series scalar bottom_stress_pa where the build reports it; otherwise -sigma_yy
+  // extrapolated linearly to the wall from the centres of the two bottom rows (row means).
+  const Field& syy = end.field("sigma_yy");
+  const double extrapolated = -(1.5 * row_mean(syy, g, 1) - 0.5 * row_mean(syy, g, 2));
+  const bool reported = end.has_scalar("bottom_stress_pa");
+  const double stress = reported ? end.scalar("bottom_stress_pa") : extrapolated;
+  const char* source = reported ? "series scalar bottom_stress_pa"
+                                : "-sigma_yy extrapolated to the wall from rows 1, 2";
   const double rel = stress / weight - 1.0;
   std::printf(
-      "[layer at rest] t = %.3f s, %ld steps, %.2f s wall | max solid speed %.3e m/s (limit 1e-4) | "
-      "bottom effective stress %.2f Pa (%s) vs buoyant weight %.2f Pa: %+.3f %% (limit 1 %%)\n",
-      sum.t, sum.steps, sum.wall_s, max_speed, stress, source, weight, 100.0 * rel);
+      "[layer at rest] t = %.3f s, %ld steps, %.2f s wall | max solid speed over all frames %.3e m/s "
+      "(limit 1e-4) | bottom effective stress %.2f Pa (%s; extrapolated -sigma_yy %.2f Pa) vs "
+      "buoyant weight %.2f Pa: %+.3f %% (limit 1 %%)\n",
+      sum.t, sum.steps, sum.wall_s, max_speed, stress, source, extrapolated, weight, 100.0 * rel);
   EXPECT_LT(max_speed, 1e-4);
   EXPECT_LE(std::abs(rel), 0.01);
 }
