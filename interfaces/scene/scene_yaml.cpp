@@ -416,6 +416,7 @@ void describe(V& v, Numerics& n) {
   v.field("face_interpolation", n.face_interpolation, kFaceInterpolations);
   v.field("viscosity_quadratic", n.viscosity_quadratic, kViscosity);
   v.field("viscosity_linear", n.viscosity_linear, kViscosity);
+  v.field("viscosity_solid", n.viscosity_solid, kViscosity);
   v.field("threads", n.threads, kThreads);
 }
 

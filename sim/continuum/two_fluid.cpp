@@ -348,6 +348,41 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
   }
 }
 
+// Artificial viscosity of the skeleton, added to the face stresses: on every face
+// tau = mu_v dV2/dn from the two cells across it (compact), mu_v = c rho2f c_s h. Compact
+// differences see the odd-even velocity modes that the face averages of the method miss.
+void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, const SolidState& s,
+                        TwoFluidWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double *a2 = s.alpha.data(), *u = s.u.data(), *v = s.v.data();
+  const double cx = coefficient * m.rho_grain * m.wave_speed;  // mu_v / (alpha2f h), x faces
+  double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
+  double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
+  // mu_v / h = c rho2f c_s (the spacing cancels the difference's), with rho2f from the lighter
+  // cell so that a nearly empty cell beside a packed one is never driven past stability, ramped
+  // from the poured packing down to zero at half of it: loose grains in flight have no skeleton.
+  const double a_ref = m.alpha_ref;
+  auto contact = [a_ref](double a) { return std::clamp(2.0 * a - a_ref, 0.0, a); };
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 0; i <= g.nx; ++i) {
+      const int k = i + j * sy, n = k + 1;
+      const double mu_h = cx * contact(std::min(a2[k], a2[n]));
+      sxx_x[k] += mu_h * (u[n] - u[k]);
+      sxy_x[k] += mu_h * (v[n] - v[k]);
+    }
+  }
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 0; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy, n = k + sy;
+      const double mu_h = cx * contact(std::min(a2[k], a2[n]));
+      sxy_y[k] += mu_h * (u[n] - u[k]);
+      syy_y[k] += mu_h * (v[n] - v[k]);
+    }
+  }
+}
+
 struct VelocityParams {
   double dt, gravity, chi, mu_gas, d, rho_grain;
   bool stress;
@@ -487,6 +522,9 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
     effective_stress<true>(g, mat_, ss, gs.p, p_ref_, w, nt);
   } else {
     effective_stress<false>(g, mat_, ss, gs.p, p_ref_, w, nt);
+  }
+  if (scene_.numerics.viscosity_solid > 0.0) {
+    skeleton_viscosity(g, mat_, scene_.numerics.viscosity_solid, ss, w, nt);
   }
   const VelocityParams vp{dt,
                           ph.gravity_m_s2,
