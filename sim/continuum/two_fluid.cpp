@@ -50,6 +50,8 @@ void fill_scalar(const Grid& g, Field& f) {
 TwoFluidWork::TwoFluidWork(const Grid& g)
     : u1(g.make_field()), v1(g.make_field()), E1(g.make_field()), u2(g.make_field()),
       v2(g.make_field()), hx(g.make_field()), hy(g.make_field()), src(g.make_field()),
+      d1(g.make_field()), gpx(g.make_field()), gpy(g.make_field()), uf1(g.make_field()),
+      vf1(g.make_field()),
       sxx_x(g.make_field()), sxy_x(g.make_field()), rep(g.make_field()), sxy_y(g.make_field()), syy_y(g.make_field()),
       fa_x(g.make_field()), fa_y(g.make_field()), fm_x(g.make_field()), fm_y(g.make_field()) {
   for (auto& f : fs_x) f = g.make_field();
@@ -404,6 +406,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
   const double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
   double *u1t = w.u1.data(), *v1t = w.v1.data(), *u2t = w.u2.data(), *v2t = w.v2.data();
   double *hxt = w.hx.data(), *hyt = w.hy.data(), *src = w.src.data();
+  double *d1p = w.d1.data(), *gpxp = w.gpx.data(), *gpyp = w.gpy.data();
   for_rows(g, threads, [&](int j) {
     for (int i = 1; i <= g.nx; ++i) {
       const int k = i + j * sy;
@@ -411,7 +414,10 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
       const double r1 = r1p[k], r2 = a2 * vp.rho_grain;
       const double gpx = (0.5 * (P[k] + P[k + 1]) - 0.5 * (P[k - 1] + P[k])) * idx;
       const double gpy = (0.5 * (P[k] + P[k + sy]) - 0.5 * (P[k - sy] + P[k])) * idy;
+      gpxp[k] = gpx;
+      gpyp[k] = gpy;
       if (a2 < kEmpty) {  // no grains: the gas alone; the solid velocity follows the gas
+        d1p[k] = dt * a1 / r1;
         u1t[k] = u2t[k] = u1[k] - dt * a1 * gpx / r1;
         v1t[k] = v2t[k] = v1[k] - dt * a1 * gpy / r1;
         hxt[k] = hx[k];
@@ -434,6 +440,8 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
       const double r2y = dt * (-a2 * gpy + dsy + K * wy - r2 * vp.gravity);
       const double d1x = ((r2 + M) * r1x + M * r2x) / det, d1y = ((r2 + M) * r1y + M * r2y) / det;
       const double d2x = (M * r1x + (r1 + M) * r2x) / det, d2y = (M * r1y + (r1 + M) * r2y) / det;
+      // The gas velocity's response to a unit pressure gradient acting on both phases.
+      d1p[k] = dt * ((r2 + M) * a1 + M * a2) / det;
       const double U1 = u1[k] + d1x, V1 = v1[k] + d1y, U2 = u2[k] + d2x, V2 = v2[k] + d2y;
       u1t[k] = U1;
       v1t[k] = V1;
@@ -451,6 +459,39 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
   });
 }
 
+// Face velocities of the gas for its Lagrangian stage and pressure work: the mean of the two
+// cells' Eulerian-stage velocities, corrected on interior faces by the difference between the
+// compact pressure gradient across the face and the mean of the cells' central gradients (after
+// Rhie and Chow), with the cells' own response coefficient d1 (inertia, implicit drag, added
+// mass). The method's central gradient alone leaves odd and even cells uncoupled: a bed blown
+// from below would settle into an odd-even pressure pattern. Zero where the pressure is linear.
+void gas_face_velocities(const Grid& g, const GasState& gs, TwoFluidWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double idx = 1.0 / g.dx, idy = 1.0 / g.dy;
+  const double *P = gs.p.data(), *ut = w.u1.data(), *vt = w.v1.data(), *d = w.d1.data();
+  const double *gx = w.gpx.data(), *gy = w.gpy.data();
+  double *uf = w.uf1.data(), *vf = w.vf1.data();
+  auto correction = [&](int k, int n, double compact, const double* central) {
+    return 0.5 * (d[k] + d[n]) * (compact - 0.5 * (central[k] + central[n]));
+  };
+  for_rows(g, threads, [&](int j) {
+    const int row = j * sy;
+    for (int i = 0; i <= g.nx; ++i) {
+      const int k = row + i, n = k + 1;
+      uf[k] = 0.5 * (ut[k] + ut[n]);
+      if (i > 0 && i < g.nx) uf[k] -= correction(k, n, (P[n] - P[k]) * idx, gx);
+    }
+  });
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 0; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const int k = i + j * sy, n = k + sy;
+      vf[k] = 0.5 * (vt[k] + vt[n]);
+      if (j > 0 && j < g.ny) vf[k] -= correction(k, n, (P[n] - P[k]) * idy, gy);
+    }
+  }
+}
+
 // Eulerian stage of the gas energy: rho1 E1~ = rho1 E1 - dt div(alpha1 P V1~) + P dAlpha2 + src,
 // dAlpha2 the solid volume the Lagrangian stage moves into the cell (-P d(alpha1)/dt dt).
 void gas_energy_stage(const Grid& g, const GasState& gs, const SolidState& ss, double dt,
@@ -458,17 +499,17 @@ void gas_energy_stage(const Grid& g, const GasState& gs, const SolidState& ss, d
   const int sy = g.nx + 2;
   const double cx = dt / g.dx, cy = dt / g.dy;
   const double *P = gs.p.data(), *r1 = gs.rho.data(), *E = gs.E.data(), *a2 = ss.alpha.data();
-  const double *ut = w.u1.data(), *vt = w.v1.data(), *src = w.src.data();
+  const double *uf = w.uf1.data(), *vf = w.vf1.data(), *src = w.src.data();
   const double *fax = w.fa_x.data(), *fay = w.fa_y.data();
   double* Et = w.E1.data();
   auto a1p = [&](int k) { return (1.0 - a2[k]) * P[k]; };
   for_rows(g, threads, [&](int j) {
     for (int i = 1; i <= g.nx; ++i) {
       const int k = i + j * sy;
-      const double wr = 0.5 * (a1p(k) + a1p(k + 1)) * (0.5 * (ut[k] + ut[k + 1]));
-      const double wl = 0.5 * (a1p(k - 1) + a1p(k)) * (0.5 * (ut[k - 1] + ut[k]));
-      const double wt = 0.5 * (a1p(k) + a1p(k + sy)) * (0.5 * (vt[k] + vt[k + sy]));
-      const double wb = 0.5 * (a1p(k - sy) + a1p(k)) * (0.5 * (vt[k - sy] + vt[k]));
+      const double wr = 0.5 * (a1p(k) + a1p(k + 1)) * uf[k];
+      const double wl = 0.5 * (a1p(k - 1) + a1p(k)) * uf[k - 1];
+      const double wt = 0.5 * (a1p(k) + a1p(k + sy)) * vf[k];
+      const double wb = 0.5 * (a1p(k - sy) + a1p(k)) * vf[k - sy];
       const double work = -(cx * (wr - wl) + cy * (wt - wb)) + P[k] * net_inflow(fax, fay, k, sy);
       Et[k] = E[k] + (work + src[k]) / r1[k];
     }
@@ -541,12 +582,14 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   fill_gas_velocity(w.u1, w.v1, gs);
   fill_solid_velocity(w.u2, w.v2);
   fill_solid_velocity(w.hx, w.hy);
+  gas_face_velocities(g, gs, w, nt);
 
   const bool limited = scene_.numerics.face_interpolation == FaceInterpolation::minmod;
   auto solid_fluxes = [&]<bool L>() {
     transport_fluxes<L, 5>(g, ss.alpha.data(),
                            {w.u2.data(), w.v2.data(), w.hx.data(), w.hy.data(), ss.T.data()},
-                           w.u2.data(), w.v2.data(), dt, w.fa_x.data(),
+                           MeanFaceVelocity{w.u2.data()}, MeanFaceVelocity{w.v2.data()}, dt,
+                           w.fa_x.data(),
                            {w.fs_x[0].data(), w.fs_x[1].data(), w.fs_x[2].data(), w.fs_x[3].data(),
                             w.fs_x[4].data()},
                            w.fa_y.data(),
@@ -555,8 +598,10 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
                            nt);
   };
   auto gas_fluxes = [&]<bool L>() {
+    const double *uf = w.uf1.data(), *vf = w.vf1.data();
     transport_fluxes<L, 3>(g, gs.rho.data(), {w.u1.data(), w.v1.data(), w.E1.data()},
-                           w.u1.data(), w.v1.data(), dt, w.fm_x.data(),
+                           [uf](int k, int) { return uf[k]; }, [vf](int k, int) { return vf[k]; },
+                           dt, w.fm_x.data(),
                            {w.fg_x[0].data(), w.fg_x[1].data(), w.fg_x[2].data()}, w.fm_y.data(),
                            {w.fg_y[0].data(), w.fg_y[1].data(), w.fg_y[2].data()}, nt);
   };

@@ -50,34 +50,42 @@ inline double face_value(const double* q, int k, int s, double uf, double c) {
 }
 
 // Lagrangian stage at one face: the amount of a density (mass, or solid volume fraction) that
-// crosses the face between k and k + s in dt, per unit cell volume, with the face velocity
-// uf = (vel_k + vel_{k+s}) / 2, and the carried specific quantities that go with it.
+// crosses the face between k and k + s in dt with face velocity uf, per unit cell volume, and the
+// carried specific quantities that go with it.
 template <bool Limited, std::size_t N>
 inline void face_transport(const double* density, const std::array<const double*, N>& carried,
-                           const double* vel, int k, int s, double dt_over_h, double* f_density,
+                           double uf, int k, int s, double dt_over_h, double* f_density,
                            const std::array<double*, N>& f_carried) {
-  const double uf = 0.5 * (vel[k] + vel[k + s]);
   const double c = uf * dt_over_h;
   const double m = face_value<Limited>(density, k, s, uf, c) * c;
   f_density[k] = m;
   for (std::size_t q = 0; q < N; ++q) f_carried[q][k] = m * face_value<Limited>(carried[q], k, s, uf, c);
 }
 
+// Face velocity of the classical method: the mean of the two cells' Eulerian-stage velocities.
+struct MeanFaceVelocity {
+  const double* vel;
+  double operator()(int k, int s) const { return 0.5 * (vel[k] + vel[k + s]); }
+};
+
 // Face transport over the whole grid: x faces i+1/2 (i = 0..nx) of rows 1..ny, and y faces j+1/2
-// (j = 0..ny) of columns 1..nx, face i+1/2 stored at cell i. Boundary faces take donor values: the
-// fictitious cell has no neighbour beyond it to form a slope.
-template <bool Limited, std::size_t N>
+// (j = 0..ny) of columns 1..nx, face i+1/2 stored at cell i; ux(k, 1) and vy(k, sy) give the face
+// velocities. Boundary faces take donor values: the fictitious cell has no neighbour beyond it to
+// form a slope.
+template <bool Limited, std::size_t N, class FaceU, class FaceV>
 void transport_fluxes(const Grid& g, const double* density, const std::array<const double*, N>& q,
-                      const double* u, const double* v, double dt, double* fdx,
+                      const FaceU& ux, const FaceV& vy, double dt, double* fdx,
                       const std::array<double*, N>& fqx, double* fdy,
                       const std::array<double*, N>& fqy, int threads) {
   const int sy = g.nx + 2;
   const double cx = dt / g.dx, cy = dt / g.dy;
   for_rows(g, threads, [&](int j) {
     const int row = j * sy;
-    face_transport<false, N>(density, q, u, row, 1, cx, fdx, fqx);
-    for (int i = 1; i < g.nx; ++i) face_transport<Limited, N>(density, q, u, row + i, 1, cx, fdx, fqx);
-    face_transport<false, N>(density, q, u, row + g.nx, 1, cx, fdx, fqx);
+    face_transport<false, N>(density, q, ux(row, 1), row, 1, cx, fdx, fqx);
+    for (int i = 1; i < g.nx; ++i) {
+      face_transport<Limited, N>(density, q, ux(row + i, 1), row + i, 1, cx, fdx, fqx);
+    }
+    face_transport<false, N>(density, q, ux(row + g.nx, 1), row + g.nx, 1, cx, fdx, fqx);
   });
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int j = 0; j <= g.ny; ++j) {
@@ -85,9 +93,9 @@ void transport_fluxes(const Grid& g, const double* density, const std::array<con
     for (int i = 1; i <= g.nx; ++i) {
       const int k = i + j * sy;
       if (boundary) {
-        face_transport<false, N>(density, q, v, k, sy, cy, fdy, fqy);
+        face_transport<false, N>(density, q, vy(k, sy), k, sy, cy, fdy, fqy);
       } else {
-        face_transport<Limited, N>(density, q, v, k, sy, cy, fdy, fqy);
+        face_transport<Limited, N>(density, q, vy(k, sy), k, sy, cy, fdy, fqy);
       }
     }
   }

@@ -134,7 +134,8 @@ namespace {
 template <bool Limited>
 void lagrange_fluxes_impl(const Grid& g, const GasState& s, double dt, GasWork& w, int threads) {
   transport_fluxes<Limited, 3>(g, s.rho.data(), {w.ut.data(), w.vt.data(), w.Et.data()},
-                               w.ut.data(), w.vt.data(), dt, w.fm_x.data(),
+                               MeanFaceVelocity{w.ut.data()}, MeanFaceVelocity{w.vt.data()}, dt,
+                               w.fm_x.data(),
                                {w.fu_x.data(), w.fv_x.data(), w.fe_x.data()}, w.fm_y.data(),
                                {w.fu_y.data(), w.fv_y.data(), w.fe_y.data()}, threads);
 }
