@@ -585,17 +585,32 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   gas_face_velocities(g, gs, w, nt);
 
   const bool limited = scene_.numerics.face_interpolation == FaceInterpolation::minmod;
+  // The solid carries its velocity, and its displacement and temperature only where the
+  // physics that reads them is on (slots 0-1: u2, v2; then hx, hy; then T2).
+  const bool track_h = ph.effective_stress, track_T = ph.heat_exchange;
+  const int t_slot = track_h ? 4 : 2;
   auto solid_fluxes = [&]<bool L>() {
-    transport_fluxes<L, 5>(g, ss.alpha.data(),
-                           {w.u2.data(), w.v2.data(), w.hx.data(), w.hy.data(), ss.T.data()},
-                           MeanFaceVelocity{w.u2.data()}, MeanFaceVelocity{w.v2.data()}, dt,
-                           w.fa_x.data(),
-                           {w.fs_x[0].data(), w.fs_x[1].data(), w.fs_x[2].data(), w.fs_x[3].data(),
-                            w.fs_x[4].data()},
-                           w.fa_y.data(),
-                           {w.fs_y[0].data(), w.fs_y[1].data(), w.fs_y[2].data(), w.fs_y[3].data(),
-                            w.fs_y[4].data()},
-                           nt);
+    auto run = [&]<std::size_t N>(std::array<const double*, N> q) {
+      std::array<double*, N> fx, fy;
+      for (std::size_t k = 0; k < N; ++k) {
+        fx[k] = w.fs_x[k].data();
+        fy[k] = w.fs_y[k].data();
+      }
+      transport_fluxes<L, N>(g, ss.alpha.data(), q, MeanFaceVelocity{w.u2.data()},
+                             MeanFaceVelocity{w.v2.data()}, dt, w.fa_x.data(), fx, w.fa_y.data(),
+                             fy, nt);
+    };
+    const double *u = w.u2.data(), *v = w.v2.data(), *hx = w.hx.data(), *hy = w.hy.data();
+    const double* T = ss.T.data();
+    if (track_h && track_T) {
+      run(std::array<const double*, 5>{u, v, hx, hy, T});
+    } else if (track_h) {
+      run(std::array<const double*, 4>{u, v, hx, hy});
+    } else if (track_T) {
+      run(std::array<const double*, 3>{u, v, T});
+    } else {
+      run(std::array<const double*, 2>{u, v});
+    }
   };
   auto gas_fluxes = [&]<bool L>() {
     const double *uf = w.uf1.data(), *vf = w.vf1.data();
@@ -636,9 +651,13 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
       const double a2 = a2o + net_inflow(w.fa_x.data(), w.fa_y.data(), k, sy);
       const double q0 = a2o * w.u2.data()[k] + net_inflow(w.fs_x[0].data(), w.fs_y[0].data(), k, sy);
       const double q1 = a2o * w.v2.data()[k] + net_inflow(w.fs_x[1].data(), w.fs_y[1].data(), k, sy);
-      const double q2 = a2o * w.hx.data()[k] + net_inflow(w.fs_x[2].data(), w.fs_y[2].data(), k, sy);
-      const double q3 = a2o * w.hy.data()[k] + net_inflow(w.fs_x[3].data(), w.fs_y[3].data(), k, sy);
-      const double q4 = a2o * ss.T.data()[k] + net_inflow(w.fs_x[4].data(), w.fs_y[4].data(), k, sy);
+      const double q2 =
+          track_h ? a2o * w.hx.data()[k] + net_inflow(w.fs_x[2].data(), w.fs_y[2].data(), k, sy) : 0.0;
+      const double q3 =
+          track_h ? a2o * w.hy.data()[k] + net_inflow(w.fs_x[3].data(), w.fs_y[3].data(), k, sy) : 0.0;
+      const double q4 = track_T ? a2o * ss.T.data()[k] +
+                                      net_inflow(w.fs_x[t_slot].data(), w.fs_y[t_slot].data(), k, sy)
+                                : 0.0;
       const double r1o = gs.rho.data()[k];
       const double r1 = r1o + net_inflow(w.fm_x.data(), w.fm_y.data(), k, sy);
       const double m1u = r1o * w.u1.data()[k] + net_inflow(w.fg_x[0].data(), w.fg_y[0].data(), k, sy);
@@ -661,7 +680,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
       // surface see no jump.
       sn.hx.data()[k] = empty ? w.hx.data()[k] : q2 * inv;
       sn.hy.data()[k] = empty ? w.hy.data()[k] : q3 * inv;
-      sn.T.data()[k] = empty ? T0 : q4 * inv;
+      sn.T.data()[k] = empty || !track_T ? T0 : q4 * inv;
       const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
                         std::abs(U1) + std::abs(V1) < 1e300 &&
                         std::abs(sn.u.data()[k]) + std::abs(sn.v.data()[k]) < 1e300;
