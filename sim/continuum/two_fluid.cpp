@@ -350,37 +350,44 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
   }
 }
 
-// Artificial viscosity of the skeleton, added to the face stresses: on every face
-// tau = mu_v dV2/dn from the two cells across it (compact), mu_v = c rho2f c_s h. Compact
-// differences see the odd-even velocity modes that the face averages of the method miss.
+// Artificial viscosity of the skeleton against odd-even modes, added to the face stresses. On
+// every interior face the compact velocity difference across it, less the mean of the two cells'
+// central differences, drives tau = mu_v (that) / h, mu_v = c rho2f c_s h:
+//   du = (u_n - u_k) - [(u_n - u_{k-1}) + (u_{n+1} - u_k)] / 4.
+// It vanishes for any linear velocity field, so a smooth deformation of the layer (the throw
+// itself) is not damped, and it is largest for the checkerboard that the method's face averages
+// cannot see. rho2f comes from the lighter cell, ramped from the poured packing down to zero at
+// half of it: loose grains in flight have no skeleton, and a nearly empty cell beside a packed
+// one is never driven past stability.
 void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, const SolidState& s,
                         TwoFluidWork& w, int threads) {
   const int sy = g.nx + 2;
   const double *a2 = s.alpha.data(), *u = s.u.data(), *v = s.v.data();
-  const double cx = coefficient * m.rho_grain * m.wave_speed;  // mu_v / (alpha2f h), x faces
-  double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
-  double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
-  // mu_v / h = c rho2f c_s (the spacing cancels the difference's), with rho2f from the lighter
-  // cell so that a nearly empty cell beside a packed one is never driven past stability, ramped
-  // from the poured packing down to zero at half of it: loose grains in flight have no skeleton.
+  const double c = coefficient * m.rho_grain * m.wave_speed;  // mu_v / (alpha2f h)
   const double a_ref = m.alpha_ref;
   auto contact = [a_ref](double a) { return std::clamp(2.0 * a - a_ref, 0.0, a); };
+  auto odd_even = [](const double* q, int k, int st) {
+    const int n = k + st;
+    return (q[n] - q[k]) - 0.25 * ((q[n] - q[k - st]) + (q[n + st] - q[k]));
+  };
+  double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
+  double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int j = 1; j <= g.ny; ++j) {
-    for (int i = 0; i <= g.nx; ++i) {
-      const int k = i + j * sy, n = k + 1;
-      const double mu_h = cx * contact(std::min(a2[k], a2[n]));
-      sxx_x[k] += mu_h * (u[n] - u[k]);
-      sxy_x[k] += mu_h * (v[n] - v[k]);
+    for (int i = 1; i < g.nx; ++i) {
+      const int k = i + j * sy;
+      const double mu_h = c * contact(std::min(a2[k], a2[k + 1]));
+      sxx_x[k] += mu_h * odd_even(u, k, 1);
+      sxy_x[k] += mu_h * odd_even(v, k, 1);
     }
   }
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 0; j <= g.ny; ++j) {
+  for (int j = 1; j < g.ny; ++j) {
     for (int i = 1; i <= g.nx; ++i) {
-      const int k = i + j * sy, n = k + sy;
-      const double mu_h = cx * contact(std::min(a2[k], a2[n]));
-      sxy_y[k] += mu_h * (u[n] - u[k]);
-      syy_y[k] += mu_h * (v[n] - v[k]);
+      const int k = i + j * sy;
+      const double mu_h = c * contact(std::min(a2[k], a2[k + sy]));
+      sxy_y[k] += mu_h * odd_even(u, k, sy);
+      syy_y[k] += mu_h * odd_even(v, k, sy);
     }
   }
 }
@@ -520,17 +527,20 @@ void gas_energy_stage(const Grid& g, const GasState& gs, const SolidState& ss, d
 
 void TwoFluidSolver::fire_source(double xc) {
   const Grid& g = grid_;
-  const double half = 0.5 * charge_side_;
-  const double x0 = xc - half, x1 = xc + half, y0 = 0.0, y1 = charge_side_;
+  // Overlaps in cell units, from the distance to the charge's axis: mirrored cells see the same
+  // numbers bit for bit, so a central charge fires a mirror-symmetric blast.
+  const double half = 0.5 * charge_side_ / g.dx, centre = xc / g.dx;
+  const double top = charge_side_ / g.dy;
   const double R = scene_.gas.R_j_per_kg_k, gm1 = scene_.gas.gamma - 1.0;
   const double e_charge = R * scene_.sources.T_k / gm1;
   GasState& gs = state_.gas;
   for (int j = 1; j <= g.ny; ++j) {
     for (int i = 1; i <= g.nx; ++i) {
-      const double ox = std::min(x1, i * g.dx) - std::max(x0, (i - 1) * g.dx);
-      const double oy = std::min(y1, j * g.dy) - std::max(y0, (j - 1) * g.dy);
+      const double d = std::abs((i - 0.5) - centre);
+      const double ox = std::min(d + 0.5, half) - std::max(d - 0.5, -half);
+      const double oy = std::min(top, static_cast<double>(j)) - (j - 1);
       if (ox <= 0.0 || oy <= 0.0) continue;
-      const double f = ox * oy / (g.dx * g.dy);
+      const double f = std::min(ox, 1.0) * std::min(oy, 1.0);
       const double a1 = 1.0 - state_.solid.alpha(i, j);
       const double r_old = gs.rho(i, j);
       const double ke = 0.5 * (gs.u(i, j) * gs.u(i, j) + gs.v(i, j) * gs.v(i, j));

@@ -98,10 +98,9 @@ struct Numerics {
   // q = rho (c_quadratic |du|^2 + c_linear a |du|), du the cell's velocity jump (see README).
   double viscosity_quadratic = 0.0;
   double viscosity_linear = 0.0;
-  // Artificial viscosity of the granular skeleton (continuum model), from compact velocity
-  // differences across each face: mu_v = c rho2 c_s h, c_s the skeleton's wave speed, where the
-  // grains are in contact. It damps the odd-even (checkerboard) modes that face-averaged stresses
-  // cannot see.
+  // Artificial viscosity of the granular skeleton (continuum model) against odd-even modes:
+  // mu_v = c rho2 c_s h on the part of each face's velocity difference that a linear field does
+  // not have (README), c_s the skeleton's wave speed, where the grains are in contact.
   double viscosity_solid = 0.1;
   int threads = 1;  // OpenMP threads for the cell loops
 };

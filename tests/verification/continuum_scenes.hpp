@@ -111,6 +111,25 @@ struct Ergun {
   }
 };
 
+// The porosity at which Ergun's gradient at superficial velocity U equals the buoyant weight of
+// the grains per unit volume of bed, (1 - eps) (rho_grain - rho) g: where a bed blown above its
+// lifting velocity comes to rest when it expands homogeneously. Bisection on [porosity, 0.99].
+inline double expanded_porosity(const Scene& s, double U, double rho) {
+  const double mu = s.gas.mu_pa_s, d = s.layer.grain_diameter_m;
+  const double w = (s.layer.grain_density_kg_m3 - rho) * s.physics.gravity_m_s2;
+  auto excess = [&](double eps) {  // per unit solid volume fraction: drag - weight
+    const double a2 = 1.0 - eps;
+    return 150.0 * mu * U * a2 / (eps * eps * eps * d * d) + 1.75 * rho * U * U / (eps * eps * eps * d) - w;
+  };
+  double lo = s.layer.porosity, hi = 0.99;
+  if (excess(lo) <= 0.0) return lo;  // below the lifting velocity: the bed keeps its packing
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (excess(mid) > 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 inline Ergun ergun(const Scene& s) {
   const double a2 = 1.0 - s.layer.porosity, a1 = s.layer.porosity, d = s.layer.grain_diameter_m;
   const double H = s.layer.height_m;
