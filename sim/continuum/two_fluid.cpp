@@ -285,7 +285,9 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
   // cell then resists its own compaction, so a one-cell spike of packing (which face averages
   // do not see) is pushed apart.
   double* rep = w.rep.data();
-  for (int k = 0; k < (g.nx + 2) * (g.ny + 2); ++k) {
+  const int cells = (g.nx + 2) * (g.ny + 2);
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int k = 0; k < cells; ++k) {
     rep[k] = a2[k] > kDensestPacking ? -a2[k] * kvol * (a2[k] / kDensestPacking - 1.0) : 0.0;
   }
   // Stress at the face between k and n.
