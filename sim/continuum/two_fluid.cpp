@@ -394,6 +394,20 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
   }
 }
 
+// Face velocity of the solid: the mean of the two cells', except beside a cell without grains,
+// where it is the velocity of the cell that has them. (A grain-free cell's velocity is the gas's,
+// a placeholder: averaged in, the gas blowing out of a bed would drag its surface away.)
+struct SolidFaceVelocity {
+  const double* a2;
+  const double* vel;
+  double operator()(int k, int s) const {
+    const int n = k + s;
+    if (a2[k] < kEmpty) return vel[n];
+    if (a2[n] < kEmpty) return vel[k];
+    return 0.5 * (vel[k] + vel[n]);
+  }
+};
+
 struct VelocityParams {
   double dt, gravity, chi, mu_gas, d, rho_grain;
   bool stress;
@@ -601,6 +615,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   // physics that reads them is on (slots 0-1: u2, v2; then hx, hy; then T2).
   const bool track_h = ph.effective_stress, track_T = ph.heat_exchange;
   const int t_slot = track_h ? 4 : 2;
+  const double* a2_old = ss.alpha.data();
   auto solid_fluxes = [&]<bool L>() {
     auto run = [&]<std::size_t N>(std::array<const double*, N> q) {
       std::array<double*, N> fx, fy;
@@ -608,9 +623,9 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         fx[k] = w.fs_x[k].data();
         fy[k] = w.fs_y[k].data();
       }
-      transport_fluxes<L, N>(g, ss.alpha.data(), q, MeanFaceVelocity{w.u2.data()},
-                             MeanFaceVelocity{w.v2.data()}, dt, w.fa_x.data(), fx, w.fa_y.data(),
-                             fy, nt);
+      transport_fluxes<L, N>(g, ss.alpha.data(), q, SolidFaceVelocity{a2_old, w.u2.data()},
+                             SolidFaceVelocity{a2_old, w.v2.data()}, dt, w.fa_x.data(), fx,
+                             w.fa_y.data(), fy, nt);
     };
     const double *u = w.u2.data(), *v = w.v2.data(), *hx = w.hx.data(), *hy = w.hy.data();
     const double* T = ss.T.data();
