@@ -402,9 +402,9 @@ struct SolidFaceVelocity {
   const double* vel;
   double operator()(int k, int s) const {
     const int n = k + s;
-    if (a2[k] < kEmpty) return vel[n];
-    if (a2[n] < kEmpty) return vel[k];
-    return 0.5 * (vel[k] + vel[n]);
+    const bool empty_k = a2[k] < kEmpty, empty_n = a2[n] < kEmpty;
+    if (empty_k == empty_n) return 0.5 * (vel[k] + vel[n]);  // symmetric in k and n
+    return empty_k ? vel[n] : vel[k];
   }
 };
 
