@@ -114,9 +114,9 @@ ColumnRun run_column(double U, double end_s, double every_s) {
   return r;
 }
 
-// Disabled: the pressure drop matches Ergun (-0.16 % at U = 0.1 m/s, t = 0.1 s) but the bed is not
-// steady: the pressure drop still changes by 1.5 % over the last 10 ms (limit 0.1 %), because the
-// bed's surface sheds grains in bursts (row 18 collects up to 1e-4 solid fraction).
+// Disabled: the pressure drop matches Ergun (-0.92 % at U = 0.1 m/s, t = 0.1 s) but the bed is not
+// steady: the pressure drop still changes by 0.57 % over the last 10 ms (limit 0.1 %), because the
+// bed's surface sheds grains in bursts.
 TEST(ContinuumBedStatics, DISABLED_fixed_bed_pressure_drop_matches_ergun) {
   constexpr double U = 0.1, end = 0.1, every = 0.001;
   const ColumnRun r = run_column(U, end, every);
@@ -149,9 +149,9 @@ TEST(ContinuumBedStatics, DISABLED_fixed_bed_pressure_drop_matches_ergun) {
   EXPECT_LE(std::abs(rel), 0.02);
 }
 
-// Disabled: below U* the bed does not stay at rest. At 0.95 U* the centre of mass rises 0.022 dy
-// (limit 0.02 dy) and bed cells reach 0.13 m/s (limit 1e-3 m/s): the same surface bursts. At
-// 1.05 U* the pressure drop holds at the weight (3224 Pa vs 3092 Pa) while the bed expands.
+// Disabled: below U* the bed does not stay at rest. At 0.95 U* the centre of mass rises 0.020 dy
+// (limit 0.02 dy) and bed cells reach 0.16 m/s (limit 1e-3 m/s): the same surface bursts. At
+// 1.05 U* the pressure drop holds near the weight (3229 Pa vs 3092 Pa) while the bed expands.
 TEST(ContinuumBedStatics, DISABLED_bed_lifts_where_pressure_drop_equals_weight) {
   // U*: Ergun's drop over the layer equals its buoyant weight per unit area (rho at the bed's
   // mean pressure, p0 + W/2). Below it the skeleton carries what the stream does not and nothing
