@@ -114,11 +114,10 @@ ColumnRun run_column(double U, double end_s, double every_s) {
   return r;
 }
 
-// Disabled: the pressure drop matches Ergun (-0.92 % at U = 0.1 m/s, t = 0.1 s) but the bed is not
-// steady: the pressure drop still changes by 0.57 % over the last 10 ms (limit 0.1 %), because the
-// bed's surface sheds grains in bursts.
-TEST(ContinuumBedStatics, DISABLED_fixed_bed_pressure_drop_matches_ergun) {
-  constexpr double U = 0.1, end = 0.1, every = 0.001;
+// The blown bed rings elastically (period ~10 ms, weakly damped): it is steady to 0.1 % only after
+// about 0.2 s, so the run lasts 0.3 s.
+TEST(ContinuumBedStatics, fixed_bed_pressure_drop_matches_ergun) {
+  constexpr double U = 0.1, end = 0.3, every = 0.001;
   const ColumnRun r = run_column(U, end, every);
   ASSERT_TRUE(r.sum.ok);
   const Scene scene = blown_column_scene(U, end);
@@ -150,8 +149,10 @@ TEST(ContinuumBedStatics, DISABLED_fixed_bed_pressure_drop_matches_ergun) {
 }
 
 // Disabled: below U* the bed does not stay at rest. At 0.95 U* the centre of mass rises 0.020 dy
-// (limit 0.02 dy) and bed cells reach 0.16 m/s (limit 1e-3 m/s): the same surface bursts. At
-// 1.05 U* the pressure drop holds near the weight (3229 Pa vs 3092 Pa) while the bed expands.
+// (limit 0.02 dy) and bed cells reach 0.16 m/s (limit 1e-3 m/s): the bed sheds grains at its
+// surface and, run to 0.6 s, it loses its bottom stress (0 Pa, cells at 0.37 m/s): it fluidises
+// below U*. At 1.05 U* the pressure drop holds near the weight (3229 Pa vs 3092 Pa) and the bed
+// expands.
 TEST(ContinuumBedStatics, DISABLED_bed_lifts_where_pressure_drop_equals_weight) {
   // U*: Ergun's drop over the layer equals its buoyant weight per unit area (rho at the bed's
   // mean pressure, p0 + W/2). Below it the skeleton carries what the stream does not and nothing
