@@ -1,0 +1,116 @@
+// The pinblast command line as a user meets it: the real binary, real files, its exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "interfaces/scene/scene_yaml.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+// Runs `pinblast ARGS`, capturing stderr; the exit code as the shell sees it.
+Result run_cli(const std::string& args, const fs::path& dir) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = std::string(PINBLAST_CLI) + " " + args + " > /dev/null 2> " + err.string();
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pinblast_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  fs::path dir_;
+};
+
+const char* kSmallSod = R"(model: gas
+domain: {length_m: 1.0, height_m: 0.01, thickness_m: 1.0}
+grid: {nx: 100, ny: 1}
+time: {end_s: 0.05, courant: 0.4, output_every_s: 0.025}
+boundaries: {left: outflow, right: outflow, bottom: wall, top: wall}
+initial:
+  gas: {rho_kg_m3: 1.0, p_pa: 1.0}
+  regions:
+    - {box_m: [0.5, 0.0, 1.0, 0.01], gas: {rho_kg_m3: 0.125, p_pa: 0.1}}
+)";
+
+}  // namespace
+
+TEST_F(Cli, run_writes_every_output_and_exits_zero) {
+  const fs::path scene = write("sod.yaml", kSmallSod);
+  const fs::path out = dir_ / "out";
+  const Result r = run_cli("run " + scene.string() + " --out " + out.string(), dir_);
+  EXPECT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"scene.yaml", "series.csv", "final.csv", "fields/run.pvd", "fields/000000.vtr"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  // The resolved scene reruns to the same scene.
+  EXPECT_EQ(pinblast::emit_scene(pinblast::load_scene((out / "scene.yaml").string())),
+            pinblast::emit_scene(pinblast::load_scene(scene.string())));
+}
+
+TEST_F(Cli, bad_input_exits_two_with_file_line_and_key) {
+  const fs::path scene = write("bad.yaml", std::string(kSmallSod) + "grid2: {nx: 3}\n");
+  const Result r = run_cli("run " + scene.string(), dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(scene.string() + ":10:1: grid2: unknown key"), std::string::npos) << r.err;
+  EXPECT_EQ(run_cli("run " + (dir_ / "missing.yaml").string(), dir_).code, 2);
+  EXPECT_EQ(run_cli("run " + scene.string() + " --set grid.nx=0", dir_).code, 2);
+  EXPECT_EQ(run_cli("frobnicate", dir_).code, 2);
+}
+
+TEST_F(Cli, numerical_failure_exits_three_and_keeps_the_last_good_state) {
+  const fs::path scene = write("sod.yaml", kSmallSod);
+  const fs::path out = dir_ / "out";
+  const Result r =
+      run_cli("run " + scene.string() + " --set time.courant=5 --out " + out.string(), dir_);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("numerical failure at t = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cell ("), std::string::npos) << r.err;
+  std::ifstream in(out / "final.csv");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  EXPECT_FALSE(text.empty());
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  EXPECT_EQ(text.find("inf"), std::string::npos);
+}
+
+TEST_F(Cli, help_lists_the_run_command) {
+  const fs::path outp = dir_ / "help.txt";
+  const std::string cmd = std::string(PINBLAST_CLI) + " --help > " + outp.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(outp);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("pinblast run SCENE"), std::string::npos);
+}
