@@ -3,6 +3,8 @@ add_library(pinblast_sim
   gas/large_particles.cpp
   gas/initial.cpp
   continuum/two_fluid.cpp
+  particles/collisions.cpp
+  particles/remap.cpp
   run.cpp
 )
 target_include_directories(pinblast_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,197 @@
+// Collisions of the particle model (the seed's section 2): inelastic collisions of smooth spheres
+// with one another and with the tray's walls, applied after the particles have moved in a step.
+//
+// Pair i, j (discs in the x-y plane), d = |x_j - x_i|, n = (x_j - x_i)/d, w = V_j - V_i:
+// they collide when they overlap at the end of the step and approach,
+//
+//   d < R_i + R_j   and   w_n = w.n < 0.
+//
+// Momentum is exchanged along n only (smooth spheres: tangential velocities unchanged), the normal
+// relative velocity becoming -e w_n, e the restitution coefficient. With mu = m_i m_j/(m_i + m_j):
+//
+//   J = -(1 + e) mu w_n                          impulse on j along n, -J on i
+//   V_i' = V_i - J/m_i n,   V_j' = V_j + J/m_j n  (m_i V_i + m_j V_j unchanged)
+//   w_n' = -e w_n,          Delta KE = -(1 - e^2) mu w_n^2 / 2
+//
+// and the overlap delta = R_i + R_j - d is removed along n, each moved inversely to its mass so
+// the centre of mass stays:
+//
+//   x_i' = x_i - delta m_j/(m_i + m_j) n,   x_j' = x_j + delta m_i/(m_i + m_j) n.
+//
+// An overlapping pair that already recedes (w_n >= 0) is left as it is: it separates by itself,
+// and moving it would displace mass with no momentum to show for it. Coincident centres (d = 0)
+// take n = (1, 0).
+//
+// Walls: the sides of the box [0, L] x [0, H], each a wall or open; the left and right walls
+// stand only below a height (the layer's surface: impenetrable below, open above, as the
+// continuum model's outflow sides). A disc that crosses a wall is put back touching it, and its
+// normal velocity, if it still points into the wall, becomes -e_wall times itself. A wall acts on
+// the particles whose centre is below its top; above, they leave. Particles whose centre is
+// outside the box have left through an open side: remove_escaped takes them out.
+//
+// Detection: a uniform cell list of cells no smaller than the largest diameter, built by a
+// counting sort into flat arrays, each pair tested once (its own cell and the 4 forward
+// neighbours): O(N) per step. The seed's exhaustive pair search, O(N^2), is kept as the reference;
+// both find the same set of overlapping pairs, returned sorted by (i, j), i < j.
+//
+// Resolution of many simultaneous contacts: pairs are processed one after another in (i, j)
+// order, each seeing the velocities and positions its predecessors left (Gauss-Seidel). Every pair
+// conserves momentum and loses energy, so the sweep does; the order is fixed, so the result does
+// not depend on how the pairs were found. A sweep leaves some overlaps in dense clusters (a
+// separation can push a third particle into a neighbour); `sweeps` repeats detection, pairs and
+// walls that many times per step. One sweep (default) is the seed's single pass: the remaining
+// overlaps are taken up in the next steps. The walls come last in every sweep, so no particle
+// ends a step beyond a wall.
+#pragma once
+
+#include <cmath>
+#include <compare>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "sim/core/scene.hpp"
+#include "sim/particles/particles.hpp"
+
+namespace pinblast {
+
+enum class BoxSide { wall, open };
+
+struct ParticleBox {
+  double length = 1.0;  // L, x extent
+  double height = 0.5;  // H, y extent (y up)
+  BoxSide left = BoxSide::wall, right = BoxSide::wall, bottom = BoxSide::wall, top = BoxSide::open;
+  // The left and right walls stand below these heights; infinity: the whole side.
+  double left_wall_top = std::numeric_limits<double>::infinity();
+  double right_wall_top = std::numeric_limits<double>::infinity();
+};
+
+enum class PairSearch {
+  cell_list,   // O(N)
+  exhaustive,  // O(N^2), the seed's; the reference
+};
+
+struct CollisionOptions {
+  double restitution = 0.6;       // e of particle-particle collisions
+  double wall_restitution = 0.6;  // e of particle-wall collisions
+  int sweeps = 1;                 // detection + pairs + walls per step (>= 1)
+  PairSearch search = PairSearch::cell_list;
+};
+
+// The box of a scene, as the continuum model treats its solid: a `wall` side is a wall (a gas
+// distributor at the bottom is one for grains); an `outflow` left or right side is a wall below
+// the layer's surface and open above; an `outflow` bottom or top is open.
+ParticleBox particle_box(const Scene& scene);
+// Both restitution coefficients from the layer's material.
+CollisionOptions collision_options(const LayerSpec& layer);
+
+struct ParticlePair {
+  int i, j;  // i < j
+  auto operator<=>(const ParticlePair&) const = default;
+};
+
+// The one overlap predicate of both searches, so that they agree bit for bit: (dx, dy) the
+// separation of the centres (either sign), rsum the sum of the radii.
+inline bool overlaps(double dx, double dy, double rsum) { return dx * dx + dy * dy < rsum * rsum; }
+
+// Collides particles i and j if they overlap and approach (the equations above); returns whether
+// they did.
+inline bool collide_pair(Particles& p, int i, int j, double e) {
+  const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
+  const double rsum = p.radius[i] + p.radius[j];
+  const double d2 = dx * dx + dy * dy;
+  if (!(d2 < rsum * rsum)) return false;
+  const double d = std::sqrt(d2);
+  const double nx = d > 0.0 ? dx / d : 1.0, ny = d > 0.0 ? dy / d : 0.0;
+  const double wn = (p.u[j] - p.u[i]) * nx + (p.v[j] - p.v[i]) * ny;
+  if (!(wn < 0.0)) return false;
+  // Both the impulse and the separation split with the same weights, m_j/M for i and m_i/M for j:
+  // J/m_i = -(1 + e) w_n m_j/M, and m_i (m_j/M) = m_j (m_i/M) is what keeps momentum and the centre
+  // of mass.
+  const double total = p.mass[i] + p.mass[j];
+  const double wi = p.mass[j] / total, wj = p.mass[i] / total;
+  const double k = (1.0 + e) * wn;  // < 0
+  p.u[i] += k * wi * nx;
+  p.v[i] += k * wi * ny;
+  p.u[j] -= k * wj * nx;
+  p.v[j] -= k * wj * ny;
+  const double overlap = rsum - d;
+  p.x[i] -= overlap * wi * nx;
+  p.y[i] -= overlap * wi * ny;
+  p.x[j] += overlap * wj * nx;
+  p.y[j] += overlap * wj * ny;
+  return true;
+}
+
+// One coordinate against a wall at w, the inside at larger (Low) or smaller (!Low) values: put the
+// disc back touching it and reflect the normal velocity if it points into the wall.
+template <bool Low>
+inline bool wall_contact(double& q, double& vq, double r, double w, double e) {
+  const bool crossed = Low ? q - r < w : q + r > w;
+  if (!crossed) return false;
+  q = Low ? w + r : w - r;
+  if (Low ? vq < 0.0 : vq > 0.0) vq = -e * vq;
+  return true;
+}
+
+// The overlapping pairs by the seed's exhaustive search, sorted by (i, j): the reference.
+void find_pairs_exhaustive(const Particles& p, std::vector<ParticlePair>& out);
+
+// Uniform cell list over the box; particles outside it are counted in the nearest boundary cell,
+// which keeps every contact between neighbouring cells. Buffers only grow: once they have held a
+// configuration, rebuilding for one no larger does not allocate.
+class CellList {
+ public:
+  // The overlapping pairs for the current positions, sorted by (i, j).
+  void find_pairs(const Particles& p, const ParticleBox& box, std::vector<ParticlePair>& out);
+
+  [[nodiscard]] int nx() const { return nx_; }
+  [[nodiscard]] int ny() const { return ny_; }
+
+ private:
+  void build(const Particles& p, const ParticleBox& box);
+  void emit_pairs();
+  void sort_pairs(std::size_t n, std::vector<ParticlePair>& out);
+
+  int nx_ = 0, ny_ = 0;
+  std::vector<int> start_;            // first sorted slot of each cell, ncells + 1
+  std::vector<int> cell_;             // cell of each particle
+  std::vector<int> index_;            // particle of each sorted slot
+  std::vector<double> xs_, ys_, rs_;  // positions and radii in sorted order: contiguous reads
+  std::vector<ParticlePair> found_;   // pairs in cell order
+  std::vector<int> first_;            // counting sort of the pairs by i
+};
+
+struct CollisionCounts {
+  long pairs = 0;       // overlapping pairs found, over all sweeps
+  long collisions = 0;  // pairs collided
+  long wall_hits = 0;   // particle-wall contacts
+};
+
+// Collides the pairs in the given order; returns how many collided.
+long collide_pairs(Particles& p, const std::vector<ParticlePair>& pairs, double e);
+// Every wall of the box against every particle; returns the contacts.
+long collide_walls(Particles& p, const ParticleBox& box, double e);
+// Takes out the particles whose centre has left the box (through an open side), keeping the order
+// of the others; returns their mass.
+double remove_escaped(Particles& p, const ParticleBox& box);
+
+// The collision stage of a step. Owns its buffers: after the first step, a step with no more
+// particles than an earlier one, and no more overlapping pairs than it or than two per particle,
+// does not allocate.
+class CollisionStage {
+ public:
+  CollisionStage(const ParticleBox& box, const CollisionOptions& options);
+  CollisionCounts apply(Particles& p);
+
+  [[nodiscard]] const ParticleBox& box() const { return box_; }
+  [[nodiscard]] const CollisionOptions& options() const { return options_; }
+
+ private:
+  ParticleBox box_;
+  CollisionOptions options_;
+  CellList cells_;
+  std::vector<ParticlePair> pairs_;
+};
+
+}  // namespace pinblast

@@ -1,0 +1,48 @@
+// State of the discrete particle model (the seed's section 2): the transported mass as individual
+// spherical grains moving in the x-y plane of the tray. A grain is a disc of radius R in the plane
+// for contact and a sphere for mass,
+//
+//   m = 4/3 pi R^3 rho2^0.
+//
+// Structure of arrays: the stages loop over one quantity of every particle at a time, and the
+// collision search reads only x, y and radius.
+#pragma once
+
+#include <cassert>
+#include <cstddef>
+#include <numbers>
+#include <vector>
+
+namespace pinblast {
+
+struct Particles {
+  std::vector<double> x, y;    // centre, m
+  std::vector<double> u, v;    // velocity, m/s
+  std::vector<double> mass;    // kg
+  std::vector<double> radius;  // m
+
+  [[nodiscard]] std::size_t size() const {
+    assert(y.size() == x.size() && u.size() == x.size() && v.size() == x.size() &&
+           mass.size() == x.size() && radius.size() == x.size());
+    return x.size();
+  }
+
+  void reserve(std::size_t n) {
+    for (auto* q : {&x, &y, &u, &v, &mass, &radius}) q->reserve(n);
+  }
+
+  void add(double x_m, double y_m, double u_m_s, double v_m_s, double mass_kg, double radius_m) {
+    x.push_back(x_m);
+    y.push_back(y_m);
+    u.push_back(u_m_s);
+    v.push_back(v_m_s);
+    mass.push_back(mass_kg);
+    radius.push_back(radius_m);
+  }
+};
+
+inline double sphere_mass(double radius, double density) {
+  return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * density;
+}
+
+}  // namespace pinblast

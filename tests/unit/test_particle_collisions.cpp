@@ -1,0 +1,447 @@
+// Properties of the particle model's collision stage (sim/particles/collisions.hpp): each pair
+// collision conserves momentum and loses exactly the energy restitution takes, leaves the pair
+// touching with its centre of mass in place; the cell list finds exactly the seed's exhaustive
+// pairs; walls hold every particle below the layer's surface and open sides let them go; and a
+// step allocates nothing once its buffers are sized.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "sim/particles/collisions.hpp"
+
+// Every allocation of the program, counted, so that a test can state that a step makes none.
+// Kept out of line: inlined, GCC would see free() on memory from operator new and warn.
+namespace {
+long g_allocations = 0;
+}  // namespace
+
+[[gnu::noinline]] void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* q = std::malloc(size > 0 ? size : 1)) return q;
+  throw std::bad_alloc();
+}
+[[gnu::noinline]] void operator delete(void* q) noexcept { std::free(q); }
+[[gnu::noinline]] void operator delete(void* q, std::size_t) noexcept { std::free(q); }
+
+namespace pinblast {
+namespace {
+
+using Vec = std::array<double, 2>;
+
+ParticleBox open_box(double length, double height) {
+  ParticleBox b;
+  b.length = length;
+  b.height = height;
+  b.left = b.right = b.bottom = b.top = BoxSide::open;
+  return b;
+}
+
+CollisionStage pair_stage(double e) {
+  CollisionOptions o;
+  o.restitution = o.wall_restitution = e;
+  return CollisionStage(open_box(10.0, 10.0), o);
+}
+
+double kinetic_energy(const Particles& p) {
+  double ke = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    ke += 0.5 * p.mass[k] * (p.u[k] * p.u[k] + p.v[k] * p.v[k]);
+  }
+  return ke;
+}
+
+Vec momentum(const Particles& p) {
+  Vec m{0.0, 0.0};
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    m[0] += p.mass[k] * p.u[k];
+    m[1] += p.mass[k] * p.v[k];
+  }
+  return m;
+}
+
+// The scale of momentum round-off: sum of m |V|.
+double momentum_scale(const Particles& p) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) s += p.mass[k] * std::hypot(p.u[k], p.v[k]);
+  return s;
+}
+
+// Two overlapping discs at 5 + (0, 0) and 5 + offset; collides them once and checks momentum,
+// the energy lost, the normal relative velocity after, and the tangential velocities.
+void expect_pair_collision(double m1, double m2, double e, Vec offset, Vec v1, Vec v2) {
+  Particles p;
+  p.add(5.0, 5.0, v1[0], v1[1], m1, 0.4);
+  p.add(5.0 + offset[0], 5.0 + offset[1], v2[0], v2[1], m2, 0.6);
+  const double d = std::hypot(offset[0], offset[1]);
+  ASSERT_LT(d, 1.0);
+  const Vec n{offset[0] / d, offset[1] / d}, t{-n[1], n[0]};
+  auto dot = [](Vec a, Vec b) { return a[0] * b[0] + a[1] * b[1]; };
+  const double wn = dot({v2[0] - v1[0], v2[1] - v1[1]}, n);
+  ASSERT_LT(wn, 0.0);
+  const double mu = m1 * m2 / (m1 + m2);
+  const double expected_loss = 0.5 * (1.0 - e * e) * mu * wn * wn;
+  const double ke = kinetic_energy(p), scale = momentum_scale(p);
+  const Vec mom = momentum(p);
+
+  const CollisionCounts c = pair_stage(e).apply(p);
+  EXPECT_EQ(c.collisions, 1);
+
+  const Vec mom2 = momentum(p);
+  EXPECT_LE(std::abs(mom2[0] - mom[0]), 1e-14 * scale);
+  EXPECT_LE(std::abs(mom2[1] - mom[1]), 1e-14 * scale);
+  // Relative to the loss; for e = 1 (no loss) relative to the energy.
+  const double loss = ke - kinetic_energy(p);
+  EXPECT_LE(std::abs(loss - expected_loss), 1e-12 * (expected_loss > 0.0 ? expected_loss : ke))
+      << "m " << m1 << ", " << m2 << " e " << e;
+  const Vec w1{p.u[0], p.v[0]}, w2{p.u[1], p.v[1]};
+  EXPECT_NEAR(dot({w2[0] - w1[0], w2[1] - w1[1]}, n), -e * wn, 1e-14 * std::abs(wn));
+  // Round-off relative to the pair's velocities (one of them may be at rest).
+  const double speed = std::max(std::hypot(v1[0], v1[1]), std::hypot(v2[0], v2[1]));
+  EXPECT_NEAR(dot(w1, t), dot(v1, t), 1e-14 * speed);
+  EXPECT_NEAR(dot(w2, t), dot(v2, t), 1e-14 * speed);
+}
+
+constexpr std::array<std::array<double, 2>, 3> kMasses{{{1.0, 1.0}, {1.0, 3.0}, {2.5, 0.4}}};
+constexpr std::array<double, 3> kRestitutions{0.0, 0.6, 1.0};
+
+TEST(ParticleCollisions, head_on_collision_conserves_momentum_and_loses_energy_by_restitution) {
+  // Velocities along the line of centres, which is not a grid axis.
+  const Vec n{0.6, 0.8};
+  for (const auto& m : kMasses) {
+    for (double e : kRestitutions) {
+      expect_pair_collision(m[0], m[1], e, {0.9 * n[0], 0.9 * n[1]}, {2.0 * n[0], 2.0 * n[1]},
+                            {-1.0 * n[0], -1.0 * n[1]});
+      // The lighter or heavier one at rest.
+      expect_pair_collision(m[0], m[1], e, {0.9 * n[0], 0.9 * n[1]}, {3.0 * n[0], 3.0 * n[1]},
+                            {0.0, 0.0});
+    }
+  }
+}
+
+TEST(ParticleCollisions, oblique_collision_keeps_tangential_velocity) {
+  for (const auto& m : kMasses) {
+    for (double e : kRestitutions) {
+      expect_pair_collision(m[0], m[1], e, {0.45, 0.7}, {1.5, -0.3}, {-0.7, -0.4});
+      expect_pair_collision(m[0], m[1], e, {-0.8, 0.1}, {0.2, 2.0}, {1.1, -1.3});
+    }
+  }
+}
+
+TEST(ParticleCollisions, separated_pair_just_touches_and_centre_of_mass_stays) {
+  for (const auto& m : kMasses) {
+    for (double e : kRestitutions) {
+      Particles p;
+      p.add(5.0, 5.0, 1.0, 0.5, m[0], 0.3);
+      p.add(5.35, 5.4, -0.5, -0.2, m[1], 0.6);
+      const double cx = (m[0] * p.x[0] + m[1] * p.x[1]) / (m[0] + m[1]);
+      const double cy = (m[0] * p.y[0] + m[1] * p.y[1]) / (m[0] + m[1]);
+      const Vec x1{p.x[0], p.y[0]}, x2{p.x[1], p.y[1]};
+      ASSERT_EQ(pair_stage(e).apply(p).collisions, 1);
+      EXPECT_NEAR(std::hypot(p.x[1] - p.x[0], p.y[1] - p.y[0]), 0.9, 1e-14 * 5.0);
+      EXPECT_NEAR((m[0] * p.x[0] + m[1] * p.x[1]) / (m[0] + m[1]), cx, 1e-15 * 5.0);
+      EXPECT_NEAR((m[0] * p.y[0] + m[1] * p.y[1]) / (m[0] + m[1]), cy, 1e-15 * 5.0);
+      // Moved inversely to mass, along the line of centres (which stays where it was).
+      const double s1 = std::hypot(p.x[0] - x1[0], p.y[0] - x1[1]);
+      const double s2 = std::hypot(p.x[1] - x2[0], p.y[1] - x2[1]);
+      EXPECT_NEAR(m[0] * s1, m[1] * s2, 1e-12 * m[0] * s1);
+      const double cross =
+          (x2[0] - x1[0]) * (p.y[1] - p.y[0]) - (x2[1] - x1[1]) * (p.x[1] - p.x[0]);
+      EXPECT_NEAR(cross, 0.0, 1e-14);
+    }
+  }
+}
+
+TEST(ParticleCollisions, receding_pair_is_not_collided) {
+  // Overlapping and separating; and overlapping and sliding (w.n = 0 exactly).
+  for (const Vec& v2 : {Vec{1.5, 0.3}, Vec{1.0, -3.0}}) {
+    Particles p;
+    p.add(5.0, 5.0, 1.0, 2.0, 1.0, 0.5);
+    p.add(5.8, 5.0, v2[0], v2[1], 2.0, 0.5);
+    const Particles before = p;
+    const CollisionCounts c = pair_stage(0.6).apply(p);
+    EXPECT_EQ(c.pairs, 1);
+    EXPECT_EQ(c.collisions, 0);
+    EXPECT_EQ(p.x, before.x);
+    EXPECT_EQ(p.y, before.y);
+    EXPECT_EQ(p.u, before.u);
+    EXPECT_EQ(p.v, before.v);
+  }
+}
+
+// n particles with radii in [r_min, r_max] at random positions in a 2:1 box sized for the given
+// packing fraction (sum of pi R^2 over the area), velocities uniform in [-speed, speed].
+Particles random_particles(int n, double r_min, double r_max, double packing, double speed,
+                           unsigned seed, ParticleBox& box) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> r(n);
+  double area = 0.0;
+  for (double& q : r) {
+    q = r_min + (r_max - r_min) * unit(rng);
+    area += std::numbers::pi * q * q;
+  }
+  box.length = std::sqrt(2.0 * area / packing);
+  box.height = 0.5 * box.length;
+  Particles p;
+  for (int k = 0; k < n; ++k) {
+    p.add(box.length * unit(rng), box.height * unit(rng), speed * (2.0 * unit(rng) - 1.0),
+          speed * (2.0 * unit(rng) - 1.0), sphere_mass(r[k], 2650.0), r[k]);
+  }
+  return p;
+}
+
+TEST(ParticleCollisions, cell_list_finds_the_same_pairs_as_exhaustive_search) {
+  for (int n : {1000, 2500, 5000}) {
+    for (unsigned seed : {1u, 2u, 3u}) {
+      ParticleBox box = open_box(1.0, 1.0);
+      // Radii over a factor of five, dense enough for about one overlap per particle.
+      Particles p = random_particles(n, 2e-4, 1e-3, 0.5, 0.0, seed + 17u * n, box);
+      CellList cells;
+      std::vector<ParticlePair> found, reference;
+      cells.find_pairs(p, box, found);
+      // A tenth of the particles each onto cell edges, cell corners, the domain's edges and
+      // corners, and just outside it (leaving through an open side); the largest radius and so
+      // the cells stay as they were.
+      const double wx = box.length / cells.nx(), wy = box.height / cells.ny();
+      std::mt19937 rng(seed);
+      std::uniform_int_distribution<int> ix(0, cells.nx()), iy(0, cells.ny());
+      const double length = box.length, height = box.height;
+      for (int k = 0; k < n; ++k) {
+        const bool low = k % 20 < 10;
+        double& x = p.x[k];
+        double& y = p.y[k];
+        switch (k % 10) {
+          case 0:
+            x = ix(rng) * wx;
+            break;
+          case 1:
+            y = iy(rng) * wy;
+            break;
+          case 2:
+            x = ix(rng) * wx;
+            y = iy(rng) * wy;
+            break;
+          case 3:
+            x = low ? 0.0 : length;
+            break;
+          case 4:
+            y = low ? 0.0 : height;
+            break;
+          case 5:
+            x = low ? 0.0 : length;
+            y = k % 40 < 20 ? 0.0 : height;
+            break;
+          case 6:
+            x = low ? -0.7 * p.radius[k] : length + 0.7 * p.radius[k];
+            break;
+          case 7:
+            y = height + 0.5 * p.radius[k];
+            break;
+          default:
+            break;
+        }
+      }
+      cells.find_pairs(p, box, found);
+      find_pairs_exhaustive(p, reference);
+      ASSERT_GT(reference.size(), static_cast<std::size_t>(n / 2));
+      std::sort(found.begin(), found.end());
+      std::sort(reference.begin(), reference.end());
+      EXPECT_EQ(found, reference) << n << " particles, seed " << seed;
+      EXPECT_TRUE(
+          std::all_of(found.begin(), found.end(), [](const ParticlePair& q) { return q.i < q.j; }));
+      std::printf("%d particles, seed %u: %zu pairs, %d x %d cells\n", n, seed, found.size(),
+                  cells.nx(), cells.ny());
+    }
+  }
+}
+
+TEST(ParticleCollisions, cell_list_and_exhaustive_search_step_identically) {
+  ParticleBox box;
+  Particles a = random_particles(2000, 5e-4, 1e-3, 0.5, 2.0, 7u, box);
+  box.top = BoxSide::wall;
+  Particles b = a;
+  CollisionOptions o;
+  o.sweeps = 3;
+  CollisionStage cell_list(box, o);
+  o.search = PairSearch::exhaustive;
+  CollisionStage exhaustive(box, o);
+  const CollisionCounts ca = cell_list.apply(a), cb = exhaustive.apply(b);
+  EXPECT_GT(ca.collisions, 100);
+  EXPECT_EQ(ca.pairs, cb.pairs);
+  EXPECT_EQ(ca.collisions, cb.collisions);
+  EXPECT_EQ(ca.wall_hits, cb.wall_hits);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.v, b.v);
+}
+
+TEST(ParticleCollisions, many_contacts_conserve_momentum_and_never_gain_energy) {
+  ParticleBox box;
+  Particles p = random_particles(3000, 5e-4, 1e-3, 0.5, 2.0, 11u, box);
+  box.left = box.right = box.bottom = box.top = BoxSide::open;  // walls would take momentum
+  const Vec mom = momentum(p);
+  const double ke = kinetic_energy(p), scale = momentum_scale(p);
+  CollisionOptions o;
+  o.sweeps = 4;
+  const CollisionCounts c = CollisionStage(box, o).apply(p);
+  EXPECT_GT(c.collisions, 1000);
+  const Vec mom2 = momentum(p);
+  EXPECT_LE(std::abs(mom2[0] - mom[0]), 1e-14 * scale);
+  EXPECT_LE(std::abs(mom2[1] - mom[1]), 1e-14 * scale);
+  EXPECT_LT(kinetic_energy(p), ke);
+  std::printf("%ld collisions, kinetic energy %.4g -> %.4g\n", c.collisions, ke, kinetic_energy(p));
+}
+
+TEST(ParticleCollisions, wall_reflects_normal_velocity_and_keeps_particle_inside) {
+  ParticleBox box;
+  box.length = 2.0;
+  box.height = 1.0;
+  box.left = box.right = box.bottom = box.top = BoxSide::wall;
+  const double e = 0.6, r = 0.1;
+  Particles p;
+  p.add(0.05, 0.5, -3.0, 0.7, 1.0, r);   // into the left wall
+  p.add(1.97, 0.5, 3.0, -0.2, 1.0, r);   // right
+  p.add(1.0, -0.02, 0.4, -2.0, 1.0, r);  // bottom, centre already beyond
+  p.add(1.0, 0.95, -0.1, 1.5, 1.0, r);   // top
+  p.add(0.02, 0.2, 0.5, 0.0, 1.0, r);    // in the left wall but leaving it: put back only
+  CollisionOptions o;
+  o.restitution = o.wall_restitution = e;
+  const CollisionCounts c = CollisionStage(box, o).apply(p);
+  EXPECT_EQ(c.wall_hits, 5);
+  EXPECT_EQ(p.x[0], r);
+  EXPECT_EQ(p.u[0], 3.0 * e);
+  EXPECT_EQ(p.v[0], 0.7);
+  EXPECT_DOUBLE_EQ(p.x[1], 2.0 - r);
+  EXPECT_EQ(p.u[1], -3.0 * e);
+  EXPECT_EQ(p.v[1], -0.2);
+  EXPECT_EQ(p.y[2], r);
+  EXPECT_EQ(p.v[2], 2.0 * e);
+  EXPECT_EQ(p.u[2], 0.4);
+  EXPECT_DOUBLE_EQ(p.y[3], 1.0 - r);
+  EXPECT_EQ(p.v[3], -1.5 * e);
+  EXPECT_EQ(p.x[4], r);
+  EXPECT_EQ(p.u[4], 0.5);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    EXPECT_GE(p.x[k] - r, 0.0);
+    EXPECT_LE(p.x[k] + r, 2.0 + 1e-15);
+    EXPECT_GE(p.y[k] - r, 0.0);
+    EXPECT_LE(p.y[k] + r, 1.0 + 1e-15);
+  }
+}
+
+TEST(ParticleCollisions, no_particle_crosses_a_wall_below_the_layer_surface) {
+  // The tray: bottom wall, side walls up to the layer's surface, open above and at the top.
+  // Grains thrown in every direction at up to 5 diameters per step, under gravity.
+  ParticleBox box;
+  Particles p = random_particles(3000, 1e-3, 2e-3, 0.3, 20.0, 5u, box);
+  box.left = box.right = box.bottom = BoxSide::wall;
+  box.top = BoxSide::open;
+  box.left_wall_top = box.right_wall_top = 0.4 * box.height;
+  CollisionStage stage(box, CollisionOptions{});
+  const double dt = 5e-4, g = 9.81;
+  long wall_hits = 0, left_sides = 0;
+  double mass_out = 0.0;
+  for (int step = 0; step < 400; ++step) {
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      p.v[k] -= g * dt;
+      p.x[k] += p.u[k] * dt;
+      p.y[k] += p.v[k] * dt;
+    }
+    wall_hits += stage.apply(p).wall_hits;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const double r = p.radius[k];
+      ASSERT_GE(p.y[k] - r, 0.0) << "step " << step;
+      if (p.y[k] < box.left_wall_top) {
+        ASSERT_GE(p.x[k] - r, 0.0) << "step " << step;
+        ASSERT_LE(p.x[k] + r, box.length + 1e-15) << "step " << step;
+      } else {
+        left_sides += p.x[k] < 0.0 || p.x[k] > box.length;
+      }
+    }
+    mass_out += remove_escaped(p, box);
+  }
+  EXPECT_GT(wall_hits, 1000);
+  EXPECT_GT(left_sides, 10);  // the sides are open above the surface
+  std::printf("%ld wall contacts, %ld left by the sides above the surface, %zu remain\n", wall_hits,
+              left_sides, p.size());
+  EXPECT_GT(mass_out, 0.0);
+}
+
+TEST(ParticleCollisions, open_side_lets_particles_leave) {
+  ParticleBox box;
+  box.length = 2.0;
+  box.height = 1.0;
+  box.left = BoxSide::open;
+  box.right = BoxSide::wall;
+  box.right_wall_top = 0.5;
+  box.top = BoxSide::open;
+  const double r = 0.05;
+  Particles p;
+  p.add(-0.01, 0.2, -1.0, 0.0, 1.0, r);  // through the open left side
+  p.add(2.01, 0.7, 1.0, 0.3, 2.0, r);    // right, above the wall's top
+  p.add(2.01, 0.3, 1.0, 0.3, 4.0, r);    // right, below it: stays
+  p.add(1.0, 1.02, 0.0, 2.0, 8.0, r);    // through the open top
+  const Particles before = p;
+  const CollisionCounts c = CollisionStage(box, CollisionOptions{}).apply(p);
+  EXPECT_EQ(c.wall_hits, 1);
+  for (int k : {0, 1, 3}) {
+    EXPECT_EQ(p.x[k], before.x[k]);
+    EXPECT_EQ(p.y[k], before.y[k]);
+    EXPECT_EQ(p.u[k], before.u[k]);
+    EXPECT_EQ(p.v[k], before.v[k]);
+  }
+  EXPECT_DOUBLE_EQ(p.x[2], 2.0 - r);
+  EXPECT_EQ(remove_escaped(p, box), 1.0 + 2.0 + 8.0);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p.mass[0], 4.0);
+}
+
+TEST(ParticleCollisions, scene_sides_hold_the_layer_like_the_continuum_model) {
+  Scene scene;  // outflow sides and top, wall bottom
+  scene.layer.height_m = 0.15;
+  scene.layer.restitution = 0.35;
+  scene.boundaries.right.kind = BoundaryKind::wall;
+  const ParticleBox box = particle_box(scene);
+  EXPECT_EQ(box.length, scene.domain.length_m);
+  EXPECT_EQ(box.height, scene.domain.height_m);
+  EXPECT_EQ(box.left, BoxSide::wall);
+  EXPECT_EQ(box.left_wall_top, 0.15);
+  EXPECT_EQ(box.right, BoxSide::wall);
+  EXPECT_EQ(box.right_wall_top, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(box.bottom, BoxSide::wall);
+  EXPECT_EQ(box.top, BoxSide::open);
+  const CollisionOptions o = collision_options(scene.layer);
+  EXPECT_EQ(o.restitution, 0.35);
+  EXPECT_EQ(o.wall_restitution, 0.35);
+}
+
+TEST(ParticleCollisions, step_does_not_allocate_after_the_first) {
+  ParticleBox box;
+  Particles p = random_particles(4000, 5e-4, 1e-3, 0.4, 2.0, 3u, box);
+  CollisionOptions o;
+  o.sweeps = 2;
+  CollisionStage stage(box, o);
+  stage.apply(p);
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> jitter(0.0, 2e-4);
+  for (int step = 0; step < 5; ++step) {
+    for (std::size_t k = 0; k < p.size(); ++k) p.x[k] += jitter(rng), p.y[k] += jitter(rng);
+    const long before = g_allocations;
+    const CollisionCounts c = stage.apply(p);
+    EXPECT_EQ(g_allocations - before, 0) << "step " << step;
+    EXPECT_GT(c.pairs, 0);
+  }
+}
+
+}  // namespace
+}  // namespace pinblast
