@@ -131,6 +131,8 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
   bounds_.gas = b;
   bounds_.inflow_superficial = b.bottom.inflow_superficial_m_s;
   bounds_.inflow_T = b.bottom.inflow_T_k;
+  bounds_.gas_left_sign.assign(g.ny + 2, sign_of(b.left));
+  bounds_.gas_right_sign.assign(g.ny + 2, sign_of(b.right));
   bounds_.solid_left_sign.assign(g.ny + 2, sign_of(b.left));
   bounds_.solid_right_sign.assign(g.ny + 2, sign_of(b.right));
   // Open sides hold the layer in below its surface: the tray's side walls.
@@ -153,10 +155,10 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
   apply_boundaries(state_);
 }
 
-void TwoFluidSolver::fill_gas_velocity(Field& u, Field& v, const GasState& s) const {
+void TwoFluidSolver::fill_gas_velocity(Field& u, Field& v) const {
   const Boundaries& b = bounds_.gas;
-  std::vector<double> left(grid_.ny + 2, sign_of(b.left)), right(grid_.ny + 2, sign_of(b.right));
-  fill_vector(grid_, u, v, left, right, sign_of(b.bottom), sign_of(b.top));
+  fill_vector(grid_, u, v, bounds_.gas_left_sign, bounds_.gas_right_sign, sign_of(b.bottom),
+              sign_of(b.top));
   if (bounds_.inflow_superficial) {
     // Distributor: the face velocity is the interstitial inflow velocity of the bottom cell.
     for (int i = 1; i <= grid_.nx; ++i) {
@@ -164,7 +166,6 @@ void TwoFluidSolver::fill_gas_velocity(Field& u, Field& v, const GasState& s) co
       v(i, 0) = 2.0 * w_in - v(i, 1);
     }
   }
-  (void)s;
 }
 
 void TwoFluidSolver::open_to_ambient(TwoFluidState& s) const {
@@ -225,7 +226,7 @@ void TwoFluidSolver::apply_boundaries(TwoFluidState& s) const {
   fill_scalar(grid_, gs.rho);
   fill_scalar(grid_, gs.E);
   fill_scalar(grid_, gs.p);
-  fill_gas_velocity(gs.u, gs.v, gs);
+  fill_gas_velocity(gs.u, gs.v);
   open_to_ambient(s);
   if (bounds_.inflow_superficial) {
     const double cv = scene_.gas.R_j_per_kg_k / (scene_.gas.gamma - 1.0);
@@ -605,7 +606,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   } else {
     velocity_stage<DragLaw::seed>(g, vp, gs, ss, w, nt);
   }
-  fill_gas_velocity(w.u1, w.v1, gs);
+  fill_gas_velocity(w.u1, w.v1);
   fill_solid_velocity(w.u2, w.v2);
   fill_solid_velocity(w.hx, w.hy);
   gas_face_velocities(g, gs, w, nt);
@@ -811,9 +812,10 @@ double TwoFluidSolver::x_cm_solid() const {
   return m > 0.0 ? mx / m : 0.0;
 }
 
-double TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) const {
-  // The face stresses of the current state, averaged to cell centres.
-  TwoFluidWork& w = const_cast<TwoFluidWork&>(work_);
+double TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) {
+  // The face stresses of the current state, averaged to cell centres (in the step's scratch,
+  // which the next step overwrites anyway).
+  TwoFluidWork& w = work_;
   if (scene_.physics.effective_stress) {
     effective_stress<true>(grid_, mat_, state_.solid, state_.gas.p, p_ref_, w, 1);
   } else {

@@ -76,6 +76,7 @@ struct TwoFluidBoundaries {
   Boundaries gas;
   std::optional<double> inflow_superficial;  // bottom distributor
   double inflow_T = 293.0;
+  std::vector<double> gas_left_sign, gas_right_sign;      // per row j: -1 wall, +1 open
   std::vector<double> solid_left_sign, solid_right_sign;  // per row j: -1 wall, +1 open
   double solid_bottom_sign = -1.0, solid_top_sign = 1.0;
 };
@@ -112,14 +113,14 @@ class TwoFluidSolver {
   double x_cm_solid() const;
   // Effective stress at cell centres (face averages), for output. Returns the mean effective
   // stress on the tray bottom (the wall faces), compressive positive, Pa.
-  double cell_stress(Field& sxx, Field& syy, Field& sxy) const;
+  double cell_stress(Field& sxx, Field& syy, Field& sxy);
 
  private:
   void apply_boundaries(TwoFluidState& s) const;
   void fill_solid_velocity(Field& u, Field& v) const;
   void fill_solid_volume(Field& alpha) const;
   void open_to_ambient(TwoFluidState& s) const;
-  void fill_gas_velocity(Field& u, Field& v, const GasState& s) const;
+  void fill_gas_velocity(Field& u, Field& v) const;
 
   Grid grid_;
   Scene scene_;
