@@ -10,6 +10,20 @@ function(pinblast_test name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# pinblast_tests(LABEL): every test_*.cpp of the calling folder is one program labelled LABEL; the
+# CLI tests find the real binary and the source tree through compile definitions.
+function(pinblast_tests label)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    pinblast_test(${name} ${label} ${src})
+    target_compile_definitions(${name} PRIVATE
+      PINBLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      PINBLAST_CLI="$<TARGET_FILE:pinblast>")
+    add_dependencies(${name} pinblast)
+  endforeach()
+endfunction()
+
 add_subdirectory(unit)
 add_subdirectory(verification)
 if(PINBLAST_BENCHMARKS)
