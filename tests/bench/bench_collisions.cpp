@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sim/particles/collisions.hpp"
+#include "tests/particle_packing.hpp"
 
 namespace {
 
@@ -21,37 +22,22 @@ using pinblast::ParticleBox;
 using pinblast::Particles;
 
 Particles packing(int n, bool ordered, ParticleBox& box) {
-  constexpr double fraction = 0.3, r_min = 4e-4, r_max = 6e-4;
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<double> r(n);
-  double area = 0.0;
-  for (double& q : r) {
-    q = r_min + (r_max - r_min) * unit(rng);
-    area += std::numbers::pi * q * q;
-  }
-  box.length = std::sqrt(2.0 * area / fraction);
-  box.height = 0.5 * box.length;
+  constexpr double r_max = 6e-4;
+  Particles p = pinblast::testing::random_particles(n, 4e-4, r_max, 0.3, 1.0, 42u, box);
   box.left = box.right = box.bottom = pinblast::BoxSide::wall;
   box.top = pinblast::BoxSide::open;
-  std::vector<std::array<double, 4>> q(n);
-  for (int k = 0; k < n; ++k) {
-    q[k] = {box.length * unit(rng), box.height * unit(rng), 2.0 * unit(rng) - 1.0,
-            2.0 * unit(rng) - 1.0};
-  }
-  if (ordered) {
-    const double row = 2.0 * r_max;
-    std::sort(q.begin(), q.end(), [row](const auto& a, const auto& b) {
-      const double ra = std::floor(a[1] / row), rb = std::floor(b[1] / row);
-      return ra != rb ? ra < rb : a[0] < b[0];
-    });
-  }
-  Particles p;
-  p.reserve(n);
-  for (int k = 0; k < n; ++k) {
-    p.add(q[k][0], q[k][1], q[k][2], q[k][3], pinblast::sphere_mass(r[k], 2650.0), r[k]);
-  }
-  return p;
+  if (!ordered) return p;
+  const double row = 2.0 * r_max;
+  std::vector<int> order(n);
+  for (int k = 0; k < n; ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const double ra = std::floor(p.y[a] / row), rb = std::floor(p.y[b] / row);
+    return ra != rb ? ra < rb : p.x[a] < p.x[b];
+  });
+  Particles sorted;
+  sorted.reserve(n);
+  for (int k : order) sorted.add(p.x[k], p.y[k], p.u[k], p.v[k], p.mass[k], p.radius[k]);
+  return sorted;
 }
 
 void report(benchmark::State& st, int n, std::size_t pairs) {
