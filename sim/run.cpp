@@ -18,28 +18,36 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Times at which something happens (outputs, firings, probe readings); steps are shortened to
-// land on them exactly.
+// land on them exactly. Either a sorted list, or every `every` up to `end`, counted on the fly so
+// that a long run with a fine interval stores nothing.
 class EventTimes {
  public:
   EventTimes() = default;
-  EventTimes(double every, double end) {
-    for (long k = 1; every * k < end * (1.0 - 1e-12); ++k) t_.push_back(every * k);
-    t_.push_back(end);
-  }
+  EventTimes(double every, double end) : every_(every), end_(end) {}
   explicit EventTimes(std::vector<double> t) : t_(std::move(t)) { std::sort(t_.begin(), t_.end()); }
-  double next() const { return k_ < t_.size() ? t_[k_] : kInf; }
+  double next() const {
+    if (done_) return kInf;
+    if (every_ > 0.0) {
+      const double t = static_cast<double>(k_ + 1) * every_;
+      return t < end_ * (1.0 - 1e-12) ? t : end_;  // the last interval ends exactly at `end`
+    }
+    return k_ < t_.size() ? t_[k_] : kInf;
+  }
   // True (and advances) if the next time is at or before t.
   bool due(double t) {
-    if (k_ < t_.size() && t_[k_] <= t) {
-      ++k_;
-      return true;
-    }
-    return false;
+    const double n = next();
+    if (!(n <= t)) return false;
+    ++k_;
+    done_ = every_ > 0.0 && n >= end_;
+    return true;
   }
 
  private:
   std::vector<double> t_;
+  double every_ = 0.0;  // > 0: periodic
+  double end_ = 0.0;
   std::size_t k_ = 0;
+  bool done_ = false;
 };
 
 Grid make_grid(const Scene& s) {

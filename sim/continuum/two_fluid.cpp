@@ -411,7 +411,6 @@ struct SolidFaceVelocity {
 
 struct VelocityParams {
   double dt, gravity, chi, mu_gas, d, rho_grain;
-  bool stress;
 };
 
 // Eulerian stage of both phases in one cell loop. With r the explicit impulses over dt (pressure,
@@ -449,11 +448,8 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
         src[k] = 0.0;
         continue;
       }
-      double dsx = 0.0, dsy = 0.0;
-      if (vp.stress) {
-        dsx = (sxx_x[k] - sxx_x[k - 1]) * idx + (sxy_y[k] - sxy_y[k - sy]) * idy;
-        dsy = (sxy_x[k] - sxy_x[k - 1]) * idx + (syy_y[k] - syy_y[k - sy]) * idy;
-      }
+      const double dsx = (sxx_x[k] - sxx_x[k - 1]) * idx + (sxy_y[k] - sxy_y[k - sy]) * idy;
+      const double dsy = (sxy_x[k] - sxy_x[k - 1]) * idx + (syy_y[k] - syy_y[k - sy]) * idy;
       const double wx = u1[k] - u2[k], wy = v1[k] - v2[k];
       const double K = drag_coefficient<Law>({a2, r1 / a1, norm(wx, wy), vp.mu_gas, vp.d});
       const double m = vp.chi * a2 * r1;
@@ -599,8 +595,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
                           ph.added_mass ? ph.added_mass_coefficient : 0.0,
                           scene_.gas.mu_pa_s,
                           mat_.d,
-                          mat_.rho_grain,
-                          true};
+                          mat_.rho_grain};
   if (ph.drag == DragLaw::ergun) {
     velocity_stage<DragLaw::ergun>(g, vp, gs, ss, w, nt);
   } else {
