@@ -417,6 +417,7 @@ void describe(V& v, Numerics& n) {
   v.field("viscosity_quadratic", n.viscosity_quadratic, kViscosity);
   v.field("viscosity_linear", n.viscosity_linear, kViscosity);
   v.field("viscosity_solid", n.viscosity_solid, kViscosity);
+  v.field("stress_correction_solid", n.stress_correction_solid, kViscosity);
   v.field("threads", n.threads, kThreads);
 }
 

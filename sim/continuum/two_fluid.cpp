@@ -61,7 +61,8 @@ void fill_scalar(const Grid& g, Field& f) {
 TwoFluidWork::TwoFluidWork(const Grid& g)
     : u1(g.make_field()), v1(g.make_field()), E1(g.make_field()), u2(g.make_field()),
       v2(g.make_field()), hx(g.make_field()), hy(g.make_field()), src(g.make_field()),
-      d1(g.make_field()), gpx(g.make_field()), gpy(g.make_field()), uf1(g.make_field()),
+      d1(g.make_field()), gpx(g.make_field()), gpy(g.make_field()), d2(g.make_field()),
+      s2(g.make_field()), a2s(g.make_field()), uf2(g.make_field()), vf2(g.make_field()), uf1(g.make_field()),
       vf1(g.make_field()), cb(g.make_field()), hot(g.make_field()), hq(g.make_field()),
       hrho0(g.make_field()), hT1(g.make_field()), hTm(g.make_field()), grain_rows(g.ny + 2, 1),
       sxx_x(g.make_field()), sxy_x(g.make_field()), rep(g.make_field()), sxy_y(g.make_field()), syy_y(g.make_field()),
@@ -99,7 +100,10 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
   // weight of the grains above it (the gas's own weight is neglected, README): the packing gives
   // the volumetric strain e and the displacement the same strain along y, none along x, so
   //   sigma_yy = alpha2f (lambda + 2 mu) e = -W,   alpha2f = alpha_ref / (1 + e)
-  // with alpha2f the face average the stress stage forms. Solved column by column from the bottom.
+  // with alpha2f the face packing the stress stage forms: the mean of the two cells' on interior
+  // faces, the bottom cell's continued linearly to the wall (stress_packing) on the bottom face.
+  // With n layer cells in a column these are n equations for the n cell packings; their solution
+  // is the smooth one (no odd-even alternation) up to the profile's own curvature.
   const PhysicsSpec& ph = scene.physics;
   const double modulus = ph.effective_stress ? m.lambda_f + 2.0 * m.mu_f : m.lambda_f + m.mu_f;
   const double gdy = ph.gravity_m_s2 * g.dy * m.rho_grain;
@@ -110,19 +114,30 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
     for (int sweep = 0; sweep < 5; ++sweep) {
       std::vector<double> weight(g.ny + 1, 0.0);  // on face j+1/2, j = 0..ny
       for (int j = g.ny; j >= 1; --j) weight[j - 1] = weight[j] + s.solid.alpha(i, j) * gdy;
-      double a_below = poured(i, 1);  // the fictitious cell below the wall copies cell 1
+      std::vector<double> af;  // face packing on faces 0 .. n-1 (face j below cell j + 1)
       double hy = 0.0;
       for (int j = 0; j < g.ny; ++j) {
-        if (!(poured(i, j + 1) > 0.0 && a_below > 0.0 && weight[j] > 0.0)) break;
+        if (!(poured(i, j + 1) > 0.0 && weight[j] > 0.0)) break;
         double e = 0.0;
         for (int it = 0; it < 6; ++it) e = -weight[j] * (1.0 + e) / (m.alpha_ref * modulus);
-        const double af = m.alpha_ref / (1.0 + e);
-        // Face average af: the wall face fixes cell 1, each further face the next cell.
-        const double a_new = j == 0 ? af : 2.0 * af - a_below;
-        s.solid.alpha(i, j + 1) = a_new;
+        af.push_back(m.alpha_ref / (1.0 + e));
         hy += (j == 0 ? 0.5 : 1.0) * g.dy * e;
         s.solid.hy(i, j + 1) = hy;
-        a_below = a_new;
+      }
+      const int n = static_cast<int>(af.size());
+      if (n == 1) s.solid.alpha(i, 1) = af[0];  // one cell deep: the wall face copies it
+      if (n >= 2) {
+        // a_j + a_{j+1} = 2 af_j (faces 1 .. n-1) gives a_j = p_j + q_j a_n; the bottom face,
+        // 1.5 a_1 - 0.5 a_2 = af_0, fixes a_n.
+        std::vector<double> p(n + 1), q(n + 1);
+        p[n] = 0.0;
+        q[n] = 1.0;
+        for (int j = n - 1; j >= 1; --j) {
+          p[j] = 2.0 * af[j] - p[j + 1];
+          q[j] = -q[j + 1];
+        }
+        const double top = (af[0] - 1.5 * p[1] + 0.5 * p[2]) / (1.5 * q[1] - 0.5 * q[2]);
+        for (int j = 1; j <= n; ++j) s.solid.alpha(i, j) = p[j] + q[j] * top;
       }
       // Above the layer the grid holds no grains; their displacement continues the top's, so
       // that strains formed across the surface see no jump.
@@ -223,6 +238,28 @@ void TwoFluidSolver::fill_solid_volume(Field& a) const {
   }
 }
 
+void TwoFluidSolver::stress_packing(const Field& a, Field& a2s) const {
+  // Behind a wall the packing continues linearly (not copied), so that the wall face carries the
+  // stress of the packing extrapolated to it: a layer whose packing grows linearly with depth is
+  // then in equilibrium with gravity in every cell, the bottom one included, without an odd-even
+  // alternation of the packing.
+  const Grid& g = grid_;
+  a2s = a;
+  // Only where both cells hold packed grains: beside a layer one cell deep the wall face copies.
+  const double packed = 0.5 * mat_.alpha_ref;
+  auto cont = [packed](double inner, double next) {
+    return inner > packed && next > packed ? std::max(0.0, 2.0 * inner - next) : inner;
+  };
+  for (int j = 1; j <= g.ny; ++j) {
+    if (bounds_.solid_left_sign[j] < 0.0) a2s(0, j) = cont(a(1, j), a(2, j));
+    if (bounds_.solid_right_sign[j] < 0.0) a2s(g.nx + 1, j) = cont(a(g.nx, j), a(g.nx - 1, j));
+  }
+  for (int i = 1; i <= g.nx; ++i) {
+    if (bounds_.solid_bottom_sign < 0.0) a2s(i, 0) = cont(a(i, 1), a(i, 2));
+    if (bounds_.solid_top_sign < 0.0) a2s(i, g.ny + 1) = cont(a(i, g.ny), a(i, g.ny - 1));
+  }
+}
+
 void TwoFluidSolver::fill_solid_velocity(Field& u, Field& v) const {
   fill_vector(grid_, u, v, bounds_.solid_left_sign, bounds_.solid_right_sign,
               bounds_.solid_bottom_sign, bounds_.solid_top_sign);
@@ -293,7 +330,7 @@ template <bool Deviatoric>
 void effective_stress(const Grid& g, const Material& m, const SolidState& s, const Field& p,
                       double p_ref, TwoFluidWork& w, const unsigned char* grains, int threads) {
   const int sy = g.nx + 2;
-  const double *a2 = s.alpha.data(), *hx = s.hx.data(), *hy = s.hy.data(), *T2 = s.T.data();
+  const double *a2 = w.a2s.data(), *hx = s.hx.data(), *hy = s.hy.data(), *T2 = s.T.data();
   const double* P = p.data();
   const double idx = 1.0 / g.dx, idy = 1.0 / g.dy;
   const double kvol = m.lambda_f + m.mu_f;  // plane-strain bulk modulus
@@ -303,10 +340,17 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
   // cell then resists its own compaction, so a one-cell spike of packing (which face averages
   // do not see) is pushed apart.
   double* rep = w.rep.data();
+  double* s2 = w.s2.data();
   const int cells = (g.nx + 2) * (g.ny + 2);
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int k = 0; k < cells; ++k) {
     rep[k] = a2[k] > kDensestPacking ? -a2[k] * kvol * (a2[k] / kDensestPacking - 1.0) : 0.0;
+    // The same mean stress from the cell's own packing: the compact differences of the solid's
+    // face velocity correction (solid_face_velocities) read it.
+    const double a = std::max(a2[k], kEmpty);
+    s2[k] = a2[k] * std::min(0.0, kvol * (a_ref / a - 1.0) + th * (P[k] - p_ref) -
+                                      thermal * (T2[k] - m.T0)) +
+            rep[k];
   }
   // Stress at the face between k and n, branch-free so that a row of faces runs on vectors.
   auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy) {
@@ -384,9 +428,15 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
   const double c = coefficient * m.rho_grain * m.wave_speed;  // mu_v / (alpha2f h)
   const double a_ref = m.alpha_ref;
   auto contact = [a_ref](double a) { return std::clamp(2.0 * a - a_ref, 0.0, a); };
-  auto odd_even = [](const double* q, int k, int st) {
+  // An outer cell of the stencil outside the skeleton (loose or empty: above a free surface its
+  // velocity is that of grains in flight or the gas's placeholder) is replaced by the linear
+  // continuation from the face's two cells, as in solid_face_velocities.
+  const double packed = 0.5 * a_ref;
+  auto odd_even = [a2, packed](const double* q, int k, int st) {
     const int n = k + st;
-    return (q[n] - q[k]) - 0.25 * ((q[n] - q[k - st]) + (q[n + st] - q[k]));
+    const double ql = a2[k - st] < packed ? 2.0 * q[k] - q[n] : q[k - st];
+    const double qr = a2[n + st] < packed ? 2.0 * q[n] - q[k] : q[n + st];
+    return (q[n] - q[k]) - 0.25 * ((q[n] - ql) + (qr - q[k]));
   };
   double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
   double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
@@ -412,19 +462,112 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
   }
 }
 
-// Face velocity of the solid: the mean of the two cells', except beside a cell without grains,
-// where it is the velocity of the cell that has them. (A grain-free cell's velocity is the gas's,
-// a placeholder: averaged in, the gas blowing out of a bed would drag its surface away.)
+// Grains in flight landing on the skeleton: on a face between a packed cell and a looser one whose
+// grains approach it, the loose cell's grains stop against the skeleton's surface (a perfectly
+// inelastic impact) over the time they take to reach it. Their momentum flux toward the surface,
+// alpha2 rho2^0 w^2 with w the normal approach velocity, is a compressive normal stress on the face:
+// it brakes the loose grains and pushes the skeleton, conserving the solid's momentum, while their
+// volume stays on the loose side (SolidFaceVelocity), where a new layer of the skeleton builds up.
+void surface_impact(const Grid& g, const Material& m, const SolidState& s, double dt,
+                    TwoFluidWork& w, const unsigned char* grains, int threads) {
+  const int sy = g.nx + 2;
+  const double *a2 = s.alpha.data(), *u = s.u.data(), *v = s.v.data();
+  const double packed = 0.5 * m.alpha_ref, rho = m.rho_grain;
+  // Normal stress on face k|n (n = k + st, vel the normal velocity): the loose side's grains
+  // approaching the packed side.
+  auto impact = [&](int k, int st, const double* vel, double h_over_dt) {
+    const int n = k + st;
+    const bool pk = a2[k] >= packed, pn = a2[n] >= packed;
+    const double closing = vel[k] - vel[n];  // > 0: the two sides approach
+    const double loose = pk ? a2[n] : a2[k];
+    const bool hit = pk != pn && closing > 0.0 && loose >= kEmpty;
+    const double reduced = loose * a2[pk ? k : n] / (loose + a2[pk ? k : n]);
+    return hit ? -reduced * rho * closing * h_over_dt : 0.0;
+  };
+  double *sxx_x = w.sxx_x.data(), *syy_y = w.syy_y.data();
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 1; j <= g.ny; ++j) {
+    if (!grains[j]) continue;
+    for (int k = 1 + j * sy; k < g.nx + j * sy; ++k) sxx_x[k] += impact(k, 1, u, g.dx / dt);
+  }
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 1; j < g.ny; ++j) {
+    if (!grains[j] && !grains[j + 1]) continue;
+    for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) syy_y[k] += impact(k, sy, v, g.dy / dt);
+  }
+}
+
+// Face velocity of the solid: the mean of the two cells', except at the surface of the skeleton.
+// Between a packed cell (solid fraction at least half the poured one) and a looser one it is the
+// packed cell's: the skeleton's surface moves with its top cell, and grains in flight above it
+// neither drag it nor are pushed into it (they land through the impact stress, surface_impact).
+// Beside a cell without grains it is the velocity of the cell that has them (a grain-free cell's
+// velocity is the gas's, a placeholder: averaged in, the gas blowing out of a bed would drag its
+// surface away).
 struct SolidFaceVelocity {
   const double* a2;
   const double* vel;
+  double packed;
   double operator()(int k, int s) const {
     const int n = k + s;
+    const bool pk = a2[k] >= packed, pn = a2[n] >= packed;
+    if (pk != pn) return pk ? vel[k] : vel[n];
     const bool empty_k = a2[k] < kEmpty, empty_n = a2[n] < kEmpty;
     if (empty_k == empty_n) return 0.5 * (vel[k] + vel[n]);  // symmetric in k and n
     return empty_k ? vel[n] : vel[k];
   }
 };
+
+// Face velocities of the solid for its Lagrangian stage: SolidFaceVelocity, corrected on interior
+// faces (after Rhie and Chow, as the gas's) by the difference between the compact gradient of the
+// mean stress across the face and the mean of the two cells' central gradients, times the solid's
+// response coefficient d2 (inertia, implicit drag, added mass). The face-averaged packing of the
+// stress stage leaves an odd-even alternation of the packing without any force; the correction
+// moves grains from the denser cell of such a pair to the looser one and vanishes where the mean
+// stress is linear. With s2 the cells' mean stress, the difference across face k|n is
+//   (s_n - s_k) - [(s_n - s_{k-1}) + (s_{n+1} - s_k)] / 4   over h.
+// Only faces beside a packed cell (the skeleton: solid fraction above half the poured one) are
+// corrected, with the packed cells' response: a loose cell has no skeleton stress, and its
+// response to one would be unbounded. On the face between a packed cell and a loose one (the
+// free surface) the correction is what lets a surface cell packed beyond its neighbours by grains
+// landing on it pass them on upwards instead of releasing the compaction at once.
+void solid_face_velocities(const Grid& g, const SolidState& ss, double coefficient,
+                           double packing_ref, TwoFluidWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double cx = coefficient / g.dx, cy = coefficient / g.dy;
+  const double* a2 = ss.alpha.data();
+  const double *d = w.d2.data(), *s = w.s2.data();
+  const SolidFaceVelocity fu{a2, w.u2.data(), 0.5 * packing_ref},
+      fv{a2, w.v2.data(), 0.5 * packing_ref};
+  double *uf = w.uf2.data(), *vf = w.vf2.data();
+  // An outer cell of the stencil outside the skeleton (loose or empty: a free surface, or an
+  // open side) while the face's cell beside it is packed is replaced by the linear continuation
+  // from the face's two cells: the tension cut of the stress above a surface is not a curvature.
+  const double* ap = w.a2s.data();
+  const double packed = 0.5 * packing_ref;
+  auto correction = [&](int k, int st, double c) {
+    const int n = k + st;
+    const bool pk = ap[k] >= packed, pn = ap[n] >= packed;
+    const double df = pk && pn ? 0.5 * (d[k] + d[n]) : pk ? d[k] : pn ? d[n] : 0.0;
+    const double sk = s[k], sn = s[n];
+    const double sl = ap[k - st] < packed && ap[k] >= packed ? 2.0 * sk - sn : s[k - st];
+    const double sr = ap[n + st] < packed && ap[n] >= packed ? 2.0 * sn - sk : s[n + st];
+    return c * df * ((sn - sk) - 0.25 * ((sn - sl) + (sr - sk)));
+  };
+  for_rows(g, threads, [&](int j) {
+    const int row = j * sy;
+    uf[row] = fu(row, 1);
+    for (int k = row + 1; k < row + g.nx; ++k) uf[k] = fu(k, 1) + correction(k, 1, cx);
+    uf[row + g.nx] = fu(row + g.nx, 1);
+  });
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 0; j <= g.ny; ++j) {
+    const bool interior = j > 0 && j < g.ny;
+    for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
+      vf[k] = fv(k, sy) + (interior ? correction(k, sy, cy) : 0.0);
+    }
+  }
+}
 
 struct VelocityParams {
   double dt, gravity, chi, mu_gas, d, rho_grain;
@@ -446,7 +589,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
   const double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
   double *u1t = w.u1.data(), *v1t = w.v1.data(), *u2t = w.u2.data(), *v2t = w.v2.data();
   double *hxt = w.hx.data(), *hyt = w.hy.data(), *src = w.src.data();
-  double *d1p = w.d1.data(), *gpxp = w.gpx.data(), *gpyp = w.gpy.data();
+  double *d1p = w.d1.data(), *gpxp = w.gpx.data(), *gpyp = w.gpy.data(), *d2p = w.d2.data();
   double* cbp = w.cb.data();
   const unsigned char* grains = w.grain_rows.data();
   for_rows(g, threads, [&](int j) {
@@ -463,6 +606,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
         const double u_gas = u1[k] - dt * a1 * gpx / r1;
         const double v_gas = v1[k] - dt * a1 * gpy / r1;
         d1p[k] = dt * a1 / r1;
+        d2p[k] = 0.0;
         u1t[k] = u_gas;
         v1t[k] = v_gas;
         u2t[k] = u_gas;
@@ -520,6 +664,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
       const double q = -dt * 0.5 * (Fx * (u2[k] + U2) + Fy * (v2[k] + V2)) -
                        0.5 * (Fmx * (u1[k] + U1) + Fmy * (v1[k] + V1));
       d1p[k] = empty ? d1_gas : d1;
+      d2p[k] = empty ? 0.0 : dt * (r1 + M) / det;
       u1t[k] = empty ? u_gas : U1;
       v1t[k] = empty ? v_gas : V1;
       u2t[k] = empty ? u_gas : U2;
@@ -674,6 +819,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   }
   if (continuum_stress) {
     const unsigned char* grains = w.grain_rows.data();
+    stress_packing(ss.alpha, w.a2s);
     if (ph.effective_stress) {
       effective_stress<true>(g, mat_, ss, gs.p, p_ref_, w, grains, nt);
     } else {
@@ -682,6 +828,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
     if (scene_.numerics.viscosity_solid > 0.0) {
       skeleton_viscosity(g, mat_, scene_.numerics.viscosity_solid, ss, w, grains, nt);
     }
+    surface_impact(g, mat_, ss, dt, w, grains, nt);
   }
   const VelocityParams vp{dt,
                           ph.gravity_m_s2,
@@ -767,7 +914,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   // physics that reads them is on (slots 0-1: u2, v2; then hx, hy; then T2).
   const bool track_h = ph.effective_stress, track_T = ph.heat_exchange;
   const int t_slot = track_h ? 4 : 2;
-  const double* a2_old = ss.alpha.data();
+  solid_face_velocities(g, ss, scene_.numerics.stress_correction_solid, mat_.alpha_ref, w, nt);
   auto solid_fluxes = [&]<bool L>() {
     auto run = [&]<std::size_t N>(std::array<const double*, N> q) {
       std::array<double*, N> fx, fy;
@@ -775,8 +922,9 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         fx[k] = w.fs_x[k].data();
         fy[k] = w.fs_y[k].data();
       }
-      transport_fluxes<L, N>(g, ss.alpha.data(), q, SolidFaceVelocity{a2_old, w.u2.data()},
-                             SolidFaceVelocity{a2_old, w.v2.data()}, dt, w.fa_x.data(), fx,
+      const double *uf = w.uf2.data(), *vf = w.vf2.data();
+      transport_fluxes<L, N>(g, ss.alpha.data(), q, [uf](int k, int) { return uf[k]; },
+                             [vf](int k, int) { return vf[k]; }, dt, w.fa_x.data(), fx,
                              w.fa_y.data(), fy, nt);
     };
     const double *u = w.u2.data(), *v = w.v2.data(), *hx = w.hx.data(), *hy = w.hy.data();
@@ -1004,6 +1152,7 @@ double TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) {
   // The face stresses of the current state, averaged to cell centres (in the step's scratch,
   // which the next step overwrites anyway).
   TwoFluidWork& w = work_;
+  stress_packing(state_.solid.alpha, w.a2s);
   if (scene_.physics.effective_stress) {
     effective_stress<true>(grid_, mat_, state_.solid, state_.gas.p, p_ref_, w, nullptr, 1);
   } else {

@@ -59,6 +59,9 @@ struct TwoFluidWork {
   Field u2, v2, hx, hy;       // solid Eulerian-stage values
   Field src;                  // gas energy source of the velocity stage, J/m3 over dt
   Field d1, gpx, gpy;         // gas velocity response to a pressure gradient (s m3/kg), central grad P
+  Field d2, s2;               // solid velocity response to a stress gradient; cell mean stress
+  Field a2s;                  // packing the stress reads: alpha2, continued linearly into walls
+  Field uf2, vf2;             // solid face velocities (x faces, y faces) of the Lagrangian stage
   Field uf1, vf1;             // gas face velocities (x faces, y faces) of the Lagrangian stage
   Field cb;                   // cbrt(alpha2^2) of the cells the dilute drag law reads
   Field hot, hq;              // heat exchange: 1 where a cell exchanges heat; Re, Re^0.55, exponent, decay
@@ -145,6 +148,7 @@ class TwoFluidSolver {
   void apply_boundaries(TwoFluidState& s) const;
   void fill_solid_velocity(Field& u, Field& v) const;
   void fill_solid_volume(Field& alpha) const;
+  void stress_packing(const Field& alpha, Field& a2s) const;
   void open_to_ambient(TwoFluidState& s) const;
   void fill_gas_velocity(Field& u, Field& v) const;
   void velocity_phase(double dt, bool continuum_stress);

@@ -102,6 +102,9 @@ struct Numerics {
   // mu_v = c rho2 c_s h on the part of each face's velocity difference that a linear field does
   // not have (README), c_s the skeleton's wave speed, where the grains are in contact.
   double viscosity_solid = 0.1;
+  // Coefficient of the solid's face velocity correction by its mean stress (continuum model, after
+  // Rhie and Chow, README): 1 the full correction, 0 none.
+  double stress_correction_solid = 1.0;
   int threads = 1;  // OpenMP threads for the cell loops
 };
 
