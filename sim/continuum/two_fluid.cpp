@@ -676,30 +676,39 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
   });
 }
 
-// Face velocities of the gas for its Lagrangian stage and pressure work: the mean of the two
-// cells' Eulerian-stage velocities, corrected on interior faces by the difference between the
-// compact pressure gradient across the face and the mean of the cells' central gradients (after
-// Rhie and Chow), with the cells' own response coefficient d1 (inertia, implicit drag, added
-// mass). The method's central gradient alone leaves odd and even cells uncoupled: a bed blown
-// from below would settle into an odd-even pressure pattern. Zero where the pressure is linear.
-void gas_face_velocities(const Grid& g, const GasState& gs, TwoFluidWork& w, int threads) {
+// Face fluxes of the gas for its Lagrangian stage and pressure work, as superficial velocities
+// (volume of gas per face area and time, alpha1 V1): the mean of the two cells' alpha1 V1~,
+// corrected on interior faces by the difference between the compact pressure gradient across the
+// face and the mean of the cells' central gradients (after Rhie and Chow), with the cells' own
+// response coefficient alpha1 d1 (inertia, implicit drag, added mass). The method's central
+// gradient alone leaves odd and even cells uncoupled: a bed blown from below would settle into an
+// odd-even pressure pattern. Zero where the pressure is linear. The superficial velocity, not the
+// interstitial one, is what stays continuous where the porosity jumps (the surface of a bed, the
+// wall of a cavity): averaging the interstitial velocities there passes the wrong flux, and the
+// cells beyond answer with an odd-even velocity pattern that decays only slowly downstream.
+void gas_face_velocities(const Grid& g, const GasState& gs, const SolidState& ss, TwoFluidWork& w,
+                         int threads) {
   const int sy = g.nx + 2;
   const double idx = 1.0 / g.dx, idy = 1.0 / g.dy;
   const double *P = gs.p.data(), *ut = w.u1.data(), *vt = w.v1.data(), *d = w.d1.data();
-  const double *gx = w.gpx.data(), *gy = w.gpy.data();
+  const double *gx = w.gpx.data(), *gy = w.gpy.data(), *a2 = ss.alpha.data();
   double *uf = w.uf1.data(), *vf = w.vf1.data();
+  auto mean = [a2](const double* q, int k, int n) {
+    return 0.5 * ((1.0 - a2[k]) * q[k] + (1.0 - a2[n]) * q[n]);
+  };
   auto correction = [&](int k, int n, double compact, const double* central) {
-    return 0.5 * (d[k] + d[n]) * (compact - 0.5 * (central[k] + central[n]));
+    return 0.5 * ((1.0 - a2[k]) * d[k] + (1.0 - a2[n]) * d[n]) *
+           (compact - 0.5 * (central[k] + central[n]));
   };
   for_rows(g, threads, [&](int j) {
     const int row = j * sy;
-    uf[row] = 0.5 * (ut[row] + ut[row + 1]);
+    uf[row] = mean(ut, row, row + 1);
 #pragma omp simd
     for (int k = row + 1; k < row + g.nx; ++k) {
       const int n = k + 1;
-      uf[k] = 0.5 * (ut[k] + ut[n]) - correction(k, n, (P[n] - P[k]) * idx, gx);
+      uf[k] = mean(ut, k, n) - correction(k, n, (P[n] - P[k]) * idx, gx);
     }
-    uf[row + g.nx] = 0.5 * (ut[row + g.nx] + ut[row + g.nx + 1]);
+    uf[row + g.nx] = mean(ut, row + g.nx, row + g.nx + 1);
   });
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int j = 0; j <= g.ny; ++j) {
@@ -708,34 +717,45 @@ void gas_face_velocities(const Grid& g, const GasState& gs, TwoFluidWork& w, int
 #pragma omp simd
       for (int k = first; k <= last; ++k) {
         const int n = k + sy;
-        vf[k] = 0.5 * (vt[k] + vt[n]) - correction(k, n, (P[n] - P[k]) * idy, gy);
+        vf[k] = mean(vt, k, n) - correction(k, n, (P[n] - P[k]) * idy, gy);
       }
     } else {
 #pragma omp simd
-      for (int k = first; k <= last; ++k) vf[k] = 0.5 * (vt[k] + vt[k + sy]);
+      for (int k = first; k <= last; ++k) vf[k] = mean(vt, k, k + sy);
     }
   }
 }
+
+// The interstitial face velocity the gas's donor-cell transport reads: the superficial face flux
+// over the donor cell's porosity, so that the bulk density alpha1 rho1^0 of the donor carries
+// rho1^0 times the superficial flux.
+struct GasFaceVelocity {
+  const double* q;
+  const double* a2;
+  double operator()(int k, int s) const {
+    const double f = q[k];
+    return f / (1.0 - a2[f > 0.0 ? k : k + s]);
+  }
+};
 
 // Eulerian stage of the gas energy: rho1 E1~ = rho1 E1 - dt div(alpha1 P V1~) + P dAlpha2 + src,
 // dAlpha2 = inflow(k) the solid volume fraction the step moves into cell k (-P d(alpha1)/dt dt):
 // the continuum's Lagrangian fluxes, or the particles' new deposit less the old.
 template <class PoreInflow>
-void gas_energy_stage(const Grid& g, const GasState& gs, const SolidState& ss, double dt,
+void gas_energy_stage(const Grid& g, const GasState& gs, double dt,
                       TwoFluidWork& w, PoreInflow&& inflow, int threads) {
   const int sy = g.nx + 2;
   const double cx = dt / g.dx, cy = dt / g.dy;
-  const double *P = gs.p.data(), *r1 = gs.rho.data(), *E = gs.E.data(), *a2 = ss.alpha.data();
+  const double *P = gs.p.data(), *r1 = gs.rho.data(), *E = gs.E.data();
   const double *uf = w.uf1.data(), *vf = w.vf1.data(), *src = w.src.data();
   double* Et = w.E1.data();
-  auto a1p = [&](int k) { return (1.0 - a2[k]) * P[k]; };
   for_rows(g, threads, [&](int j) {
 #pragma omp simd
     for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
-      const double wr = 0.5 * (a1p(k) + a1p(k + 1)) * uf[k];
-      const double wl = 0.5 * (a1p(k - 1) + a1p(k)) * uf[k - 1];
-      const double wt = 0.5 * (a1p(k) + a1p(k + sy)) * vf[k];
-      const double wb = 0.5 * (a1p(k - sy) + a1p(k)) * vf[k - sy];
+      const double wr = 0.5 * (P[k] + P[k + 1]) * uf[k];
+      const double wl = 0.5 * (P[k - 1] + P[k]) * uf[k - 1];
+      const double wt = 0.5 * (P[k] + P[k + sy]) * vf[k];
+      const double wb = 0.5 * (P[k - sy] + P[k]) * vf[k - sy];
       const double work = -(cx * (wr - wl) + cy * (wt - wb)) + P[k] * inflow(k);
       Et[k] = E[k] + (work + src[k]) / r1[k];
     }
@@ -844,7 +864,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   fill_gas_velocity(w.u1, w.v1);
   fill_solid_velocity(w.u2, w.v2);
   fill_solid_velocity(w.hx, w.hy);
-  gas_face_velocities(g, gs, w, nt);
+  gas_face_velocities(g, gs, ss, w, nt);
 }
 
 template <class PoreInflow>
@@ -853,15 +873,15 @@ void TwoFluidSolver::gas_phase(double dt, PoreInflow&& inflow) {
   const int nt = scene_.numerics.threads;
   GasState& gs = state_.gas;
   TwoFluidWork& w = work_;
-  gas_energy_stage(g, gs, state_.solid, dt, w, inflow, nt);
+  gas_energy_stage(g, gs, dt, w, inflow, nt);
   fill_scalar(g, w.E1);
   if (bounds_.inflow_superficial) {
     for (int i = 1; i <= g.nx; ++i) w.E1(i, 0) = gs.E(i, 0);
   }
   auto gas_fluxes = [&]<bool L>() {
-    const double *uf = w.uf1.data(), *vf = w.vf1.data();
+    const double* a2 = state_.solid.alpha.data();
     transport_fluxes<L, 3>(g, gs.rho.data(), {w.u1.data(), w.v1.data(), w.E1.data()},
-                           [uf](int k, int) { return uf[k]; }, [vf](int k, int) { return vf[k]; },
+                           GasFaceVelocity{w.uf1.data(), a2}, GasFaceVelocity{w.vf1.data(), a2},
                            dt, w.fm_x.data(),
                            {w.fg_x[0].data(), w.fg_x[1].data(), w.fg_x[2].data()}, w.fm_y.data(),
                            {w.fg_y[0].data(), w.fg_y[1].data(), w.fg_y[2].data()}, nt);

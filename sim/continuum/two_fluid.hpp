@@ -62,7 +62,7 @@ struct TwoFluidWork {
   Field d2, s2;               // solid velocity response to a stress gradient; cell mean stress
   Field a2s;                  // packing the stress reads: alpha2, continued linearly into walls
   Field uf2, vf2;             // solid face velocities (x faces, y faces) of the Lagrangian stage
-  Field uf1, vf1;             // gas face velocities (x faces, y faces) of the Lagrangian stage
+  Field uf1, vf1;             // gas face fluxes as superficial velocities alpha1 V1 (x faces, y faces)
   Field cb;                   // cbrt(alpha2^2) of the cells the dilute drag law reads
   Field hot, hq;              // heat exchange: 1 where a cell exchanges heat; Re, Re^0.55, exponent, decay
   Field hrho0, hT1, hTm;      // heat exchange: rho1^0, T1 and the mixture temperature
