@@ -63,7 +63,7 @@ TwoFluidWork::TwoFluidWork(const Grid& g)
       v2(g.make_field()), hx(g.make_field()), hy(g.make_field()), src(g.make_field()),
       d1(g.make_field()), gpx(g.make_field()), gpy(g.make_field()), d2(g.make_field()),
       s2(g.make_field()), a2s(g.make_field()), uf2(g.make_field()), vf2(g.make_field()), uf1(g.make_field()),
-      vf1(g.make_field()), cb(g.make_field()), hot(g.make_field()), hq(g.make_field()),
+      vf1(g.make_field()), ui1(g.make_field()), vi1(g.make_field()), cb(g.make_field()), hot(g.make_field()), hq(g.make_field()),
       hrho0(g.make_field()), hT1(g.make_field()), hTm(g.make_field()), grain_rows(g.ny + 2, 1),
       sxx_x(g.make_field()), sxy_x(g.make_field()), rep(g.make_field()), sxy_y(g.make_field()), syy_y(g.make_field()),
       fa_x(g.make_field()), fa_y(g.make_field()), fm_x(g.make_field()), fm_y(g.make_field()) {
@@ -508,13 +508,14 @@ struct SolidFaceVelocity {
   const double* a2;
   const double* vel;
   double packed;
+  // Branch-free so that a row of faces runs on vectors.
   double operator()(int k, int s) const {
     const int n = k + s;
+    const double vk = vel[k], vn = vel[n], mean = 0.5 * (vk + vn);  // symmetric in k and n
     const bool pk = a2[k] >= packed, pn = a2[n] >= packed;
-    if (pk != pn) return pk ? vel[k] : vel[n];
     const bool empty_k = a2[k] < kEmpty, empty_n = a2[n] < kEmpty;
-    if (empty_k == empty_n) return 0.5 * (vel[k] + vel[n]);  // symmetric in k and n
-    return empty_k ? vel[n] : vel[k];
+    const double grains_side = empty_k == empty_n ? mean : empty_k ? vn : vk;
+    return pk != pn ? (pk ? vk : vn) : grains_side;
   }
 };
 
@@ -554,17 +555,33 @@ void solid_face_velocities(const Grid& g, const SolidState& ss, double coefficie
     const double sr = ap[n + st] < packed && ap[n] >= packed ? 2.0 * sn - sk : s[n + st];
     return c * df * ((sn - sk) - 0.25 * ((sn - sl) + (sr - sk)));
   };
+  const unsigned char* grains = w.grain_rows.data();
   for_rows(g, threads, [&](int j) {
     const int row = j * sy;
     uf[row] = fu(row, 1);
-    for (int k = row + 1; k < row + g.nx; ++k) uf[k] = fu(k, 1) + correction(k, 1, cx);
+    if (grains[j]) {
+#pragma omp simd
+      for (int k = row + 1; k < row + g.nx; ++k) uf[k] = fu(k, 1) + correction(k, 1, cx);
+    } else {
+      const double* u = w.u2.data();
+#pragma omp simd
+      for (int k = row + 1; k < row + g.nx; ++k) uf[k] = 0.5 * (u[k] + u[k + 1]);
+    }
     uf[row + g.nx] = fu(row + g.nx, 1);
   });
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int j = 0; j <= g.ny; ++j) {
-    const bool interior = j > 0 && j < g.ny;
-    for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
-      vf[k] = fv(k, sy) + (interior ? correction(k, sy, cy) : 0.0);
+    const int first = 1 + j * sy, last = g.nx + j * sy;
+    if (j > 0 && j < g.ny && (grains[j] || grains[j + 1])) {
+#pragma omp simd
+      for (int k = first; k <= last; ++k) vf[k] = fv(k, sy) + correction(k, sy, cy);
+    } else if (j > 0 && j < g.ny) {
+      const double* v = w.v2.data();
+#pragma omp simd
+      for (int k = first; k <= last; ++k) vf[k] = 0.5 * (v[k] + v[k + sy]);
+    } else {
+#pragma omp simd
+      for (int k = first; k <= last; ++k) vf[k] = fv(k, sy);
     }
   }
 }
@@ -692,7 +709,10 @@ void gas_face_velocities(const Grid& g, const GasState& gs, const SolidState& ss
   const double idx = 1.0 / g.dx, idy = 1.0 / g.dy;
   const double *P = gs.p.data(), *ut = w.u1.data(), *vt = w.v1.data(), *d = w.d1.data();
   const double *gx = w.gpx.data(), *gy = w.gpy.data(), *a2 = ss.alpha.data();
-  double *uf = w.uf1.data(), *vf = w.vf1.data();
+  double *uf = w.uf1.data(), *vf = w.vf1.data(), *ui = w.ui1.data(), *vi = w.vi1.data();
+  // The velocity the donor-cell transport reads: the superficial flux over the donor's porosity,
+  // so that the donor's bulk density alpha1 rho1^0 carries rho1^0 times the superficial flux.
+  auto interstitial = [a2](double q, int k, int n) { return q / (1.0 - a2[q > 0.0 ? k : n]); };
   auto mean = [a2](const double* q, int k, int n) {
     return 0.5 * ((1.0 - a2[k]) * q[k] + (1.0 - a2[n]) * q[n]);
   };
@@ -709,6 +729,8 @@ void gas_face_velocities(const Grid& g, const GasState& gs, const SolidState& ss
       uf[k] = mean(ut, k, n) - correction(k, n, (P[n] - P[k]) * idx, gx);
     }
     uf[row + g.nx] = mean(ut, row + g.nx, row + g.nx + 1);
+#pragma omp simd
+    for (int k = row; k <= row + g.nx; ++k) ui[k] = interstitial(uf[k], k, k + 1);
   });
 #pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
   for (int j = 0; j <= g.ny; ++j) {
@@ -723,20 +745,11 @@ void gas_face_velocities(const Grid& g, const GasState& gs, const SolidState& ss
 #pragma omp simd
       for (int k = first; k <= last; ++k) vf[k] = mean(vt, k, k + sy);
     }
+#pragma omp simd
+    for (int k = first; k <= last; ++k) vi[k] = interstitial(vf[k], k, k + sy);
   }
 }
 
-// The interstitial face velocity the gas's donor-cell transport reads: the superficial face flux
-// over the donor cell's porosity, so that the bulk density alpha1 rho1^0 of the donor carries
-// rho1^0 times the superficial flux.
-struct GasFaceVelocity {
-  const double* q;
-  const double* a2;
-  double operator()(int k, int s) const {
-    const double f = q[k];
-    return f / (1.0 - a2[f > 0.0 ? k : k + s]);
-  }
-};
 
 // Eulerian stage of the gas energy: rho1 E1~ = rho1 E1 - dt div(alpha1 P V1~) + P dAlpha2 + src,
 // dAlpha2 = inflow(k) the solid volume fraction the step moves into cell k (-P d(alpha1)/dt dt):
@@ -879,9 +892,9 @@ void TwoFluidSolver::gas_phase(double dt, PoreInflow&& inflow) {
     for (int i = 1; i <= g.nx; ++i) w.E1(i, 0) = gs.E(i, 0);
   }
   auto gas_fluxes = [&]<bool L>() {
-    const double* a2 = state_.solid.alpha.data();
+    const double *ui = w.ui1.data(), *vi = w.vi1.data();
     transport_fluxes<L, 3>(g, gs.rho.data(), {w.u1.data(), w.v1.data(), w.E1.data()},
-                           GasFaceVelocity{w.uf1.data(), a2}, GasFaceVelocity{w.vf1.data(), a2},
+                           [ui](int k, int) { return ui[k]; }, [vi](int k, int) { return vi[k]; },
                            dt, w.fm_x.data(),
                            {w.fg_x[0].data(), w.fg_x[1].data(), w.fg_x[2].data()}, w.fm_y.data(),
                            {w.fg_y[0].data(), w.fg_y[1].data(), w.fg_y[2].data()}, nt);

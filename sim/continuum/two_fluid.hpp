@@ -63,6 +63,7 @@ struct TwoFluidWork {
   Field a2s;                  // packing the stress reads: alpha2, continued linearly into walls
   Field uf2, vf2;             // solid face velocities (x faces, y faces) of the Lagrangian stage
   Field uf1, vf1;             // gas face fluxes as superficial velocities alpha1 V1 (x faces, y faces)
+  Field ui1, vi1;             // the same over the donor cell's porosity: the transport's velocity
   Field cb;                   // cbrt(alpha2^2) of the cells the dilute drag law reads
   Field hot, hq;              // heat exchange: 1 where a cell exchanges heat; Re, Re^0.55, exponent, decay
   Field hrho0, hT1, hTm;      // heat exchange: rho1^0, T1 and the mixture temperature
