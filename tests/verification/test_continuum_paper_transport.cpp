@@ -103,9 +103,9 @@ TEST(ContinuumPaperTransport, two_sources_move_mass_against_firing_and_reverse_m
 }
 
 // Disabled: the model does not show it. 0.10 s into the forward run (0.07 s after the second
-// firing) the solid's centre of mass has moved +2.45e-3 m, toward the firing, although 3.06 kg/m
-// has crossed the mid-plane against it: the second blast throws sand beyond the second source.
-// By 0.15 s the shift is -2.1e-4 m (asserted above).
+// firing) the solid's centre of mass has moved +8.3e-4 m, toward the firing, although 4.29 kg/m
+// has crossed the mid-plane against it: the first blast's push away from its charge outweighs the
+// second's until then. By 0.15 s the shift is -2.0e-3 m (asserted above).
 TEST(ContinuumPaperTransport, DISABLED_centre_of_mass_moves_against_firing_by_0_1_s) {
   ASSERT_TRUE(ensure({Which::forward})) << "the paper run stopped early";
   const FrameCapture& F = *paper(Which::forward).cap;
@@ -115,10 +115,9 @@ TEST(ContinuumPaperTransport, DISABLED_centre_of_mass_moves_against_firing_by_0_
 }
 
 // Disabled: the model contradicts the seed here. Transported mass 0.07 s after the second firing,
-// delay 0.02 s vs 0.03 s: 7.90 vs 3.06 kg/m at 80 x 50 and 7.64 vs 4.21 kg/m at 160 x 100 (default
-// numerics); without the skeleton's odd-even viscosity (an earlier build) 6.61 vs 7.67 kg/m at
-// 80 x 50 but 11.11 vs 10.15 kg/m at 160 x 100. The seed's counter-motion finding is not
-// reproduced by a resolved run.
+// delay 0.02 s vs 0.03 s: 6.53 vs 4.29 kg/m at 80 x 50 (README: the layer between the sources keeps
+// moving away from the first charge, carrying no stress, until the second fires, so an earlier
+// second firing cuts that loss short). The seed's counter-motion finding is not reproduced.
 TEST(ContinuumPaperTransport, DISABLED_shorter_delay_transports_less) {
   ASSERT_TRUE(ensure({Which::forward, Which::delay20})) << "a paper run stopped early";
   const PaperRun& fwd = paper(Which::forward);
