@@ -62,7 +62,8 @@ TwoFluidWork::TwoFluidWork(const Grid& g)
     : u1(g.make_field()), v1(g.make_field()), E1(g.make_field()), u2(g.make_field()),
       v2(g.make_field()), hx(g.make_field()), hy(g.make_field()), src(g.make_field()),
       d1(g.make_field()), gpx(g.make_field()), gpy(g.make_field()), d2(g.make_field()),
-      s2(g.make_field()), a2s(g.make_field()), uf2(g.make_field()), vf2(g.make_field()), uf1(g.make_field()),
+      s2(g.make_field()), a2s(g.make_field()), uf2(g.make_field()), vf2(g.make_field()), pfx(g.make_field()),
+      pfy(g.make_field()), uf1(g.make_field()),
       vf1(g.make_field()), ui1(g.make_field()), vi1(g.make_field()), cb(g.make_field()), hot(g.make_field()), hq(g.make_field()),
       hrho0(g.make_field()), hT1(g.make_field()), hTm(g.make_field()), grain_rows(g.ny + 2, 1),
       sxx_x(g.make_field()), sxy_x(g.make_field()), rep(g.make_field()), sxy_y(g.make_field()), syy_y(g.make_field()),
@@ -586,6 +587,34 @@ void solid_face_velocities(const Grid& g, const SolidState& ss, double coefficie
   }
 }
 
+// Gas pressure on every face, for the pressure force on both phases (a cell's gradient is the
+// difference of its faces' pressures) and the pressure work: the mean of the two cells', except
+// on a face between a packed cell and a looser one (a bed's surface, a cavity's wall), which takes
+// the looser cell's pressure: the gas there flows freely, and the bed's drop ends at its surface.
+// The plain mean would give a bed's top cell a quarter less pressure gradient than the cells
+// below it and the cell above a spurious one.
+void gas_face_pressures(const Grid& g, const GasState& gs, const SolidState& ss, double packed,
+                        TwoFluidWork& w, int threads) {
+  const int sy = g.nx + 2;
+  const double *P = gs.p.data(), *a2 = ss.alpha.data();
+  double *pfx = w.pfx.data(), *pfy = w.pfy.data();
+  auto face = [&](int k, int n) {
+    const bool pk = a2[k] >= packed, pn = a2[n] >= packed;
+    const double mean = 0.5 * (P[k] + P[n]);
+    return pk == pn ? mean : pk ? P[n] : P[k];
+  };
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 1; j <= g.ny; ++j) {
+#pragma omp simd
+    for (int k = j * sy; k <= g.nx + j * sy; ++k) pfx[k] = face(k, k + 1);
+  }
+#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
+  for (int j = 0; j <= g.ny; ++j) {
+#pragma omp simd
+    for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) pfy[k] = face(k, k + sy);
+  }
+}
+
 struct VelocityParams {
   double dt, gravity, chi, mu_gas, d, rho_grain;
 };
@@ -599,7 +628,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
                     const SolidState& ss, TwoFluidWork& w, int threads) {
   const int sy = g.nx + 2;
   const double dt = vp.dt, idx = 1.0 / g.dx, idy = 1.0 / g.dy;
-  const double *P = gs.p.data(), *r1p = gs.rho.data(), *u1 = gs.u.data(), *v1 = gs.v.data();
+  const double *r1p = gs.rho.data(), *u1 = gs.u.data(), *v1 = gs.v.data();
   const double *a2p = ss.alpha.data(), *u2 = ss.u.data(), *v2 = ss.v.data();
   const double *hx = ss.hx.data(), *hy = ss.hy.data();
   const double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
@@ -607,6 +636,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
   double *u1t = w.u1.data(), *v1t = w.v1.data(), *u2t = w.u2.data(), *v2t = w.v2.data();
   double *hxt = w.hx.data(), *hyt = w.hy.data(), *src = w.src.data();
   double *d1p = w.d1.data(), *gpxp = w.gpx.data(), *gpyp = w.gpy.data(), *d2p = w.d2.data();
+  const double *pfx = w.pfx.data(), *pfy = w.pfy.data();
   double* cbp = w.cb.data();
   const unsigned char* grains = w.grain_rows.data();
   for_rows(g, threads, [&](int j) {
@@ -616,8 +646,8 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
       for (int k = row + 1; k <= row + g.nx; ++k) {
         const double a2 = a2p[k], a1 = 1.0 - a2;
         const double r1 = r1p[k];
-        const double gpx = (0.5 * (P[k] + P[k + 1]) - 0.5 * (P[k - 1] + P[k])) * idx;
-        const double gpy = (0.5 * (P[k] + P[k + sy]) - 0.5 * (P[k - sy] + P[k])) * idy;
+        const double gpx = (pfx[k] - pfx[k - 1]) * idx;
+        const double gpy = (pfy[k] - pfy[k - sy]) * idy;
         gpxp[k] = gpx;
         gpyp[k] = gpy;
         const double u_gas = u1[k] - dt * a1 * gpx / r1;
@@ -648,8 +678,8 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
     for (int k = row + 1; k <= row + g.nx; ++k) {
       const double a2 = a2p[k], a1 = 1.0 - a2;
       const double r1 = r1p[k], r2 = a2 * vp.rho_grain;
-      const double gpx = (0.5 * (P[k] + P[k + 1]) - 0.5 * (P[k - 1] + P[k])) * idx;
-      const double gpy = (0.5 * (P[k] + P[k + sy]) - 0.5 * (P[k - sy] + P[k])) * idy;
+      const double gpx = (pfx[k] - pfx[k - 1]) * idx;
+      const double gpy = (pfy[k] - pfy[k - sy]) * idy;
       gpxp[k] = gpx;
       gpyp[k] = gpy;
       const bool empty = a2 < kEmpty;
@@ -761,14 +791,15 @@ void gas_energy_stage(const Grid& g, const GasState& gs, double dt,
   const double cx = dt / g.dx, cy = dt / g.dy;
   const double *P = gs.p.data(), *r1 = gs.rho.data(), *E = gs.E.data();
   const double *uf = w.uf1.data(), *vf = w.vf1.data(), *src = w.src.data();
+  const double *pfx = w.pfx.data(), *pfy = w.pfy.data();
   double* Et = w.E1.data();
   for_rows(g, threads, [&](int j) {
 #pragma omp simd
     for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
-      const double wr = 0.5 * (P[k] + P[k + 1]) * uf[k];
-      const double wl = 0.5 * (P[k - 1] + P[k]) * uf[k - 1];
-      const double wt = 0.5 * (P[k] + P[k + sy]) * vf[k];
-      const double wb = 0.5 * (P[k - sy] + P[k]) * vf[k - sy];
+      const double wr = pfx[k] * uf[k];
+      const double wl = pfx[k - 1] * uf[k - 1];
+      const double wt = pfy[k] * vf[k];
+      const double wb = pfy[k - sy] * vf[k - sy];
       const double work = -(cx * (wr - wl) + cy * (wt - wb)) + P[k] * inflow(k);
       Et[k] = E[k] + (work + src[k]) / r1[k];
     }
@@ -869,6 +900,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
                           scene_.gas.mu_pa_s,
                           mat_.d,
                           mat_.rho_grain};
+  gas_face_pressures(g, gs, ss, 0.5 * mat_.alpha_ref, w, nt);
   if (ph.drag == DragLaw::ergun) {
     velocity_stage<DragLaw::ergun>(g, vp, gs, ss, w, nt);
   } else {

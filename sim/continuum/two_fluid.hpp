@@ -62,6 +62,7 @@ struct TwoFluidWork {
   Field d2, s2;               // solid velocity response to a stress gradient; cell mean stress
   Field a2s;                  // packing the stress reads: alpha2, continued linearly into walls
   Field uf2, vf2;             // solid face velocities (x faces, y faces) of the Lagrangian stage
+  Field pfx, pfy;             // gas pressure on x faces and y faces
   Field uf1, vf1;             // gas face fluxes as superficial velocities alpha1 V1 (x faces, y faces)
   Field ui1, vi1;             // the same over the donor cell's porosity: the transport's velocity
   Field cb;                   // cbrt(alpha2^2) of the cells the dilute drag law reads
