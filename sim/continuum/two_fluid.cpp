@@ -188,10 +188,10 @@ void TwoFluidSolver::fill_gas_velocity(Field& u, Field& v) const {
   fill_vector(grid_, u, v, bounds_.gas_left_sign, bounds_.gas_right_sign, sign_of(b.bottom),
               sign_of(b.top));
   if (bounds_.inflow_superficial) {
-    // Distributor: the face velocity is the interstitial inflow velocity of the bottom cell.
+    // Distributor: the gas enters at the interstitial inflow velocity of the bottom cell (the
+    // face flux itself is set in velocity_phase).
     for (int i = 1; i <= grid_.nx; ++i) {
-      const double w_in = *bounds_.inflow_superficial / (1.0 - state_.solid.alpha(i, 1));
-      v(i, 0) = 2.0 * w_in - v(i, 1);
+      v(i, 0) = *bounds_.inflow_superficial / (1.0 - state_.solid.alpha(i, 1));
     }
   }
 }
@@ -594,7 +594,7 @@ void solid_face_velocities(const Grid& g, const SolidState& ss, double coefficie
 // The plain mean would give a bed's top cell a quarter less pressure gradient than the cells
 // below it and the cell above a spurious one.
 void gas_face_pressures(const Grid& g, const GasState& gs, const SolidState& ss, double packed,
-                        TwoFluidWork& w, int threads) {
+                        bool distributor, TwoFluidWork& w, int threads) {
   const int sy = g.nx + 2;
   const double *P = gs.p.data(), *a2 = ss.alpha.data();
   double *pfx = w.pfx.data(), *pfy = w.pfy.data();
@@ -612,6 +612,12 @@ void gas_face_pressures(const Grid& g, const GasState& gs, const SolidState& ss,
   for (int j = 0; j <= g.ny; ++j) {
 #pragma omp simd
     for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) pfy[k] = face(k, k + sy);
+  }
+  // Through a distributor the gas flows with the pressure gradient of the bed above it: its face
+  // takes the bottom cells' pressure continued linearly (the fictitious cell's copy would halve
+  // the bottom cell's gradient).
+  if (distributor && g.ny > 1) {
+    for (int k = 1; k <= g.nx; ++k) pfy[k] = 1.5 * P[k + sy] - 0.5 * P[k + 2 * sy];
   }
 }
 
@@ -900,7 +906,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
                           scene_.gas.mu_pa_s,
                           mat_.d,
                           mat_.rho_grain};
-  gas_face_pressures(g, gs, ss, 0.5 * mat_.alpha_ref, w, nt);
+  gas_face_pressures(g, gs, ss, 0.5 * mat_.alpha_ref, bounds_.inflow_superficial.has_value(), w, nt);
   if (ph.drag == DragLaw::ergun) {
     velocity_stage<DragLaw::ergun>(g, vp, gs, ss, w, nt);
   } else {
@@ -910,6 +916,13 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   fill_solid_velocity(w.u2, w.v2);
   fill_solid_velocity(w.hx, w.hy);
   gas_face_velocities(g, gs, ss, w, nt);
+  if (bounds_.inflow_superficial) {
+    // The distributor's face passes exactly the superficial inflow velocity.
+    for (int i = 1; i <= g.nx; ++i) {
+      w.vf1(i, 0) = *bounds_.inflow_superficial;
+      w.vi1(i, 0) = *bounds_.inflow_superficial / (1.0 - ss.alpha(i, 0));
+    }
+  }
 }
 
 template <class PoreInflow>

@@ -67,13 +67,16 @@ TEST(ContinuumBedStatics, layer_without_sources_stays_at_rest) {
 
 // ---------------------------------------------------------------------------------------------
 
-// Pressure of the bottom row and of the first row above the layer, both row means.
+// Pressure of the bottom rows and of the first rows above the layer, all row means.
 struct ColumnPressure {
   double t, bottom, above;
-  double bottom2, above2;  // rows 2 and j_above + 1: the other chain of an odd-even pattern
-  double dp() const { return bottom - above; }
-  // For information: the drop between the means of two adjacent rows (centres H apart too).
-  double dp_pairs() const { return 0.5 * (bottom + bottom2) - 0.5 * (above + above2); }
+  double bottom2, above2;  // rows 2 and j_above + 1
+  // The drop over the bed, from the tray bottom (rows 1 and 2 continued linearly to it: the centre
+  // of row 1 lies half a cell above the bottom, and the drop below it is part of the bed's) to the
+  // free gas of the first row above the surface, where the pressure no longer falls.
+  double dp() const { return (1.5 * bottom - 0.5 * bottom2) - above; }
+  // For information: between the centres of rows 1 and j_above (half a cell short of the bed).
+  double dp_rows() const { return bottom - above; }
 };
 
 struct ColumnRun {
@@ -138,14 +141,15 @@ TEST(ContinuumBedStatics, fixed_bed_pressure_drop_matches_ergun) {
   const double expected = ergun(scene).dp(U, rho);
   const double rel = last.dp() / expected - 1.0;
   std::printf(
-      "[Ergun, fixed bed] U = %.3f m/s, t = %.3f s, %ld steps, %.2f s wall | dp(row 1 - row %d) = "
-      "%.2f Pa vs Ergun %.2f Pa (rho %.4f kg/m3 at %.1f Pa): %+.3f %% (limit 2 %%) | drift over "
-      "last 10 ms %.2e (limit 1e-3) | for information: rows (1,2) - rows (%d,%d) %.2f Pa (%+.2f %%), "
-      "p(row %d) - p(row %d) = %.2f Pa\n",
+      "[Ergun, fixed bed] U = %.3f m/s, t = %.3f s, %ld steps, %.2f s wall | dp(tray bottom - row "
+      "%d) = %.2f Pa vs Ergun %.2f Pa (rho %.4f kg/m3 at %.1f Pa): %+.3f %% (limit 2 %%) | drift "
+      "over last 10 ms %.2e (limit 1e-3) | for information: p(row 1) - p(row %d) %.2f Pa (half a "
+      "cell of bed short: Ergun over 16.5 of 17 cells %.2f Pa), p(row %d) - p(row %d) = %.2f Pa\n",
       U, r.sum.t, r.sum.steps, r.sum.wall_s, r.j_above, last.dp(), expected, rho, p_mean,
-      100.0 * rel, drift, r.j_above, r.j_above + 1, last.dp_pairs(),
-      100.0 * (last.dp_pairs() / expected - 1.0), r.j_above + 1, r.j_above,
-      last.above2 - last.above);
+      100.0 * rel, drift, r.j_above, last.dp_rows(),
+      expected * (scene.layer.height_m - 0.5 * scene.domain.height_m / scene.grid.ny) /
+          scene.layer.height_m,
+      r.j_above + 1, r.j_above, last.above2 - last.above);
   EXPECT_LT(drift, 1e-3);
   EXPECT_LE(std::abs(rel), 0.02);
 }
@@ -206,8 +210,9 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
         "[bed lift] U = %.2f U* = %.4f m/s, t = %.3f s, %ld steps, %.2f s wall | rise of the solid's "
         "centre of mass %.3e m = %.4f dy (homogeneous expansion to porosity %.4f: %.3e m) | over the "
         "last 50 ms: largest packing change of a bed cell %.2e, largest |mass-mean v_solid| %.2e "
-        "m/s, fastest bed cell %.2e m/s | largest mass-mean v_solid of the run %+.3e m/s | dp(row 1 "
-        "- row %d) %.1f Pa, weight - dp %.1f Pa, bottom effective stress %.1f Pa at end\n",
+        "m/s, fastest bed cell %.2e m/s | largest mass-mean v_solid of the run %+.3e m/s | "
+        "dp(tray bottom - row %d) %.1f Pa, weight - dp %.1f Pa, bottom effective stress %.1f Pa at "
+        "end\n",
         factor, U, r.sum.t, r.sum.steps, r.sum.wall_s, rise, rise / dy, eps, rise_expected, dalpha,
         vmean, vbed, vup, r.j_above, dp, carried, r.bottom_stress);
     if (factor < 1.0) {
