@@ -64,6 +64,7 @@ TwoFluidWork::TwoFluidWork(const Grid& g)
       d1(g.make_field()), gpx(g.make_field()), gpy(g.make_field()), uf1(g.make_field()),
       vf1(g.make_field()), cb(g.make_field()), hot(g.make_field()), hq(g.make_field()),
       hrho0(g.make_field()), hT1(g.make_field()), hTm(g.make_field()), grain_rows(g.ny + 2, 1),
+      row_bad(g.ny + 2, 0), row_speed(g.ny + 2, 0.0),
       sxx_x(g.make_field()), sxy_x(g.make_field()), rep(g.make_field()), sxy_y(g.make_field()), syy_y(g.make_field()),
       fa_x(g.make_field()), fa_y(g.make_field()), fm_x(g.make_field()), fm_y(g.make_field()) {
   for (auto& f : fs_x) f = g.make_field();
@@ -255,16 +256,17 @@ double TwoFluidSolver::signal_speed_max() const {
   const GasState& gs = state_.gas;
   const SolidState& ss = state_.solid;
   const double gamma = scene_.gas.gamma, cs = skeleton_wave_speed();
-  double smax = 0.0;
-  const int nt = scene_.numerics.threads;
-#pragma omp parallel for num_threads(nt) if (nt > 1) reduction(max : smax) schedule(static)
-  for (int j = 1; j <= g.ny; ++j) {
+  // Each row's fastest signal, then theirs: max is exact in any order.
+  std::vector<double> row_max(g.ny + 1, 0.0);
+  for_rows(g, scene_.numerics.threads, [&](int j) {
+    double m = 0.0;
     for (int i = 1; i <= g.nx; ++i) {
-      smax = std::max(smax, signal_speed(gamma, cs, ss.alpha(i, j), gs.p(i, j), gs.rho(i, j),
-                                         gs.u(i, j), gs.v(i, j), ss.u(i, j), ss.v(i, j)));
+      m = std::max(m, signal_speed(gamma, cs, ss.alpha(i, j), gs.p(i, j), gs.rho(i, j), gs.u(i, j),
+                                   gs.v(i, j), ss.u(i, j), ss.v(i, j)));
     }
-  }
-  return smax;
+    row_max[j] = m;
+  });
+  return *std::max_element(row_max.begin(), row_max.end());
 }
 
 double TwoFluidSolver::stable_dt() const {
@@ -289,6 +291,14 @@ namespace {
 // |s_dev| <= sin(phi) |s_mean|, so no principal stress is ever tensile. Given grains (per row j:
 // whether it holds a cell with grains), the rows of faces between cells without grains are left
 // as they are: the velocity stage reads the stress only on the faces of cells with grains.
+// Given grains (per row j: whether it holds a cell with grains; null: every row does), the rows of
+// cells and the rows of y faces (face j+1/2 between rows j and j+1) the skeleton's stress acts on.
+struct GrainRows {
+  const unsigned char* grains;
+  bool cells(int j) const { return !grains || grains[j] != 0; }
+  bool faces(int j) const { return !grains || grains[j] != 0 || grains[j + 1] != 0; }
+};
+
 template <bool Deviatoric>
 void effective_stress(const Grid& g, const Material& m, const SolidState& s, const Field& p,
                       double p_ref, TwoFluidWork& w, const unsigned char* grains, int threads) {
@@ -303,11 +313,12 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
   // cell then resists its own compaction, so a one-cell spike of packing (which face averages
   // do not see) is pushed apart.
   double* rep = w.rep.data();
-  const int cells = (g.nx + 2) * (g.ny + 2);
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int k = 0; k < cells; ++k) {
-    rep[k] = a2[k] > kDensestPacking ? -a2[k] * kvol * (a2[k] / kDensestPacking - 1.0) : 0.0;
-  }
+  for_each_row(0, g.ny + 1, threads, [&](int j) {
+#pragma omp simd
+    for (int k = j * sy; k < (j + 1) * sy; ++k) {
+      rep[k] = a2[k] > kDensestPacking ? -a2[k] * kvol * (a2[k] / kDensestPacking - 1.0) : 0.0;
+    }
+  });
   // Stress at the face between k and n, branch-free so that a row of faces runs on vectors.
   auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy) {
     const double a2f = 0.5 * (a2[k] + a2[n]);
@@ -344,9 +355,11 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
   };
   double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
   double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 1; j <= g.ny; ++j) {
-    if (grains && !grains[j]) continue;
+  const GrainRows rows{grains};
+  auto cells = [rows](int j) { return rows.cells(j); };
+  auto faces = [rows](int j) { return rows.faces(j); };
+  for_each_row_balanced(1, g.ny, threads, cells, [&](int j) {
+    if (!cells(j)) return;
 #pragma omp simd
     for (int k = j * sy; k <= g.nx + j * sy; ++k) {
       double sxx, syy, sxy;
@@ -354,10 +367,9 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
       sxx_x[k] = sxx;
       sxy_x[k] = sxy;
     }
-  }
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 0; j <= g.ny; ++j) {
-    if (grains && !grains[j] && !grains[j + 1]) continue;
+  });
+  for_each_row_balanced(0, g.ny, threads, faces, [&](int j) {
+    if (!faces(j)) return;
 #pragma omp simd
     for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
       double sxx, syy, sxy;
@@ -365,7 +377,7 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
       sxy_y[k] = sxy;
       syy_y[k] = syy;
     }
-  }
+  });
 }
 
 // Artificial viscosity of the skeleton against odd-even modes, added to the face stresses. On
@@ -390,26 +402,27 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
   };
   double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
   double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 1; j <= g.ny; ++j) {
-    if (!grains[j]) continue;
+  const GrainRows rows{grains};
+  auto cells = [rows](int j) { return rows.cells(j); };
+  auto faces = [rows](int j) { return rows.faces(j); };
+  for_each_row_balanced(1, g.ny, threads, cells, [&](int j) {
+    if (!cells(j)) return;
 #pragma omp simd
     for (int k = 1 + j * sy; k < g.nx + j * sy; ++k) {
       const double mu_h = c * contact(std::min(a2[k], a2[k + 1]));
       sxx_x[k] += mu_h * odd_even(u, k, 1);
       sxy_x[k] += mu_h * odd_even(v, k, 1);
     }
-  }
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 1; j < g.ny; ++j) {
-    if (!grains[j] && !grains[j + 1]) continue;
+  });
+  for_each_row_balanced(1, g.ny - 1, threads, faces, [&](int j) {
+    if (!faces(j)) return;
 #pragma omp simd
     for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
       const double mu_h = c * contact(std::min(a2[k], a2[k + sy]));
       sxy_y[k] += mu_h * odd_even(u, k, sy);
       syy_y[k] += mu_h * odd_even(v, k, sy);
     }
-  }
+  });
 }
 
 // Face velocity of the solid: the mean of the two cells', except beside a cell without grains,
@@ -449,7 +462,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
   double *d1p = w.d1.data(), *gpxp = w.gpx.data(), *gpyp = w.gpy.data();
   double* cbp = w.cb.data();
   const unsigned char* grains = w.grain_rows.data();
-  for_rows(g, threads, [&](int j) {
+  for_each_row_balanced(1, g.ny, threads, [grains](int j) { return grains[j] != 0; }, [&](int j) {
     const int row = j * sy;
     if (!grains[j]) {  // a row without grains: the gas alone, the solid velocity following it
 #pragma omp simd
@@ -556,8 +569,7 @@ void gas_face_velocities(const Grid& g, const GasState& gs, TwoFluidWork& w, int
     }
     uf[row + g.nx] = 0.5 * (ut[row + g.nx] + ut[row + g.nx + 1]);
   });
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 0; j <= g.ny; ++j) {
+  for_each_row(0, g.ny, threads, [&](int j) {
     const int first = 1 + j * sy, last = g.nx + j * sy;
     if (j > 0 && j < g.ny) {
 #pragma omp simd
@@ -569,7 +581,7 @@ void gas_face_velocities(const Grid& g, const GasState& gs, TwoFluidWork& w, int
 #pragma omp simd
       for (int k = first; k <= last; ++k) vf[k] = 0.5 * (vt[k] + vt[k + sy]);
     }
-  }
+  });
 }
 
 // Eulerian stage of the gas energy: rho1 E1~ = rho1 E1 - dt div(alpha1 P V1~) + P dAlpha2 + src,
@@ -816,15 +828,12 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   const double gamma = scene_.gas.gamma, cs = skeleton_wave_speed();
   GasState& gn = next_.gas;
   SolidState& sn = next_.solid;
-  int bad = 0;
-  double smax = 0.0;
   double *hot = w.hot.data(), *hq = w.hq.data(), *hrho0 = w.hrho0.data(), *hT1 = w.hT1.data(),
          *hTm = w.hTm.data();
   double *r1n = gn.rho.data(), *u1n = gn.u.data(), *v1n = gn.v.data(), *E1n = gn.E.data(),
          *p1n = gn.p.data();
   double *a2n = sn.alpha.data(), *u2n = sn.u.data(), *v2n = sn.v.data(), *T2n = sn.T.data();
-#pragma omp parallel for num_threads(nt) if (nt > 1) reduction(| : bad) reduction(max : smax) schedule(static)
-  for (int j = 1; j <= g.ny; ++j) {
+  for_each_row_balanced(1, g.ny, nt, [&w](int j) { return w.grain_rows[j] != 0; }, [&](int j) {
     // Each row in passes: the cell values on vectors, the two transcendental functions of the heat
     // exchange by themselves in the cells that exchange heat, and the exchange's remaining
     // arithmetic on vectors again.
@@ -873,7 +882,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
       hT1[k] = T1;
       hq[k] = d * rho0 * slip / mu;  // Re
     }
-    bad |= bad_row;
+    w.row_bad[j] = static_cast<unsigned char>(bad_row);
     if (heat) {
       for (int k = first; k <= last; ++k) {
         if (hot[k] != 0.0) hq[k] = std::pow(hq[k], 0.55);
@@ -908,9 +917,13 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
       smax_row = std::max(smax_row, signal_speed(gamma, cs, a2n[k], Pk, r1n[k], u1n[k], v1n[k],
                                                  u2n[k], v2n[k]));
     }
-    smax = std::max(smax, smax_row);
+    w.row_speed[j] = smax_row;
+  });
+  // The rows' verdicts and fastest signals: | and max are exact in any order.
+  if (std::any_of(w.row_bad.begin(), w.row_bad.end(), [](unsigned char b) { return b != 0; })) {
+    return check_next();
   }
-  if (bad) return check_next();
+  const double smax = *std::max_element(w.row_speed.begin(), w.row_speed.end());
 
   // Bookkeeping of the solid that crossed the boundaries and the measuring plane.
   const double solid_kg = mat_.rho_grain * g.cell_volume();
@@ -949,9 +962,8 @@ std::optional<NumericalFailure> TwoFluidSolver::step_with(double dt, SolidMover&
   const double gm1 = scene_.gas.gamma - 1.0;
   const GasState& gs = state_.gas;
   GasState& gn = next_.gas;
-  int bad = 0;
-#pragma omp parallel for num_threads(nt) if (nt > 1) reduction(| : bad) schedule(static)
-  for (int j = 1; j <= g.ny; ++j) {
+  for_rows(g, nt, [&](int j) {
+    unsigned char bad_row = 0;
     for (int i = 1; i <= g.nx; ++i) {
       const int k = i + j * sy;
       const double a2 = a_new[k], a1 = 1.0 - a2;
@@ -964,10 +976,13 @@ std::optional<NumericalFailure> TwoFluidSolver::step_with(double dt, SolidMover&
       const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
                         std::abs(U1) + std::abs(V1) < 1e300 &&
                         std::abs(sn.u.data()[k]) + std::abs(sn.v.data()[k]) < 1e300;
-      bad |= static_cast<int>(!good);
+      bad_row |= static_cast<unsigned char>(!good);
     }
+    w.row_bad[j] = bad_row;
+  });
+  if (std::any_of(w.row_bad.begin(), w.row_bad.end(), [](unsigned char b) { return b != 0; })) {
+    return check_next();
   }
-  if (bad) return check_next();
   sn.T = state_.solid.T;  // the particle model is adiabatic (README): the grains keep T0
   std::swap(state_, next_);
   apply_boundaries(state_);

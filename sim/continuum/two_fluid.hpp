@@ -64,6 +64,8 @@ struct TwoFluidWork {
   Field hot, hq;              // heat exchange: 1 where a cell exchanges heat; Re, Re^0.55, exponent, decay
   Field hrho0, hT1, hTm;      // heat exchange: rho1^0, T1 and the mixture temperature
   std::vector<unsigned char> grain_rows;  // per row j: 1 where a cell of it holds grains
+  std::vector<unsigned char> row_bad;     // per row j: 1 where the final stage found a bad cell
+  std::vector<double> row_speed;          // per row j: the fastest signal of the new state
   Field sxx_x, sxy_x;         // effective stress on x faces (face i+1/2 at cell i)
   Field rep;                  // cell stress beyond the densest packing
   Field sxy_y, syy_y;         // effective stress on y faces

@@ -14,11 +14,50 @@
 
 namespace pinblast {
 
+// Loop over rows j = first..last; body(j) handles one row. The rows are independent, so any split
+// among the threads gives the same numbers. One thread runs the loop directly: entering an OpenMP
+// region, even one an `if` clause disables, takes a lock (a system call) each time.
+template <class Body>
+inline void for_each_row(int first, int last, int threads, Body&& body) {
+  if (threads <= 1) {
+    for (int j = first; j <= last; ++j) body(j);
+    return;
+  }
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (int j = first; j <= last; ++j) body(j);
+}
+
+// The same loop for rows of two costs, heavy(j) telling the costly ones (a layer of grains in one
+// band of the domain): each thread takes an equal share of either kind, as contiguous runs of rows
+// (the rows' ends are not cache-line aligned: rows dealt out one by one would make the threads
+// write into the same lines at every row's end).
+template <class Heavy, class Body>
+inline void for_each_row_balanced(int first, int last, int threads, Heavy&& heavy, Body&& body) {
+  if (threads <= 1) {
+    for (int j = first; j <= last; ++j) body(j);
+    return;
+  }
+  int n_heavy = 0;
+  for (int j = first; j <= last; ++j) n_heavy += heavy(j) ? 1 : 0;
+  const int n_light = last - first + 1 - n_heavy;
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+  for (int t = 0; t < threads; ++t) {
+    // This share: heavy rows of rank [h0, h1) and light rows of rank [l0, l1) in j order.
+    const int h0 = n_heavy * t / threads, h1 = n_heavy * (t + 1) / threads;
+    const int l0 = n_light * t / threads, l1 = n_light * (t + 1) / threads;
+    int h = 0, l = 0;
+    for (int j = first; j <= last; ++j) {
+      const bool hv = heavy(j);
+      const int rank = hv ? h++ : l++;
+      if (hv ? rank >= h0 && rank < h1 : rank >= l0 && rank < l1) body(j);
+    }
+  }
+}
+
 // Interior loop over rows j = 1..ny; body(j) handles the contiguous run i = 1..nx.
 template <class Body>
 inline void for_rows(const Grid& g, int threads, Body&& body) {
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 1; j <= g.ny; ++j) body(j);
+  for_each_row(1, g.ny, threads, body);
 }
 
 // Fill the fictitious cells of one side from the adjacent interior cells; `sign` -1 mirrors (a
@@ -123,8 +162,7 @@ void transport_fluxes(const Grid& g, const double* density, const std::array<con
     }
     face_transport<false, N>(density, q, ux(row + g.nx, 1), row + g.nx, 1, cx, fdx, fqx);
   });
-#pragma omp parallel for num_threads(threads) if (threads > 1) schedule(static)
-  for (int j = 0; j <= g.ny; ++j) {
+  for_each_row(0, g.ny, threads, [&](int j) {
     const bool boundary = j == 0 || j == g.ny;
     for (int i = 1; i <= g.nx; ++i) {
       const int k = i + j * sy;
@@ -134,7 +172,7 @@ void transport_fluxes(const Grid& g, const double* density, const std::array<con
         face_transport<Limited, N>(density, q, vy(k, sy), k, sy, cy, fdy, fqy);
       }
     }
-  }
+  });
 }
 
 // Net inflow into cell k of a face-flux pair (x fluxes fx, y fluxes fy, stride sy): each
