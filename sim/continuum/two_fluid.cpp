@@ -434,8 +434,9 @@ struct SolidFaceVelocity {
   double operator()(int k, int s) const {
     const int n = k + s;
     const bool empty_k = a2[k] < kEmpty, empty_n = a2[n] < kEmpty;
-    if (empty_k == empty_n) return 0.5 * (vel[k] + vel[n]);  // symmetric in k and n
-    return empty_k ? vel[n] : vel[k];
+    const double vk = vel[k], vn = vel[n];
+    const double mean = 0.5 * (vk + vn);  // symmetric in k and n
+    return empty_k == empty_n ? mean : empty_k ? vn : vk;
   }
 };
 

@@ -139,20 +139,24 @@ void transport_fluxes(const Grid& g, const double* density, const std::array<con
 #pragma omp simd
         for (int i = 1; i <= g.nx; ++i) sl[i] = minmod(f[i] - f[i - 1], f[i + 1] - f[i]);
       }
+      // Both donors' values are formed and the face's one kept, so that the row runs on vectors.
       const double* sl0 = buf.data();
+#pragma omp simd
       for (int i = 1; i < g.nx; ++i) {
         const int k = row + i;
         const double uf = ux(k, 1);
         const double c = uf * cx;
         const bool forward = uf > 0.0;
-        const int iu = forward ? i : i + 1;
-        const int u = row + iu;
         const double wgt = 0.5 * (1.0 - std::abs(c));
-        const double m = (density[u] + wgt * (forward ? sl0[iu] : -sl0[iu])) * c;
+        const double m_f = (density[k] + wgt * sl0[i]) * c;
+        const double m_b = (density[k + 1] + wgt * -sl0[i + 1]) * c;
+        const double m = forward ? m_f : m_b;
         fdx[k] = m;
         for (std::size_t d = 0; d < N; ++d) {
-          const double sl = buf[(d + 1) * w + iu];
-          fqx[d][k] = m * (q[d][u] + wgt * (forward ? sl : -sl));
+          const double* sl = buf.data() + (d + 1) * w;
+          const double v_f = q[d][k] + wgt * sl[i];
+          const double v_b = q[d][k + 1] + wgt * -sl[i + 1];
+          fqx[d][k] = m * (forward ? v_f : v_b);
         }
       }
     } else {
@@ -162,15 +166,61 @@ void transport_fluxes(const Grid& g, const double* density, const std::array<con
     }
     face_transport<false, N>(density, q, ux(row + g.nx, 1), row + g.nx, 1, cx, fdx, fqx);
   });
+  // The y faces j+1/2 of a row, on vectors. For the limited values the slopes come first, once per
+  // quantity, in donor_value's operations for either donor (k = the cell below the face, n above):
+  // sl_f = minmod(q_k - q_{k-s}, q_n - q_k), sl_b = minmod(q_n - q_{n+s}, q_k - q_n); each face then
+  // forms both donors' values and keeps its donor's.
   for_each_row(0, g.ny, threads, [&](int j) {
-    const bool boundary = j == 0 || j == g.ny;
-    for (int i = 1; i <= g.nx; ++i) {
-      const int k = i + j * sy;
-      if (boundary) {
-        face_transport<false, N>(density, q, vy(k, sy), k, sy, cy, fdy, fqy);
-      } else {
-        face_transport<Limited, N>(density, q, vy(k, sy), k, sy, cy, fdy, fqy);
+    const int first = 1 + j * sy;
+    const bool limited = Limited && j > 0 && j < g.ny;
+    thread_local std::vector<double> buf;
+    buf.resize(limited ? 2 * (N + 1) * static_cast<std::size_t>(g.nx) : 0);
+    for (std::size_t d = 0; limited && d <= N; ++d) {
+      const double* f = (d == 0 ? density : q[d - 1]) + first;
+      double *sl_f = buf.data() + 2 * d * g.nx, *sl_b = sl_f + g.nx;
+#pragma omp simd
+      for (int i = 0; i < g.nx; ++i) {
+        const double qk = f[i], qn = f[i + sy];
+        sl_f[i] = minmod(qk - f[i - sy], qn - qk);
+        sl_b[i] = minmod(qn - f[i + 2 * sy], qk - qn);
       }
+    }
+    const double* slopes = buf.data();
+    auto faces = [&]<bool L>() {
+      // Local copies: the compiler cannot tell that the captured pointers stay put while the loop
+      // stores, and would not vectorise.
+      const int k0 = first, nx = g.nx, s = sy;
+      const double c_y = cy;
+      const double *rho = density, *sl0 = slopes;
+      const std::array<const double*, N> qs = q;
+      const std::array<double*, N> fq = fqy;
+      double* fd = fdy;
+      const FaceV face_v = vy;
+#pragma omp simd
+      for (int i = 0; i < nx; ++i) {
+        const int k = k0 + i, n = k + s;
+        const double uf = face_v(k, s);
+        const double c = uf * c_y;
+        const bool forward = uf > 0.0;
+        const double wgt = 0.5 * (1.0 - std::abs(c));
+        auto value = [&](const double* f, std::size_t d) {
+          if constexpr (L) {
+            const double* sl = sl0 + 2 * d * nx;
+            const double v_f = f[k] + wgt * sl[i], v_b = f[n] + wgt * sl[nx + i];
+            return forward ? v_f : v_b;
+          } else {
+            return forward ? f[k] : f[n];
+          }
+        };
+        const double m = value(rho, 0) * c;
+        fd[k] = m;
+        for (std::size_t d = 0; d < N; ++d) fq[d][k] = m * value(qs[d], d + 1);
+      }
+    };
+    if (limited) {
+      faces.template operator()<true>();
+    } else {
+      faces.template operator()<false>();
     }
   });
 }
