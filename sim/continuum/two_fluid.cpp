@@ -14,7 +14,7 @@ namespace pinblast {
 
 namespace {
 
-constexpr double kEmpty = 1e-9;  // alpha2 below this: no grains, V2 follows the gas
+constexpr double kEmpty = 1e-9;             // alpha2 below this: no grains, V2 follows the gas
 constexpr double kDensestPacking = 0.7405;  // pi / sqrt(18): face-centred cubic / hexagonal
 
 // |(x, y)| without std::hypot's overflow guard, which costs more than the rest of a drag law.
@@ -34,7 +34,8 @@ inline double signal_speed(double gamma, double cs, double a2, double p, double 
 double sign_of(const BoundarySpec& b) { return b.kind == BoundaryKind::wall ? -1.0 : 1.0; }
 
 // Fill the fictitious cells of a vector pair (u, v) and any scalars: x-normal u takes the per-row
-// sign on the left/right sides, y-normal v the side sign at bottom/top; tangential and scalars copy.
+// sign on the left/right sides, y-normal v the side sign at bottom/top; tangential and scalars
+// copy.
 void fill_vector(const Grid& g, Field& u, Field& v, const std::vector<double>& left,
                  const std::vector<double>& right, double bottom, double top) {
   for (int j = 0; j < g.ny + 2; ++j) {
@@ -59,16 +60,46 @@ void fill_scalar(const Grid& g, Field& f) {
 }  // namespace
 
 TwoFluidWork::TwoFluidWork(const Grid& g)
-    : u1(g.make_field()), v1(g.make_field()), E1(g.make_field()), u2(g.make_field()),
-      v2(g.make_field()), hx(g.make_field()), hy(g.make_field()), src(g.make_field()),
-      d1(g.make_field()), gpx(g.make_field()), gpy(g.make_field()), d2(g.make_field()),
-      s2(g.make_field()), a2s(g.make_field()), uf2(g.make_field()), vf2(g.make_field()), pfx(g.make_field()),
-      pfy(g.make_field()), uf1(g.make_field()),
-      vf1(g.make_field()), ui1(g.make_field()), vi1(g.make_field()), cb(g.make_field()), hot(g.make_field()), hq(g.make_field()),
-      hrho0(g.make_field()), hT1(g.make_field()), hTm(g.make_field()), grain_rows(g.ny + 2, 1),
-      row_bad(g.ny + 2, 0), row_speed(g.ny + 2, 0.0),
-      sxx_x(g.make_field()), sxy_x(g.make_field()), rep(g.make_field()), sxy_y(g.make_field()), syy_y(g.make_field()),
-      fa_x(g.make_field()), fa_y(g.make_field()), fm_x(g.make_field()), fm_y(g.make_field()) {
+    : u1(g.make_field()),
+      v1(g.make_field()),
+      E1(g.make_field()),
+      u2(g.make_field()),
+      v2(g.make_field()),
+      hx(g.make_field()),
+      hy(g.make_field()),
+      src(g.make_field()),
+      d1(g.make_field()),
+      gpx(g.make_field()),
+      gpy(g.make_field()),
+      d2(g.make_field()),
+      s2(g.make_field()),
+      a2s(g.make_field()),
+      uf2(g.make_field()),
+      vf2(g.make_field()),
+      pfx(g.make_field()),
+      pfy(g.make_field()),
+      uf1(g.make_field()),
+      vf1(g.make_field()),
+      ui1(g.make_field()),
+      vi1(g.make_field()),
+      cb(g.make_field()),
+      hot(g.make_field()),
+      hq(g.make_field()),
+      hrho0(g.make_field()),
+      hT1(g.make_field()),
+      hTm(g.make_field()),
+      grain_rows(g.ny + 2, 1),
+      row_bad(g.ny + 2, 0),
+      row_speed(g.ny + 2, 0.0),
+      sxx_x(g.make_field()),
+      sxy_x(g.make_field()),
+      rep(g.make_field()),
+      sxy_y(g.make_field()),
+      syy_y(g.make_field()),
+      fa_x(g.make_field()),
+      fa_y(g.make_field()),
+      fm_x(g.make_field()),
+      fm_y(g.make_field()) {
   for (auto& f : fs_x) f = g.make_field();
   for (auto& f : fs_y) f = g.make_field();
   for (auto& f : fg_x) f = g.make_field();
@@ -153,9 +184,16 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
 }
 
 TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState initial)
-    : grid_(g), scene_(scene), mat_(make_material(scene.layer)), p_ref_(scene.initial.gas.p_pa),
-      rho_ambient_(state_density(scene.initial.gas, scene.gas)), charge_side_(0.0),
-      charge_rho_(0.0), state_(std::move(initial)), next_(g), work_(g) {
+    : grid_(g),
+      scene_(scene),
+      mat_(make_material(scene.layer)),
+      p_ref_(scene.initial.gas.p_pa),
+      rho_ambient_(state_density(scene.initial.gas, scene.gas)),
+      charge_side_(0.0),
+      charge_rho_(0.0),
+      state_(std::move(initial)),
+      next_(g),
+      work_(g) {
   const Boundaries& b = scene.boundaries;
   bounds_.gas = b;
   bounds_.inflow_superficial = b.bottom.inflow_superficial_m_s;
@@ -175,8 +213,8 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
   bounds_.solid_top_sign = sign_of(b.top);
 
   if (!scene.sources.x_m.empty()) {
-    const double v = charge_volume(scene.sources.energy_j, scene.sources.pressure_pa, p_ref_,
-                                   scene.gas.gamma);
+    const double v =
+        charge_volume(scene.sources.energy_j, scene.sources.pressure_pa, p_ref_, scene.gas.gamma);
     // The pocket's gas fills the pores of a square footprint at the bottom of the layer.
     charge_side_ = std::sqrt(v / (scene.layer.porosity * g.thickness));
     charge_rho_ = scene.sources.pressure_pa / (scene.gas.R_j_per_kg_k * scene.sources.T_k);
@@ -222,7 +260,8 @@ void TwoFluidSolver::open_to_ambient(TwoFluidState& s) const {
     if (b.right.kind == BoundaryKind::outflow) side(g.nx + 1, j, g.nx, j, 1.0, 0.0);
   }
   for (int i = 1; i <= g.nx; ++i) {
-    if (b.bottom.kind == BoundaryKind::outflow && !bounds_.inflow_superficial) side(i, 0, i, 1, 0.0, -1.0);
+    if (b.bottom.kind == BoundaryKind::outflow && !bounds_.inflow_superficial)
+      side(i, 0, i, 1, 0.0, -1.0);
     if (b.top.kind == BoundaryKind::outflow) side(i, g.ny + 1, i, g.ny, 0.0, 1.0);
   }
 }
@@ -284,7 +323,8 @@ void TwoFluidSolver::apply_boundaries(TwoFluidState& s) const {
     for (int i = 1; i <= grid_.nx; ++i) {
       const double a1 = 1.0 - ss.alpha(i, 1);
       gs.rho(i, 0) = a1 * gs.p(i, 1) / (scene_.gas.R_j_per_kg_k * bounds_.inflow_T);
-      gs.E(i, 0) = cv * bounds_.inflow_T + 0.5 * (gs.u(i, 0) * gs.u(i, 0) + gs.v(i, 0) * gs.v(i, 0));
+      gs.E(i, 0) =
+          cv * bounds_.inflow_T + 0.5 * (gs.u(i, 0) * gs.u(i, 0) + gs.v(i, 0) * gs.v(i, 0));
     }
   }
 }
@@ -479,9 +519,10 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
 // Grains in flight landing on the skeleton: on a face between a packed cell and a looser one whose
 // grains approach it, the loose cell's grains stop against the skeleton's surface (a perfectly
 // inelastic impact) over the time they take to reach it. Their momentum flux toward the surface,
-// alpha2 rho2^0 w^2 with w the normal approach velocity, is a compressive normal stress on the face:
-// it brakes the loose grains and pushes the skeleton, conserving the solid's momentum, while their
-// volume stays on the loose side (SolidFaceVelocity), where a new layer of the skeleton builds up.
+// alpha2 rho2^0 w^2 with w the normal approach velocity, is a compressive normal stress on the
+// face: it brakes the loose grains and pushes the skeleton, conserving the solid's momentum, while
+// their volume stays on the loose side (SolidFaceVelocity), where a new layer of the skeleton
+// builds up.
 void surface_impact(const Grid& g, const Material& m, const SolidState& s, double dt,
                     TwoFluidWork& w, const unsigned char* grains, int threads) {
   const int sy = g.nx + 2;
@@ -657,88 +698,92 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
   const double *pfx = w.pfx.data(), *pfy = w.pfy.data();
   double* cbp = w.cb.data();
   const unsigned char* grains = w.grain_rows.data();
-  for_each_row_balanced(1, g.ny, threads, [grains](int j) { return grains[j] != 0; }, [&](int j) {
-    const int row = j * sy;
-    if (!grains[j]) {  // a row without grains: the gas alone, the solid velocity following it
+  for_each_row_balanced(
+      1, g.ny, threads, [grains](int j) { return grains[j] != 0; },
+      [&](int j) {
+        const int row = j * sy;
+        if (!grains[j]) {  // a row without grains: the gas alone, the solid velocity following it
 #pragma omp simd
-      for (int k = row + 1; k <= row + g.nx; ++k) {
-        const double a2 = a2p[k], a1 = 1.0 - a2;
-        const double r1 = r1p[k];
-        const double gpx = (pfx[k] - pfx[k - 1]) * idx;
-        const double gpy = (pfy[k] - pfy[k - sy]) * idy;
-        gpxp[k] = gpx;
-        gpyp[k] = gpy;
-        const double u_gas = u1[k] - dt * a1 * gpx / r1;
-        const double v_gas = v1[k] - dt * a1 * gpy / r1;
-        d1p[k] = dt * a1 / r1;
-        d2p[k] = 0.0;
-        u1t[k] = u_gas;
-        v1t[k] = v_gas;
-        u2t[k] = u_gas;
-        v2t[k] = v_gas;
-        hxt[k] = hx[k];
-        hyt[k] = hy[k];
-        src[k] = 0.0;
-      }
-      return;
-    }
-    // The cube roots of the dilute drag law first, only where it is read, so that the cell loop
-    // below has no calls and runs on vectors.
-    if constexpr (Law != DragLaw::ergun) {
-      for (int k = row + 1; k <= row + g.nx; ++k) {
-        const double a2 = a2p[k];
-        cbp[k] = a2 >= kEmpty && drag_needs_dilute<Law>(a2) ? std::cbrt(a2 * a2) : 0.0;
-      }
-    }
+          for (int k = row + 1; k <= row + g.nx; ++k) {
+            const double a2 = a2p[k], a1 = 1.0 - a2;
+            const double r1 = r1p[k];
+            const double gpx = (pfx[k] - pfx[k - 1]) * idx;
+            const double gpy = (pfy[k] - pfy[k - sy]) * idy;
+            gpxp[k] = gpx;
+            gpyp[k] = gpy;
+            const double u_gas = u1[k] - dt * a1 * gpx / r1;
+            const double v_gas = v1[k] - dt * a1 * gpy / r1;
+            d1p[k] = dt * a1 / r1;
+            d2p[k] = 0.0;
+            u1t[k] = u_gas;
+            v1t[k] = v_gas;
+            u2t[k] = u_gas;
+            v2t[k] = v_gas;
+            hxt[k] = hx[k];
+            hyt[k] = hy[k];
+            src[k] = 0.0;
+          }
+          return;
+        }
+        // The cube roots of the dilute drag law first, only where it is read, so that the cell loop
+        // below has no calls and runs on vectors.
+        if constexpr (Law != DragLaw::ergun) {
+          for (int k = row + 1; k <= row + g.nx; ++k) {
+            const double a2 = a2p[k];
+            cbp[k] = a2 >= kEmpty && drag_needs_dilute<Law>(a2) ? std::cbrt(a2 * a2) : 0.0;
+          }
+        }
     // Every cell forms both branches (no grains: the gas alone, the solid velocity following the
     // gas; grains: the coupled solve) and keeps its own.
 #pragma omp simd
-    for (int k = row + 1; k <= row + g.nx; ++k) {
-      const double a2 = a2p[k], a1 = 1.0 - a2;
-      const double r1 = r1p[k], r2 = a2 * vp.rho_grain;
-      const double gpx = (pfx[k] - pfx[k - 1]) * idx;
-      const double gpy = (pfy[k] - pfy[k - sy]) * idy;
-      gpxp[k] = gpx;
-      gpyp[k] = gpy;
-      const bool empty = a2 < kEmpty;
-      const double d1_gas = dt * a1 / r1;
-      const double u_gas = u1[k] - dt * a1 * gpx / r1;
-      const double v_gas = v1[k] - dt * a1 * gpy / r1;
+        for (int k = row + 1; k <= row + g.nx; ++k) {
+          const double a2 = a2p[k], a1 = 1.0 - a2;
+          const double r1 = r1p[k], r2 = a2 * vp.rho_grain;
+          const double gpx = (pfx[k] - pfx[k - 1]) * idx;
+          const double gpy = (pfy[k] - pfy[k - sy]) * idy;
+          gpxp[k] = gpx;
+          gpyp[k] = gpy;
+          const bool empty = a2 < kEmpty;
+          const double d1_gas = dt * a1 / r1;
+          const double u_gas = u1[k] - dt * a1 * gpx / r1;
+          const double v_gas = v1[k] - dt * a1 * gpy / r1;
 
-      const double dsx = (sxx_x[k] - sxx_x[k - 1]) * idx + (sxy_y[k] - sxy_y[k - sy]) * idy;
-      const double dsy = (sxy_x[k] - sxy_x[k - 1]) * idx + (syy_y[k] - syy_y[k - sy]) * idy;
-      const double wx = u1[k] - u2[k], wy = v1[k] - v2[k];
-      const double cb = Law == DragLaw::ergun ? 0.0 : cbp[k];
-      const double K =
-          drag_coefficient_select<Law>({a2, r1 / a1, norm(wx, wy), vp.mu_gas, vp.d}, cb);
-      const double m = vp.chi * a2 * r1;
-      const double M = m + dt * K;
-      const double det = r1 * r2 + M * (r1 + r2);
-      const double r1x = -dt * (a1 * gpx + K * wx), r1y = -dt * (a1 * gpy + K * wy);
-      const double r2x = dt * (-a2 * gpx + dsx + K * wx);
-      const double r2y = dt * (-a2 * gpy + dsy + K * wy - r2 * vp.gravity);
-      const double d1x = ((r2 + M) * r1x + M * r2x) / det, d1y = ((r2 + M) * r1y + M * r2y) / det;
-      const double d2x = (M * r1x + (r1 + M) * r2x) / det, d2y = (M * r1y + (r1 + M) * r2y) / det;
-      // The gas velocity's response to a unit pressure gradient acting on both phases.
-      const double d1 = dt * ((r2 + M) * a1 + M * a2) / det;
-      const double U1 = u1[k] + d1x, V1 = v1[k] + d1y, U2 = u2[k] + d2x, V2 = v2[k] + d2y;
-      // Gas energy over dt from drag (-F.V2) and added mass (-Fm.V1), with midpoint velocities;
-      // the gas then gains exactly the dissipation F.w as internal energy.
-      const double Fx = K * (U1 - U2), Fy = K * (V1 - V2);
-      const double Fmx = m * (d1x - d2x), Fmy = m * (d1y - d2y);  // Fm dt
-      const double q = -dt * 0.5 * (Fx * (u2[k] + U2) + Fy * (v2[k] + V2)) -
-                       0.5 * (Fmx * (u1[k] + U1) + Fmy * (v1[k] + V1));
-      d1p[k] = empty ? d1_gas : d1;
-      d2p[k] = empty ? 0.0 : dt * (r1 + M) / det;
-      u1t[k] = empty ? u_gas : U1;
-      v1t[k] = empty ? v_gas : V1;
-      u2t[k] = empty ? u_gas : U2;
-      v2t[k] = empty ? v_gas : V2;
-      hxt[k] = empty ? hx[k] : hx[k] + dt * U2;
-      hyt[k] = empty ? hy[k] : hy[k] + dt * V2;
-      src[k] = empty ? 0.0 : q;
-    }
-  });
+          const double dsx = (sxx_x[k] - sxx_x[k - 1]) * idx + (sxy_y[k] - sxy_y[k - sy]) * idy;
+          const double dsy = (sxy_x[k] - sxy_x[k - 1]) * idx + (syy_y[k] - syy_y[k - sy]) * idy;
+          const double wx = u1[k] - u2[k], wy = v1[k] - v2[k];
+          const double cb = Law == DragLaw::ergun ? 0.0 : cbp[k];
+          const double K =
+              drag_coefficient_select<Law>({a2, r1 / a1, norm(wx, wy), vp.mu_gas, vp.d}, cb);
+          const double m = vp.chi * a2 * r1;
+          const double M = m + dt * K;
+          const double det = r1 * r2 + M * (r1 + r2);
+          const double r1x = -dt * (a1 * gpx + K * wx), r1y = -dt * (a1 * gpy + K * wy);
+          const double r2x = dt * (-a2 * gpx + dsx + K * wx);
+          const double r2y = dt * (-a2 * gpy + dsy + K * wy - r2 * vp.gravity);
+          const double d1x = ((r2 + M) * r1x + M * r2x) / det,
+                       d1y = ((r2 + M) * r1y + M * r2y) / det;
+          const double d2x = (M * r1x + (r1 + M) * r2x) / det,
+                       d2y = (M * r1y + (r1 + M) * r2y) / det;
+          // The gas velocity's response to a unit pressure gradient acting on both phases.
+          const double d1 = dt * ((r2 + M) * a1 + M * a2) / det;
+          const double U1 = u1[k] + d1x, V1 = v1[k] + d1y, U2 = u2[k] + d2x, V2 = v2[k] + d2y;
+          // Gas energy over dt from drag (-F.V2) and added mass (-Fm.V1), with midpoint velocities;
+          // the gas then gains exactly the dissipation F.w as internal energy.
+          const double Fx = K * (U1 - U2), Fy = K * (V1 - V2);
+          const double Fmx = m * (d1x - d2x), Fmy = m * (d1y - d2y);  // Fm dt
+          const double q = -dt * 0.5 * (Fx * (u2[k] + U2) + Fy * (v2[k] + V2)) -
+                           0.5 * (Fmx * (u1[k] + U1) + Fmy * (v1[k] + V1));
+          d1p[k] = empty ? d1_gas : d1;
+          d2p[k] = empty ? 0.0 : dt * (r1 + M) / det;
+          u1t[k] = empty ? u_gas : U1;
+          v1t[k] = empty ? v_gas : V1;
+          u2t[k] = empty ? u_gas : U2;
+          v2t[k] = empty ? v_gas : V2;
+          hxt[k] = empty ? hx[k] : hx[k] + dt * U2;
+          hyt[k] = empty ? hy[k] : hy[k] + dt * V2;
+          src[k] = empty ? 0.0 : q;
+        }
+      });
 }
 
 // Face fluxes of the gas for its Lagrangian stage and pressure work, as superficial velocities
@@ -797,13 +842,12 @@ void gas_face_velocities(const Grid& g, const GasState& gs, const SolidState& ss
   });
 }
 
-
 // Eulerian stage of the gas energy: rho1 E1~ = rho1 E1 - dt div(alpha1 P V1~) + P dAlpha2 + src,
 // dAlpha2 = inflow(k) the solid volume fraction the step moves into cell k (-P d(alpha1)/dt dt):
 // the continuum's Lagrangian fluxes, or the particles' new deposit less the old.
 template <class PoreInflow>
-void gas_energy_stage(const Grid& g, const GasState& gs, double dt,
-                      TwoFluidWork& w, PoreInflow&& inflow, int threads) {
+void gas_energy_stage(const Grid& g, const GasState& gs, double dt, TwoFluidWork& w,
+                      PoreInflow&& inflow, int threads) {
   const int sy = g.nx + 2;
   const double cx = dt / g.dx, cy = dt / g.dy;
   const double *P = gs.p.data(), *r1 = gs.rho.data(), *E = gs.E.data();
@@ -911,13 +955,11 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
     }
     surface_impact(g, mat_, ss, dt, w, grains, nt);
   }
-  const VelocityParams vp{dt,
-                          ph.gravity_m_s2,
-                          ph.added_mass ? ph.added_mass_coefficient : 0.0,
-                          scene_.gas.mu_pa_s,
-                          mat_.d,
-                          mat_.rho_grain};
-  gas_face_pressures(g, gs, ss, 0.5 * mat_.alpha_ref, bounds_.inflow_superficial.has_value(), w, nt);
+  const VelocityParams vp{
+      dt,     ph.gravity_m_s2, ph.added_mass ? ph.added_mass_coefficient : 0.0, scene_.gas.mu_pa_s,
+      mat_.d, mat_.rho_grain};
+  gas_face_pressures(g, gs, ss, 0.5 * mat_.alpha_ref, bounds_.inflow_superficial.has_value(), w,
+                     nt);
   if (ph.drag == DragLaw::ergun) {
     velocity_stage<DragLaw::ergun>(g, vp, gs, ss, w, nt);
   } else {
@@ -949,11 +991,11 @@ void TwoFluidSolver::gas_phase(double dt, PoreInflow&& inflow) {
   }
   auto gas_fluxes = [&]<bool L>() {
     const double *ui = w.ui1.data(), *vi = w.vi1.data();
-    transport_fluxes<L, 3>(g, gs.rho.data(), {w.u1.data(), w.v1.data(), w.E1.data()},
-                           [ui](int k, int) { return ui[k]; }, [vi](int k, int) { return vi[k]; },
-                           dt, w.fm_x.data(),
-                           {w.fg_x[0].data(), w.fg_x[1].data(), w.fg_x[2].data()}, w.fm_y.data(),
-                           {w.fg_y[0].data(), w.fg_y[1].data(), w.fg_y[2].data()}, nt);
+    transport_fluxes<L, 3>(
+        g, gs.rho.data(), {w.u1.data(), w.v1.data(), w.E1.data()},
+        [ui](int k, int) { return ui[k]; }, [vi](int k, int) { return vi[k]; }, dt, w.fm_x.data(),
+        {w.fg_x[0].data(), w.fg_x[1].data(), w.fg_x[2].data()}, w.fm_y.data(),
+        {w.fg_y[0].data(), w.fg_y[1].data(), w.fg_y[2].data()}, nt);
   };
   if (scene_.numerics.face_interpolation == FaceInterpolation::minmod) {
     gas_fluxes.template operator()<true>();
@@ -1012,9 +1054,9 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         fy[k] = w.fs_y[k].data();
       }
       const double *uf = w.uf2.data(), *vf = w.vf2.data();
-      transport_fluxes<L, N>(g, ss.alpha.data(), q, [uf](int k, int) { return uf[k]; },
-                             [vf](int k, int) { return vf[k]; }, dt, w.fa_x.data(), fx,
-                             w.fa_y.data(), fy, nt);
+      transport_fluxes<L, N>(
+          g, ss.alpha.data(), q, [uf](int k, int) { return uf[k]; },
+          [vf](int k, int) { return vf[k]; }, dt, w.fa_x.data(), fx, w.fa_y.data(), fy, nt);
     };
     const double *u = w.u2.data(), *v = w.v2.data(), *hx = w.hx.data(), *hy = w.hy.data();
     const double* T = ss.T.data();
@@ -1058,92 +1100,101 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   double *r1n = gn.rho.data(), *u1n = gn.u.data(), *v1n = gn.v.data(), *E1n = gn.E.data(),
          *p1n = gn.p.data();
   double *a2n = sn.alpha.data(), *u2n = sn.u.data(), *v2n = sn.v.data(), *T2n = sn.T.data();
-  for_each_row_balanced(1, g.ny, nt, [&w](int j) { return w.grain_rows[j] != 0; }, [&](int j) {
-    // Each row in passes: the cell values on vectors, the two transcendental functions of the heat
-    // exchange by themselves in the cells that exchange heat, and the exchange's remaining
-    // arithmetic on vectors again.
-    const int row = j * sy, first = row + 1, last = row + g.nx;
-    int bad_row = 0;
+  for_each_row_balanced(
+      1, g.ny, nt, [&w](int j) { return w.grain_rows[j] != 0; },
+      [&](int j) {
+        // Each row in passes: the cell values on vectors, the two transcendental functions of the
+        // heat exchange by themselves in the cells that exchange heat, and the exchange's remaining
+        // arithmetic on vectors again.
+        const int row = j * sy, first = row + 1, last = row + g.nx;
+        int bad_row = 0;
 #pragma omp simd reduction(| : bad_row)
-    for (int k = first; k <= last; ++k) {
-      const double a2o = ss.alpha.data()[k];
-      const double a2 = a2o + net_inflow(w.fa_x.data(), w.fa_y.data(), k, sy);
-      const double q0 = a2o * w.u2.data()[k] + net_inflow(w.fs_x[0].data(), w.fs_y[0].data(), k, sy);
-      const double q1 = a2o * w.v2.data()[k] + net_inflow(w.fs_x[1].data(), w.fs_y[1].data(), k, sy);
-      const double q2 =
-          track_h ? a2o * w.hx.data()[k] + net_inflow(w.fs_x[2].data(), w.fs_y[2].data(), k, sy) : 0.0;
-      const double q3 =
-          track_h ? a2o * w.hy.data()[k] + net_inflow(w.fs_x[3].data(), w.fs_y[3].data(), k, sy) : 0.0;
-      const double q4 = track_T ? a2o * ss.T.data()[k] +
-                                      net_inflow(w.fs_x[t_slot].data(), w.fs_y[t_slot].data(), k, sy)
+        for (int k = first; k <= last; ++k) {
+          const double a2o = ss.alpha.data()[k];
+          const double a2 = a2o + net_inflow(w.fa_x.data(), w.fa_y.data(), k, sy);
+          const double q0 =
+              a2o * w.u2.data()[k] + net_inflow(w.fs_x[0].data(), w.fs_y[0].data(), k, sy);
+          const double q1 =
+              a2o * w.v2.data()[k] + net_inflow(w.fs_x[1].data(), w.fs_y[1].data(), k, sy);
+          const double q2 =
+              track_h ? a2o * w.hx.data()[k] + net_inflow(w.fs_x[2].data(), w.fs_y[2].data(), k, sy)
+                      : 0.0;
+          const double q3 =
+              track_h ? a2o * w.hy.data()[k] + net_inflow(w.fs_x[3].data(), w.fs_y[3].data(), k, sy)
+                      : 0.0;
+          const double q4 = track_T
+                                ? a2o * ss.T.data()[k] + net_inflow(w.fs_x[t_slot].data(),
+                                                                    w.fs_y[t_slot].data(), k, sy)
                                 : 0.0;
-      const double a1 = 1.0 - a2;
-      const auto [r1, U1, V1, E1, P] = gas_cell_end(gs, w, k, sy, gm1, a1);
-      const bool empty = a2 < kEmpty;
-      const double inv = 1.0 / a2;
-      const double U2 = empty ? U1 : q0 * inv, V2 = empty ? V1 : q1 * inv;
-      const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
-                        std::abs(U1) + std::abs(V1) < 1e300 && std::abs(U2) + std::abs(V2) < 1e300;
-      bad_row |= static_cast<int>(!good);
-      r1n[k] = r1;
-      u1n[k] = U1;
-      v1n[k] = V1;
-      E1n[k] = E1;
-      p1n[k] = P;
-      a2n[k] = a2;
-      u2n[k] = U2;
-      v2n[k] = V2;
-      // A cell without grains keeps the displacement it had, so strains formed across a free
-      // surface see no jump.
-      sn.hx.data()[k] = empty ? w.hx.data()[k] : q2 * inv;
-      sn.hy.data()[k] = empty ? w.hy.data()[k] : q3 * inv;
-      T2n[k] = empty || !track_T ? T0 : q4 * inv;
-      // The heat exchange's inputs: the gas's material density and temperature, Re of the slip.
-      const double rho0 = r1 / a1;
-      const double T1 = P / (rho0 * R);
-      const double slip = norm(U1 - U2, V1 - V2);
-      hot[k] = heat && good && !empty ? 1.0 : 0.0;
-      hrho0[k] = rho0;
-      hT1[k] = T1;
-      hq[k] = d * rho0 * slip / mu;  // Re
-    }
-    w.row_bad[j] = static_cast<unsigned char>(bad_row);
-    if (heat) {
-      for (int k = first; k <= last; ++k) {
-        if (hot[k] != 0.0) hq[k] = std::pow(hq[k], 0.55);
-      }
+          const double a1 = 1.0 - a2;
+          const auto [r1, U1, V1, E1, P] = gas_cell_end(gs, w, k, sy, gm1, a1);
+          const bool empty = a2 < kEmpty;
+          const double inv = 1.0 / a2;
+          const double U2 = empty ? U1 : q0 * inv, V2 = empty ? V1 : q1 * inv;
+          const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
+                            std::abs(U1) + std::abs(V1) < 1e300 &&
+                            std::abs(U2) + std::abs(V2) < 1e300;
+          bad_row |= static_cast<int>(!good);
+          r1n[k] = r1;
+          u1n[k] = U1;
+          v1n[k] = V1;
+          E1n[k] = E1;
+          p1n[k] = P;
+          a2n[k] = a2;
+          u2n[k] = U2;
+          v2n[k] = V2;
+          // A cell without grains keeps the displacement it had, so strains formed across a free
+          // surface see no jump.
+          sn.hx.data()[k] = empty ? w.hx.data()[k] : q2 * inv;
+          sn.hy.data()[k] = empty ? w.hy.data()[k] : q3 * inv;
+          T2n[k] = empty || !track_T ? T0 : q4 * inv;
+          // The heat exchange's inputs: the gas's material density and temperature, Re of the slip.
+          const double rho0 = r1 / a1;
+          const double T1 = P / (rho0 * R);
+          const double slip = norm(U1 - U2, V1 - V2);
+          hot[k] = heat && good && !empty ? 1.0 : 0.0;
+          hrho0[k] = rho0;
+          hT1[k] = T1;
+          hq[k] = d * rho0 * slip / mu;  // Re
+        }
+        w.row_bad[j] = static_cast<unsigned char>(bad_row);
+        if (heat) {
+          for (int k = first; k <= last; ++k) {
+            if (hot[k] != 0.0) hq[k] = std::pow(hq[k], 0.55);
+          }
 #pragma omp simd
-      for (int k = first; k <= last; ++k) {
-        const double a2 = a2n[k], r1 = r1n[k], T1 = hT1[k], T2 = T2n[k];
-        const double ln1 = lam1 * (2.0 + 0.459 * hq[k] * pr033);
-        const double H = 6.0 * a2 / d * (ln1 * ln2 / (ln1 + ln2)) / d;  // S12 h, W/(m3 K)
-        const double C1 = r1 * cv, C2 = a2 * rho_g * c2;
-        hTm[k] = (C1 * T1 + C2 * T2) / (C1 + C2);
-        hq[k] = -H * dt * (1.0 / C1 + 1.0 / C2);
-      }
-      for (int k = first; k <= last; ++k) {
-        if (hot[k] != 0.0) hq[k] = std::exp(hq[k]);
-      }
-    }
-    // The exchange's result where a cell exchanges heat, and the fastest signal of the new state.
-    double smax_row = 0.0;
+          for (int k = first; k <= last; ++k) {
+            const double a2 = a2n[k], r1 = r1n[k], T1 = hT1[k], T2 = T2n[k];
+            const double ln1 = lam1 * (2.0 + 0.459 * hq[k] * pr033);
+            const double H = 6.0 * a2 / d * (ln1 * ln2 / (ln1 + ln2)) / d;  // S12 h, W/(m3 K)
+            const double C1 = r1 * cv, C2 = a2 * rho_g * c2;
+            hTm[k] = (C1 * T1 + C2 * T2) / (C1 + C2);
+            hq[k] = -H * dt * (1.0 / C1 + 1.0 / C2);
+          }
+          for (int k = first; k <= last; ++k) {
+            if (hot[k] != 0.0) hq[k] = std::exp(hq[k]);
+          }
+        }
+        // The exchange's result where a cell exchanges heat, and the fastest signal of the new
+        // state.
+        double smax_row = 0.0;
 #pragma omp simd reduction(max : smax_row)
-    for (int k = first; k <= last; ++k) {
-      const double Tm = hTm[k], T1 = hT1[k], decay = hq[k];
-      const double T1n = Tm + (T1 - Tm) * decay;
-      const bool h = hot[k] != 0.0;
-      const double E = E1n[k], P = p1n[k], T2 = T2n[k];
-      const double E_h = E + cv * (T1n - T1), P_h = hrho0[k] * R * T1n;
-      const double T2_h = Tm + (T2 - Tm) * decay;
-      const double Pk = h ? P_h : P;
-      E1n[k] = h ? E_h : E;
-      p1n[k] = Pk;
-      T2n[k] = h ? T2_h : T2;
-      smax_row = std::max(smax_row, signal_speed(gamma, cs, a2n[k], Pk, r1n[k], u1n[k], v1n[k],
-                                                 u2n[k], v2n[k]));
-    }
-    w.row_speed[j] = smax_row;
-  });
+        for (int k = first; k <= last; ++k) {
+          const double Tm = hTm[k], T1 = hT1[k], decay = hq[k];
+          const double T1n = Tm + (T1 - Tm) * decay;
+          const bool h = hot[k] != 0.0;
+          const double E = E1n[k], P = p1n[k], T2 = T2n[k];
+          const double E_h = E + cv * (T1n - T1), P_h = hrho0[k] * R * T1n;
+          const double T2_h = Tm + (T2 - Tm) * decay;
+          const double Pk = h ? P_h : P;
+          E1n[k] = h ? E_h : E;
+          p1n[k] = Pk;
+          T2n[k] = h ? T2_h : T2;
+          smax_row = std::max(smax_row, signal_speed(gamma, cs, a2n[k], Pk, r1n[k], u1n[k], v1n[k],
+                                                     u2n[k], v2n[k]));
+        }
+        w.row_speed[j] = smax_row;
+      });
   // The rows' verdicts and fastest signals: | and max are exact in any order.
   if (std::any_of(w.row_bad.begin(), w.row_bad.end(), [](unsigned char b) { return b != 0; })) {
     return check_next();

@@ -44,8 +44,12 @@ struct SolidState {
   Field hx, hy;  // skeleton displacement h2
   Field T;       // grain temperature T2
   explicit SolidState(const Grid& g)
-      : alpha(g.make_field()), u(g.make_field()), v(g.make_field()), hx(g.make_field()),
-        hy(g.make_field()), T(g.make_field()) {}
+      : alpha(g.make_field()),
+        u(g.make_field()),
+        v(g.make_field()),
+        hx(g.make_field()),
+        hy(g.make_field()),
+        T(g.make_field()) {}
 };
 
 struct TwoFluidState {
@@ -55,29 +59,29 @@ struct TwoFluidState {
 };
 
 struct TwoFluidWork {
-  Field u1, v1, E1;           // gas Eulerian-stage values
-  Field u2, v2, hx, hy;       // solid Eulerian-stage values
-  Field src;                  // gas energy source of the velocity stage, J/m3 over dt
-  Field d1, gpx, gpy;         // gas velocity response to a pressure gradient (s m3/kg), central grad P
-  Field d2, s2;               // solid velocity response to a stress gradient; cell mean stress
-  Field a2s;                  // packing the stress reads: alpha2, continued linearly into walls
-  Field uf2, vf2;             // solid face velocities (x faces, y faces) of the Lagrangian stage
-  Field pfx, pfy;             // gas pressure on x faces and y faces
-  Field uf1, vf1;             // gas face fluxes as superficial velocities alpha1 V1 (x faces, y faces)
-  Field ui1, vi1;             // the same over the donor cell's porosity: the transport's velocity
-  Field cb;                   // cbrt(alpha2^2) of the cells the dilute drag law reads
-  Field hot, hq;              // heat exchange: 1 where a cell exchanges heat; Re, Re^0.55, exponent, decay
-  Field hrho0, hT1, hTm;      // heat exchange: rho1^0, T1 and the mixture temperature
+  Field u1, v1, E1;      // gas Eulerian-stage values
+  Field u2, v2, hx, hy;  // solid Eulerian-stage values
+  Field src;             // gas energy source of the velocity stage, J/m3 over dt
+  Field d1, gpx, gpy;    // gas velocity response to a pressure gradient (s m3/kg), central grad P
+  Field d2, s2;          // solid velocity response to a stress gradient; cell mean stress
+  Field a2s;             // packing the stress reads: alpha2, continued linearly into walls
+  Field uf2, vf2;        // solid face velocities (x faces, y faces) of the Lagrangian stage
+  Field pfx, pfy;        // gas pressure on x faces and y faces
+  Field uf1, vf1;        // gas face fluxes as superficial velocities alpha1 V1 (x faces, y faces)
+  Field ui1, vi1;        // the same over the donor cell's porosity: the transport's velocity
+  Field cb;              // cbrt(alpha2^2) of the cells the dilute drag law reads
+  Field hot, hq;  // heat exchange: 1 where a cell exchanges heat; Re, Re^0.55, exponent, decay
+  Field hrho0, hT1, hTm;                  // heat exchange: rho1^0, T1 and the mixture temperature
   std::vector<unsigned char> grain_rows;  // per row j: 1 where a cell of it holds grains
   std::vector<unsigned char> row_bad;     // per row j: 1 where the final stage found a bad cell
   std::vector<double> row_speed;          // per row j: the fastest signal of the new state
-  Field sxx_x, sxy_x;         // effective stress on x faces (face i+1/2 at cell i)
-  Field rep;                  // cell stress beyond the densest packing
-  Field sxy_y, syy_y;         // effective stress on y faces
-  Field fa_x, fa_y;           // solid volume fluxes
-  std::array<Field, 5> fs_x, fs_y;  // solid carried fluxes: u2, v2, hx, hy, T2
-  Field fm_x, fm_y;           // gas mass fluxes
-  std::array<Field, 3> fg_x, fg_y;  // gas carried fluxes: u1, v1, E1
+  Field sxx_x, sxy_x;                     // effective stress on x faces (face i+1/2 at cell i)
+  Field rep;                              // cell stress beyond the densest packing
+  Field sxy_y, syy_y;                     // effective stress on y faces
+  Field fa_x, fa_y;                       // solid volume fluxes
+  std::array<Field, 5> fs_x, fs_y;        // solid carried fluxes: u2, v2, hx, hy, T2
+  Field fm_x, fm_y;                       // gas mass fluxes
+  std::array<Field, 3> fg_x, fg_y;        // gas carried fluxes: u1, v1, E1
   explicit TwoFluidWork(const Grid& g);
 };
 
@@ -160,17 +164,19 @@ class TwoFluidSolver {
   void gas_phase(double dt, PoreInflow&& inflow);
   std::optional<NumericalFailure> check_next() const;
   // Particles carry no skeleton stress: their speed limits the step through the solid velocity.
-  double skeleton_wave_speed() const { return scene_.model == Model::particles ? 0.0 : mat_.wave_speed; }
+  double skeleton_wave_speed() const {
+    return scene_.model == Model::particles ? 0.0 : mat_.wave_speed;
+  }
   double signal_speed_max() const;
 
   Grid grid_;
   Scene scene_;
   Material mat_;
   TwoFluidBoundaries bounds_;
-  double p_ref_;           // ambient pressure: the scene's background gas
-  double rho_ambient_;     // ambient gas density
-  double charge_side_;     // m, square footprint of a charge in the layer's pores
-  double charge_rho_;      // kg/m3, rho1^0 of the charge
+  double p_ref_;        // ambient pressure: the scene's background gas
+  double rho_ambient_;  // ambient gas density
+  double charge_side_;  // m, square footprint of a charge in the layer's pores
+  double charge_rho_;   // kg/m3, rho1^0 of the charge
   TwoFluidState state_;
   TwoFluidState next_;
   TwoFluidWork work_;
