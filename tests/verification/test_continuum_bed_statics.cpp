@@ -1,6 +1,7 @@
 // Whole-run checks of the two-fluid model on a bed at rest and under stationary blowing: the poured
 // layer keeps still and carries its weight on the tray bottom; gas blown through a fixed bed loses
-// Ergun's pressure drop; and the bed lifts where that drop reaches its weight.
+// Ergun's pressure drop; the bed lifts where that drop reaches its weight; and grains dropped on a
+// bed land on its surface and stay there.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -235,6 +236,62 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
       EXPECT_LT(r.bottom_stress, 0.01 * weight) << "the tray still carries the bed above U*";
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+
+// Grains in flight land on the skeleton and stay there: a loose cloud (solid fraction 0.1 over two
+// rows) released 0.13 m above the resting layer of a closed column falls, lands and comes to rest
+// on the surface, without entering the packed layer or setting it moving.
+TEST(ContinuumBedStatics, grains_dropped_on_a_bed_come_to_rest_on_its_surface) {
+  constexpr double end = 0.4, cloud_alpha = 0.1;
+  Scene scene = blown_column_scene(0.0, end);
+  scene.boundaries.bottom = {BoundaryKind::wall, std::nullopt, 293.0};
+  scene.boundaries.top.kind = BoundaryKind::wall;
+  scene.time.output_every_s = 0.01;
+  Region cloud;
+  cloud.box_m = {0.0, 0.30, scene.domain.length_m, 0.32};
+  cloud.solid = SolidStateSpec{cloud_alpha};
+  scene.initial.regions.push_back(cloud);
+  FrameCapture cap({0.0}, true);
+  const RunSummary sum = run_scene(scene, cap);
+  ASSERT_TRUE(sum.ok);
+  const Grid& g = cap.grid();
+  const double H = scene.layer.height_m;
+  const Field& a0 = cap.at(0.0).field("alpha_solid");
+  const auto& end_snap = cap.last();
+  const Field& a = end_snap.field("alpha_solid");
+  const Field& v = end_snap.field("v_solid");
+  // Solid volume per unit of the column's cross-section: of the cloud at the start; above the
+  // layer's surface and beyond the first row above it at the end; the cloud's mass-mean velocity.
+  double cloud0 = 0.0, above = 0.0, beyond = 0.0, m = 0.0, mv = 0.0, dalpha = 0.0;
+  double total0 = 0.0, total = 0.0;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      total0 += a0(i, j);
+      total += a(i, j);
+      if (g.yc(j) > H) {
+        cloud0 += a0(i, j);
+        above += a(i, j);
+        m += a(i, j);
+        mv += a(i, j) * v(i, j);
+        if (g.yc(j) > H + g.dy) beyond += a(i, j);
+      } else {
+        dalpha = std::max(dalpha, std::abs(a(i, j) - a0(i, j)));
+      }
+    }
+  }
+  const double landed = above / cloud0, v_cloud = mv / m;
+  std::printf(
+      "[landing] t = %.2f s, %ld steps, %.2f s wall | solid above the surface %.5f of the cloud, "
+      "beyond its first row %.2e | the landed grains' mean velocity %+.2e m/s | largest packing "
+      "change in the layer %.2e | solid mass %+.1e relative\n",
+      sum.t, sum.steps, sum.wall_s, landed, beyond / cloud0, v_cloud, dalpha, total / total0 - 1.0);
+  EXPECT_NEAR(total / total0, 1.0, 1e-12) << "solid mass";
+  EXPECT_GT(landed, 0.99) << "the landing grains entered the layer";
+  EXPECT_LT(beyond / cloud0, 1e-6) << "grains are still above the surface's first row";
+  EXPECT_LT(std::abs(v_cloud), 1e-3) << "the landed grains are not at rest";
+  EXPECT_LT(dalpha, 1e-3) << "the landing disturbed the layer";
 }
 
 }  // namespace

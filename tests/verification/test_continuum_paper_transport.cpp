@@ -34,7 +34,7 @@ constexpr double kForwardEnd = 0.15;   // the paper's
 constexpr double kReverseEnd = 0.10;   // compared with forward at this time
 constexpr double kAfterSecond = 0.07;  // delays are compared this long after the second firing
 constexpr double kShortDelay = 0.02;
-constexpr double kPackingAt = 0.005;   // after the first firing (t = 0)
+constexpr double kPackingAt = 0.005;  // after the first firing (t = 0)
 
 struct PaperRun {
   Scene scene;
@@ -89,8 +89,10 @@ TEST(ContinuumPaperTransport, two_sources_move_mass_against_firing_and_reverse_m
   const double mismatch = std::abs(f10 - r10) / std::abs(f10);
   const double shift_mismatch = std::abs(sf10 + sr10) / std::abs(sf10);
   std::printf(
-      "[transport] forward: transported %.4f kg/m at 0.10 s, %.4f kg/m at 0.15 s; x_cm shift %+.3e m "
-      "at 0.10 s, %+.3e m at 0.15 s | reverse: transported %.4f kg/m at 0.10 s, x_cm shift %+.3e m | "
+      "[transport] forward: transported %.4f kg/m at 0.10 s, %.4f kg/m at 0.15 s; x_cm shift %+.3e "
+      "m "
+      "at 0.10 s, %+.3e m at 0.15 s | reverse: transported %.4f kg/m at 0.10 s, x_cm shift %+.3e m "
+      "| "
       "|F - R| / |F| = %.2e (limit 1e-2), |shift_F + shift_R| / |shift_F| = %.2e (not asserted)\n",
       f10, f15, sf10, sf15, r10, sr10, mismatch, shift_mismatch);
   EXPECT_GT(f10, 0.0);
@@ -103,9 +105,9 @@ TEST(ContinuumPaperTransport, two_sources_move_mass_against_firing_and_reverse_m
 }
 
 // Disabled: the model does not show it. 0.10 s into the forward run (0.07 s after the second
-// firing) the solid's centre of mass has moved +8.3e-4 m, toward the firing, although 4.29 kg/m
+// firing) the solid's centre of mass has moved +8.6e-4 m, toward the firing, although 4.35 kg/m
 // has crossed the mid-plane against it: the first blast's push away from its charge outweighs the
-// second's until then. By 0.15 s the shift is -2.0e-3 m (asserted above).
+// second's until then. By 0.15 s the shift is -1.9e-3 m (asserted above).
 TEST(ContinuumPaperTransport, DISABLED_centre_of_mass_moves_against_firing_by_0_1_s) {
   ASSERT_TRUE(ensure({Which::forward})) << "the paper run stopped early";
   const FrameCapture& F = *paper(Which::forward).cap;
@@ -115,9 +117,10 @@ TEST(ContinuumPaperTransport, DISABLED_centre_of_mass_moves_against_firing_by_0_
 }
 
 // Disabled: the model contradicts the seed here. Transported mass 0.07 s after the second firing,
-// delay 0.02 s vs 0.03 s: 6.53 vs 4.29 kg/m at 80 x 50 (README: the layer between the sources keeps
-// moving away from the first charge, carrying no stress, until the second fires, so an earlier
-// second firing cuts that loss short). The seed's counter-motion finding is not reproduced.
+// delay 0.02 s vs 0.03 s: 5.90 vs 4.35 kg/m at 80 x 50, 7.48 vs 3.65 kg/m at 160 x 100 (README: the
+// layer between the sources keeps moving away from the first charge, carrying no stress, until the
+// second fires, so an earlier second firing cuts that loss short). The seed's counter-motion
+// finding is not reproduced.
 TEST(ContinuumPaperTransport, DISABLED_shorter_delay_transports_less) {
   ASSERT_TRUE(ensure({Which::forward, Which::delay20})) << "a paper run stopped early";
   const PaperRun& fwd = paper(Which::forward);
@@ -150,8 +153,8 @@ TEST(ContinuumPaperTransport, packing_increases_near_source_outside_cavity) {
   const Grid& g = F.grid();
   const Field& a0 = F.at(0.0).field("alpha_solid");
   const double xs = *std::min_element(s.sources.x_m.begin(), s.sources.x_m.end());
-  const double V = charge_volume(s.sources.energy_j, s.sources.pressure_pa, s.initial.gas.p_pa,
-                                 s.gas.gamma);
+  const double V =
+      charge_volume(s.sources.energy_j, s.sources.pressure_pa, s.initial.gas.p_pa, s.gas.gamma);
   const double side = std::sqrt(V / (s.layer.porosity * s.domain.thickness_m));
   constexpr double radius = 0.25;
   double best = -1.0, bx = 0.0, by = 0.0, bt = 0.0;
@@ -199,7 +202,8 @@ TEST(ContinuumPaperTransport, solid_lost_through_boundaries_is_a_few_percent) {
       "[losses] paper scene at t = %.3f s: mass_solid_out / initial mass_solid = %.2f %% (%.4f of "
       "%.4f kg; limits 1 %% .. 6 %%) | max |(mass_solid + mass_solid_out) / m0 - 1| over %zu rows "
       "%.2e (limit 1e-10)\n",
-      paper(Which::forward).sum.t, 100.0 * lost, F.last().scalar("mass_solid_out"), m0, F.rows().size(), worst);
+      paper(Which::forward).sum.t, 100.0 * lost, F.last().scalar("mass_solid_out"), m0,
+      F.rows().size(), worst);
   EXPECT_GE(lost, 0.01);
   EXPECT_LE(lost, 0.06);
   EXPECT_LE(worst, 1e-10);
