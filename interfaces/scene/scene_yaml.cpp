@@ -1,9 +1,9 @@
 // Scene files: YAML -> Scene, validated once at load, and Scene -> YAML.
 //
-// Each struct's keys are written down once, in a `describe(visitor, object)` function: name, member,
-// allowed range. Reading, emitting, listing the valid keys (for "did you mean") and checking a --set
-// path are four visitors over that one description, so a new key is one line and the reader and
-// the writer cannot drift apart.
+// Each struct's keys are written down once, in a `describe(visitor, object)` function: name,
+// member, allowed range. Reading, emitting, listing the valid keys (for "did you mean") and
+// checking a --set path are four visitors over that one description, so a new key is one line and
+// the reader and the writer cannot drift apart.
 //
 // yaml-cpp's nodes are first copied into a small Tree of our own: yaml-cpp 0.7 keeps duplicate keys
 // silently and its nodes alias each other on assignment, so finding duplicates and splicing --set
@@ -65,8 +65,8 @@ struct Tree {
   enum class Kind { null, scalar, map, list };
   Kind kind = Kind::null;
   Pos pos;
-  std::string text;     // a scalar's text
-  bool quoted = false;  // a quoted scalar is a string, never a number
+  std::string text;                               // a scalar's text
+  bool quoted = false;                            // a quoted scalar is a string, never a number
   std::vector<std::pair<std::string, Pos>> keys;  // a map's keys, parallel to items
   std::vector<Tree> items;                        // a map's values or a list's items
 
@@ -154,7 +154,8 @@ Pos position(std::string_view file, const YAML::Mark& mark) {
   return {file, mark.line + 1, mark.column + 1};
 }
 
-// Aliases let a few lines name a cyclic or exponentially large tree; real scenes are far below these.
+// Aliases let a few lines name a cyclic or exponentially large tree; real scenes are far below
+// these.
 constexpr int kMaxDepth = 32;
 constexpr std::size_t kMaxNodes = 100000;
 
@@ -180,7 +181,8 @@ struct TreeBuilder {
         break;
       case YAML::NodeType::Sequence:
         t.kind = Tree::Kind::list;
-        for (const auto& x : n) t.items.push_back(build(x, at_item(path, t.items.size()), depth + 1));
+        for (const auto& x : n)
+          t.items.push_back(build(x, at_item(path, t.items.size()), depth + 1));
         break;
       case YAML::NodeType::Map:
         t.kind = Tree::Kind::map;
@@ -223,8 +225,8 @@ Tree parse_tree(const std::string& text, std::string_view file) {
     fail(position(file, e.mark), "(syntax)", e.msg);
   }
   if (docs.size() > 1)
-    fail(position(file, docs[1].Mark()), "(document)", "only one YAML document is allowed (got " +
-                                                           std::to_string(docs.size()) + ")");
+    fail(position(file, docs[1].Mark()), "(document)",
+         "only one YAML document is allowed (got " + std::to_string(docs.size()) + ")");
   Tree root;
   if (!docs.empty()) root = TreeBuilder{file, true}.build(docs[0], "", 0);
   // An empty file is a scene of defaults.
@@ -299,7 +301,8 @@ constexpr Side kSide{false};
 constexpr Side kBottom{true};
 struct Distributor {};
 constexpr Distributor kDistributor;
-constexpr std::string_view kDistributorText = "a gas distributor {inflow_superficial_m_s, T_k}";
+constexpr std::string_view kDistributorText =
+    "a gas distributor {inflow_superficial_m_s, T_k, ramp_s}";
 
 template <class E>
 using Names = std::pair<std::string_view, E>;
@@ -340,8 +343,8 @@ void describe(V& v, GridSpec& g) {
   // Checked at load so that a few extra zeros are refused before the solver allocates for them.
   const long long cells = static_cast<long long>(g.nx) * g.ny;
   v.require("", cells <= kMaxCells, [&] {
-    return "too many cells: nx * ny = " + number_text(cells) + " (allowed: nx * ny <= " +
-           number_text(kMaxCells) + ")";
+    return "too many cells: nx * ny = " + number_text(cells) +
+           " (allowed: nx * ny <= " + number_text(kMaxCells) + ")";
   });
 }
 
@@ -366,6 +369,7 @@ template <class V>
 void describe(V& v, BoundarySpec& b, Distributor) {
   v.field("inflow_superficial_m_s", b.inflow_superficial_m_s, kInflowVelocity, Need::required);
   v.field("T_k", b.inflow_T_k, kPositive);
+  v.field("ramp_s", b.inflow_ramp_s, kNonNegative);
 }
 
 template <class V>
@@ -595,8 +599,8 @@ std::string unknown_key(std::string_view key, const std::vector<std::string_view
     }
   }
   // Close means a slip of the fingers, not a different word that happens to be short.
-  const bool close = best_distance <= std::max<std::size_t>(2, best.size() / 3) &&
-                     best_distance < best.size();
+  const bool close =
+      best_distance <= std::max<std::size_t>(2, best.size() / 3) && best_distance < best.size();
   if (close) return "unknown key; did you mean '" + std::string(best) + "'?";
   return "unknown key; valid keys: " + joined(valid, [](std::string_view s) { return s; });
 }
@@ -613,7 +617,7 @@ bool parse_number(std::string_view s, T& out) {
 }
 
 template <class T>
-  requires std::is_arithmetic_v<T>
+requires std::is_arithmetic_v<T>
 void read(const Tree& t, T& out, const Range& range, const std::string& path) {
   constexpr bool integer = std::is_integral_v<T>;
   std::conditional_t<integer, long long, double> x{};
@@ -782,7 +786,8 @@ struct Reader : Visitor {
     // Giving one replaces whatever default the other had.
     if (has_a) vb.reset();
     if (has_b) va.reset();
-    if (!has_a && !has_b && need == Need::required) fail(map.pos, path, choice + " (neither given)");
+    if (!has_a && !has_b && need == Need::required)
+      fail(map.pos, path, choice + " (neither given)");
   }
 
   template <class Message>
@@ -823,10 +828,8 @@ void read_mapping(const Tree& t, T& obj, const std::string& path, Args... args) 
 // Leaf writers, the mirror of the readers.
 
 template <class T>
-  requires std::is_arithmetic_v<T>
-void put(YAML::Emitter& out, T x, const Range&) {
-  out << number_text(x);
-}
+requires std::is_arithmetic_v<T>
+void put(YAML::Emitter& out, T x, const Range&) { out << number_text(x); }
 
 void put(YAML::Emitter& out, const std::optional<double>& x, const Range& range) {
   put(out, *x, range);
@@ -1018,7 +1021,8 @@ std::vector<Segment> parse_path(const std::string& text) {
     while (i < text.size() && text[i] == '[') {
       const std::size_t close = text.find(']', i);
       Segment s;
-      if (close == std::string::npos || !parse_number(std::string_view(text).substr(i + 1, close - i - 1), s.index))
+      if (close == std::string::npos ||
+          !parse_number(std::string_view(text).substr(i + 1, close - i - 1), s.index))
         bad();
       segments.push_back(s);
       i = close + 1;
@@ -1060,7 +1064,8 @@ void apply(Tree& root, Override o) {
         fail(set_at, at_item(here, s.index),
              "no such item (the list has " + std::to_string(node->items.size()) + "; [" +
                  std::to_string(node->items.size()) + "] appends one)");
-      if (s.index == node->items.size()) node->items.push_back(Tree::empty(Tree::Kind::null, set_at));
+      if (s.index == node->items.size())
+        node->items.push_back(Tree::empty(Tree::Kind::null, set_at));
       node = &node->items[s.index];
       here = at_item(here, s.index);
     } else {

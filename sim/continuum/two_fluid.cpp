@@ -198,6 +198,7 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
   bounds_.gas = b;
   bounds_.inflow_superficial = b.bottom.inflow_superficial_m_s;
   bounds_.inflow_T = b.bottom.inflow_T_k;
+  bounds_.inflow_ramp = b.bottom.inflow_ramp_s;
   bounds_.gas_left_sign.assign(g.ny + 2, sign_of(b.left));
   bounds_.gas_right_sign.assign(g.ny + 2, sign_of(b.right));
   bounds_.solid_left_sign.assign(g.ny + 2, sign_of(b.left));
@@ -222,6 +223,11 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
   apply_boundaries(state_);
 }
 
+double TwoFluidSolver::inflow_now() const {
+  const double ramp = bounds_.inflow_ramp;
+  return *bounds_.inflow_superficial * (ramp > 0.0 ? std::min(1.0, t_ / ramp) : 1.0);
+}
+
 void TwoFluidSolver::fill_gas_velocity(Field& u, Field& v) const {
   const Boundaries& b = bounds_.gas;
   fill_vector(grid_, u, v, bounds_.gas_left_sign, bounds_.gas_right_sign, sign_of(b.bottom),
@@ -230,7 +236,7 @@ void TwoFluidSolver::fill_gas_velocity(Field& u, Field& v) const {
     // Distributor: the gas enters at the interstitial inflow velocity of the bottom cell (the
     // face flux itself is set in velocity_phase).
     for (int i = 1; i <= grid_.nx; ++i) {
-      v(i, 0) = *bounds_.inflow_superficial / (1.0 - state_.solid.alpha(i, 1));
+      v(i, 0) = inflow_now() / (1.0 - state_.solid.alpha(i, 1));
     }
   }
 }
@@ -972,8 +978,8 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   if (bounds_.inflow_superficial) {
     // The distributor's face passes exactly the superficial inflow velocity.
     for (int i = 1; i <= g.nx; ++i) {
-      w.vf1(i, 0) = *bounds_.inflow_superficial;
-      w.vi1(i, 0) = *bounds_.inflow_superficial / (1.0 - ss.alpha(i, 0));
+      w.vf1(i, 0) = inflow_now();
+      w.vi1(i, 0) = inflow_now() / (1.0 - ss.alpha(i, 0));
     }
   }
 }
@@ -1214,6 +1220,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   }
 
   std::swap(state_, next_);
+  t_ += dt;
   speed_max_ = smax;
   speed_valid_ = true;
   apply_boundaries(state_);
@@ -1261,6 +1268,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step_with(double dt, SolidMover&
   }
   sn.T = state_.solid.T;  // the particle model is adiabatic (README): the grains keep T0
   std::swap(state_, next_);
+  t_ += dt;
   apply_boundaries(state_);
   return std::nullopt;
 }

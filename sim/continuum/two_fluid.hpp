@@ -90,6 +90,7 @@ struct TwoFluidWork {
 struct TwoFluidBoundaries {
   Boundaries gas;
   std::optional<double> inflow_superficial;  // bottom distributor
+  double inflow_ramp = 0.0;                  // s: the distributor's rise from 0
   double inflow_T = 293.0;
   std::vector<double> gas_left_sign, gas_right_sign;      // per row j: -1 wall, +1 open
   std::vector<double> solid_left_sign, solid_right_sign;  // per row j: -1 wall, +1 open
@@ -186,6 +187,9 @@ class TwoFluidSolver {
   double speed_max_ = 0.0;
   bool speed_valid_ = false;
   double plane_sign_ = 1.0;
+  double t_ = 0.0;  // time of state_, the sum of the steps taken
+  // The distributor's superficial velocity at the time of state_ (its ramp, then the scene's).
+  double inflow_now() const;
 };
 
 // The pocket volume of a charge of pressure P and total energy E with allowance for the degree of

@@ -18,9 +18,9 @@ enum class BoundaryKind {
 };
 
 struct Domain {
-  double length_m = 1.0;     // x extent
-  double height_m = 0.5;     // y extent (y up)
-  double thickness_m = 0.02; // z extent of the tray: turns per-area results into masses
+  double length_m = 1.0;      // x extent
+  double height_m = 0.5;      // y extent (y up)
+  double thickness_m = 0.02;  // z extent of the tray: turns per-area results into masses
 };
 
 struct GridSpec {
@@ -30,9 +30,9 @@ struct GridSpec {
 
 struct TimeSpec {
   double end_s = 0.2;
-  double courant = 0.4;        // Ku in dt = Ku min(dx, dy) / max(a + |V|)
+  double courant = 0.4;  // Ku in dt = Ku min(dx, dy) / max(a + |V|)
   double output_every_s = 0.005;
-  long max_steps = 0;          // 0: no limit
+  long max_steps = 0;  // 0: no limit
 };
 
 struct GasProperties {
@@ -46,9 +46,10 @@ struct BoundarySpec {
   BoundaryKind kind = BoundaryKind::outflow;
   // A gas distributor (bottom only, continuum model): gas enters at this superficial velocity
   // and temperature while the solid sees a wall. Set when the scene gives
-  // `bottom: {inflow_superficial_m_s: U, T_k: T}`; kind is then wall for the solid.
+  // `bottom: {inflow_superficial_m_s: U, T_k: T, ramp_s: R}`; kind is then wall for the solid.
   std::optional<double> inflow_superficial_m_s;
   double inflow_T_k = 293.0;
+  double inflow_ramp_s = 0.0;  // the inflow rises linearly from 0 to U over R (0: at once)
 };
 
 struct Boundaries {
@@ -58,8 +59,8 @@ struct Boundaries {
   BoundarySpec top{BoundaryKind::outflow, std::nullopt, 293.0};
 };
 
-// A gas state is (T_k or rho_kg_m3) + p_pa, with a velocity. Exactly one of T_k and rho_kg_m3 is set
-// after validation.
+// A gas state is (T_k or rho_kg_m3) + p_pa, with a velocity. Exactly one of T_k and rho_kg_m3 is
+// set after validation.
 struct GasStateSpec {
   std::optional<double> T_k;
   std::optional<double> rho_kg_m3;
@@ -115,17 +116,17 @@ struct LayerSpec {
   double porosity = 0.3;  // alpha_gas of the poured layer
   double grain_diameter_m = 1.0e-3;
   double grain_density_kg_m3 = 2650.0;
-  double young_modulus_pa = 1.2e7;         // sand mass (seed, after (1.26))
-  double poisson_ratio = 0.3;              // seed: 0.25-0.3
-  double grain_young_modulus_pa = 96.4e9;  // quartz grains (seed), for the cohesion modulus (1.25)
-  double grain_poisson_ratio = 0.17;       // quartz
-  double thermal_expansion_per_k = 3.5e-5; // volumetric, quartz; (1.24) thermal term
-  double specific_heat_j_per_kg_k = 800.0; // c_2 of quartz sand
-  double conductivity_w_per_m_k = 3.0;     // lambda_2 of quartz grains
-  double nusselt_solid = 10.0;             // Nu_2 of (1.19), seed: ~10
+  double young_modulus_pa = 1.2e7;          // sand mass (seed, after (1.26))
+  double poisson_ratio = 0.3;               // seed: 0.25-0.3
+  double grain_young_modulus_pa = 96.4e9;   // quartz grains (seed), for the cohesion modulus (1.25)
+  double grain_poisson_ratio = 0.17;        // quartz
+  double thermal_expansion_per_k = 3.5e-5;  // volumetric, quartz; (1.24) thermal term
+  double specific_heat_j_per_kg_k = 800.0;  // c_2 of quartz sand
+  double conductivity_w_per_m_k = 3.0;      // lambda_2 of quartz grains
+  double nusselt_solid = 10.0;              // Nu_2 of (1.19), seed: ~10
   double temperature_k = 293.0;
-  double friction_angle_deg = 30.0;        // internal friction of the dry sand: caps shear stress
-  double restitution = 0.6;                // particle model: normal restitution, quartz sand
+  double friction_angle_deg = 30.0;  // internal friction of the dry sand: caps shear stress
+  double restitution = 0.6;          // particle model: normal restitution, quartz sand
 };
 
 enum class FiringOrder { forward, reverse };
@@ -138,7 +139,7 @@ struct SourcesSpec {
   double delay_s = 0.03;       // between successive sources
   double first_fire_s = 0.0;
   FiringOrder order = FiringOrder::forward;  // forward: increasing x
-  double T_k = 293.0;          // charge temperature
+  double T_k = 293.0;                        // charge temperature
 };
 
 enum class DragLaw {

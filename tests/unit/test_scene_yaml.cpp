@@ -1,8 +1,7 @@
 // Scene files: every key read, every range enforced with a one-line positioned message, overrides
 // validated like the file, and emit_scene an exact inverse of parse_scene.
-#include "interfaces/scene/scene_yaml.hpp"
-
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <bit>
 #include <cmath>
@@ -12,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
+#include "interfaces/scene/scene_yaml.hpp"
 
 namespace pinblast {
 namespace {
@@ -50,6 +49,7 @@ void expect_same(const BoundarySpec& a, const BoundarySpec& b) {
   EXPECT_EQ(a.kind, b.kind);
   expect_same(a.inflow_superficial_m_s, b.inflow_superficial_m_s);
   EXPECT_EQ(bits(a.inflow_T_k), bits(b.inflow_T_k));
+  EXPECT_EQ(bits(a.inflow_ramp_s), bits(b.inflow_ramp_s));
 }
 
 void expect_same(const Scene& a, const Scene& b) {
@@ -130,7 +130,7 @@ domain: {length_m: 2.5, height_m: 0.75, thickness_m: 0.03}
 grid: {nx: 120, ny: 40}
 time: {end_s: 0.5, courant: 0.3, output_every_s: 0.01, max_steps: 1000}
 gas: {gamma: 1.3, R_j_per_kg_k: 296.8, mu_pa_s: 1.8e-5, conductivity_w_per_m_k: 0.03}
-boundaries: {left: wall, right: wall, bottom: {inflow_superficial_m_s: 0.1, T_k: 310.0}, top: wall}
+boundaries: {left: wall, right: wall, bottom: {inflow_superficial_m_s: 0.1, T_k: 310.0, ramp_s: 0.05}, top: wall}
 initial:
   gas: {rho_kg_m3: 1.2, p_pa: 2.0e5, u_m_s: 3.0, v_m_s: -4.0}
   regions:
@@ -215,6 +215,7 @@ TEST(SceneYaml, every_documented_key_is_read) {
   EXPECT_EQ(s.boundaries.bottom.kind, BoundaryKind::wall) << "a distributor: a wall for the solid";
   EXPECT_EQ(s.boundaries.bottom.inflow_superficial_m_s, 0.1);
   EXPECT_EQ(s.boundaries.bottom.inflow_T_k, 310.0);
+  EXPECT_EQ(s.boundaries.bottom.inflow_ramp_s, 0.05);
   EXPECT_EQ(s.boundaries.top.kind, BoundaryKind::wall);
   EXPECT_EQ(s.initial.gas.rho_kg_m3, 1.2);
   EXPECT_FALSE(s.initial.gas.T_k.has_value()) << "rho_kg_m3 must replace the default T_k";
@@ -394,7 +395,8 @@ TEST(SceneYaml, each_range_is_enforced_at_its_bounds) {
   };
   const Case cases[] = {
       {"domain: {length_m: 1000}", ""},
-      {"domain: {length_m: 1000.001}", "domain.length_m: must be a number in (0, 1000] (got 1000.001)"},
+      {"domain: {length_m: 1000.001}",
+       "domain.length_m: must be a number in (0, 1000] (got 1000.001)"},
       {"domain: {height_m: 0}", "domain.height_m: must be a number in (0, 1000] (got 0)"},
       {"domain: {thickness_m: -0.01}", "domain.thickness_m: must be a number in (0, 1000]"},
       {"time: {end_s: 10000}", ""},
@@ -557,12 +559,12 @@ TEST(SceneYaml, region_needs_gas_or_solid) {
 TEST(SceneYaml, distributor_only_at_the_bottom) {
   const std::string kinds = "must be one of wall, outflow";
   const std::string only_bottom =
-      "only the bottom takes a gas distributor {inflow_superficial_m_s, T_k}";
+      "only the bottom takes a gas distributor {inflow_superficial_m_s, T_k, ramp_s}";
   EXPECT_EQ(error_of("boundaries: {left: {inflow_superficial_m_s: 0.1}}\n"),
             "x.yaml:1:20: boundaries.left: " + kinds + " (got a mapping); " + only_bottom);
   EXPECT_EQ(error_of("boundaries: {bottom: open}\n"),
             "x.yaml:1:22: boundaries.bottom: " + kinds +
-                ", or a gas distributor {inflow_superficial_m_s, T_k} (got open)");
+                ", or a gas distributor {inflow_superficial_m_s, T_k, ramp_s} (got open)");
 
   const Scene s = parse_scene("boundaries:\n  bottom: {inflow_superficial_m_s: 0.25}\n", "x.yaml");
   EXPECT_EQ(s.boundaries.bottom.kind, BoundaryKind::wall);
@@ -755,7 +757,8 @@ TEST(SceneYaml, wrong_node_kind_is_rejected) {
             "x.yaml:1:7: grid: must be a mapping (got a list of 2 items)");
   EXPECT_EQ(error_of("initial: {regions: {box_m: [0, 0, 1, 1]}}\n"),
             "x.yaml:1:20: initial.regions: must be a list (got a mapping)");
-  EXPECT_EQ(error_of("- grid\n"), "x.yaml:1:1: (document): must be a mapping (got a list of 1 items)");
+  EXPECT_EQ(error_of("- grid\n"),
+            "x.yaml:1:1: (document): must be a mapping (got a list of 1 items)");
   EXPECT_EQ(error_of("grid: {nx: 4}\n---\ngrid: {nx: 5}\n"),
             "x.yaml:3:1: (document): only one YAML document is allowed (got 2)");
 }
@@ -781,10 +784,10 @@ TEST(SceneYaml, override_applies_with_same_validation) {
   EXPECT_EQ(s.numerics.threads, 2);
 
   // Sections and list items the file leaves out are created.
-  const Scene t = parse_scene("", "x.yaml",
-                              {"time.end_s=1", "initial.regions[0]={box_m: [0, 0, 1, 1]}",
-                               "initial.regions[0].gas={rho_kg_m3: 2, p_pa: 3}",
-                               "initial.regions[0].box_m[2]=0.5"});
+  const Scene t = parse_scene(
+      "", "x.yaml",
+      {"time.end_s=1", "initial.regions[0]={box_m: [0, 0, 1, 1]}",
+       "initial.regions[0].gas={rho_kg_m3: 2, p_pa: 3}", "initial.regions[0].box_m[2]=0.5"});
   EXPECT_EQ(t.time.end_s, 1.0);
   ASSERT_EQ(t.initial.regions.size(), 1u);
   EXPECT_EQ(t.initial.regions[0].box_m, (std::array<double, 4>{0.0, 0.0, 0.5, 1.0}));
@@ -794,8 +797,9 @@ TEST(SceneYaml, override_applies_with_same_validation) {
             "--set:0:0: grid.nx: must be an integer in [1, 100000] (got 0)");
   EXPECT_EQ(error_of(kFull, {"grid.nx=fast"}),
             "--set:0:0: grid.nx: must be an integer in [1, 100000] (got fast)");
-  EXPECT_EQ(error_of(kFull, {"grid.nx=100000", "grid.ny=100000"}),
-            "x.yaml:3:7: grid: too many cells: nx * ny = 10000000000 (allowed: nx * ny <= 50000000)");
+  EXPECT_EQ(
+      error_of(kFull, {"grid.nx=100000", "grid.ny=100000"}),
+      "x.yaml:3:7: grid: too many cells: nx * ny = 10000000000 (allowed: nx * ny <= 50000000)");
   EXPECT_EQ(error_of(kFull, {"initial.gas.T_k=300"}),
             "--set:0:0: initial.gas: give T_k or rho_kg_m3, not both");
   EXPECT_EQ(error_of(kFull, {"grid={nx: 4, nq: 5}"}),
@@ -824,8 +828,9 @@ TEST(SceneYaml, override_of_unknown_key_is_rejected) {
             "--set:0:0: initial.regions: is a list; pick an item with [k]");
   EXPECT_EQ(error_of("", {"initial.regions[1].box_m=[0, 0, 1, 1]"}),
             "--set:0:0: initial.regions[1]: no such item (the list has 0; [0] appends one)");
-  EXPECT_EQ(error_of("", {"grid.nx=[1"}).rfind("--set:0:0: grid.nx: the value is not valid YAML: ", 0),
-            0u);
+  EXPECT_EQ(
+      error_of("", {"grid.nx=[1"}).rfind("--set:0:0: grid.nx: the value is not valid YAML: ", 0),
+      0u);
 }
 
 TEST(SceneYaml, emitted_scene_round_trips_exactly) {
@@ -898,22 +903,66 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
 
 TEST(SceneYaml, emitted_scene_names_every_key) {
   const std::string text = emit_scene(Scene{});
-  for (const char* key :
-       {"model: gas", "length_m: 1\n", "height_m: 0.5", "thickness_m: 0.02", "nx: 80", "ny: 50",
-        "end_s: 0.2", "courant: 0.4", "output_every_s: 0.005", "max_steps: 0", "gamma: 1.4",
-        "R_j_per_kg_k: 287", "mu_pa_s: 1.7e-05", "left: outflow", "right: outflow",
-        "bottom: wall", "top: outflow", "T_k: 293", "p_pa: 100000", "u_m_s: 0", "v_m_s: 0",
-        "regions:", "face_interpolation: minmod", "viscosity_quadratic: 0", "viscosity_linear: 0",
-        "threads: 1", "fields: true", "conductivity_w_per_m_k: 0.0257", "layer:", "height_m: 0\n",
-        "porosity: 0.3", "grain_diameter_m: 0.001", "grain_density_kg_m3: 2650",
-        "young_modulus_pa: 12000000", "poisson_ratio: 0.3", "grain_young_modulus_pa: 96400000000",
-        "grain_poisson_ratio: 0.17", "thermal_expansion_per_k: 3.5e-05",
-        "specific_heat_j_per_kg_k: 800", "conductivity_w_per_m_k: 3", "nusselt_solid: 10",
-        "temperature_k: 293", "friction_angle_deg: 30", "restitution: 0.6", "sources:",
-        "x_m: []", "pressure_pa: 500000", "energy_j: 40", "delay_s: 0.03", "first_fire_s: 0",
-        "order: forward", "physics:", "added_mass: true", "heat_exchange: true",
-        "effective_stress: true", "drag: seed", "gravity_m_s2: 9.81",
-        "added_mass_coefficient: 0.5", "probe_every_s: 2e-05", "probes:"})
+  for (const char* key : {"model: gas",
+                          "length_m: 1\n",
+                          "height_m: 0.5",
+                          "thickness_m: 0.02",
+                          "nx: 80",
+                          "ny: 50",
+                          "end_s: 0.2",
+                          "courant: 0.4",
+                          "output_every_s: 0.005",
+                          "max_steps: 0",
+                          "gamma: 1.4",
+                          "R_j_per_kg_k: 287",
+                          "mu_pa_s: 1.7e-05",
+                          "left: outflow",
+                          "right: outflow",
+                          "bottom: wall",
+                          "top: outflow",
+                          "T_k: 293",
+                          "p_pa: 100000",
+                          "u_m_s: 0",
+                          "v_m_s: 0",
+                          "regions:",
+                          "face_interpolation: minmod",
+                          "viscosity_quadratic: 0",
+                          "viscosity_linear: 0",
+                          "threads: 1",
+                          "fields: true",
+                          "conductivity_w_per_m_k: 0.0257",
+                          "layer:",
+                          "height_m: 0\n",
+                          "porosity: 0.3",
+                          "grain_diameter_m: 0.001",
+                          "grain_density_kg_m3: 2650",
+                          "young_modulus_pa: 12000000",
+                          "poisson_ratio: 0.3",
+                          "grain_young_modulus_pa: 96400000000",
+                          "grain_poisson_ratio: 0.17",
+                          "thermal_expansion_per_k: 3.5e-05",
+                          "specific_heat_j_per_kg_k: 800",
+                          "conductivity_w_per_m_k: 3",
+                          "nusselt_solid: 10",
+                          "temperature_k: 293",
+                          "friction_angle_deg: 30",
+                          "restitution: 0.6",
+                          "sources:",
+                          "x_m: []",
+                          "pressure_pa: 500000",
+                          "energy_j: 40",
+                          "delay_s: 0.03",
+                          "first_fire_s: 0",
+                          "order: forward",
+                          "physics:",
+                          "added_mass: true",
+                          "heat_exchange: true",
+                          "effective_stress: true",
+                          "drag: seed",
+                          "gravity_m_s2: 9.81",
+                          "added_mass_coefficient: 0.5",
+                          "probe_every_s: 2e-05",
+                          "probes:"})
     EXPECT_NE(text.find(key), std::string::npos) << "no '" << key << "' in\n" << text;
   EXPECT_EQ(text.find("rho_kg_m3"), std::string::npos) << "an unset state variable was emitted";
   EXPECT_EQ(text.find("inflow"), std::string::npos) << "a plain bottom emitted as a distributor";
@@ -949,8 +998,8 @@ TEST(SceneYaml, missing_file_is_an_error) {
 }
 
 TEST(SceneYaml, load_scene_reads_file_and_applies_overrides) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("pinblast-scene-test-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("pinblast-scene-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "s.yaml").string();
   std::ofstream(path) << "grid: {nx: 12}\ntime: {end_s: -1}\n";
@@ -959,7 +1008,8 @@ TEST(SceneYaml, load_scene_reads_file_and_applies_overrides) {
     load_scene(path);
     ADD_FAILURE() << "a negative end time was accepted";
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ":2:15: time.end_s: must be a number in (0, 10000] (got -1)");
+    EXPECT_EQ(std::string(e.what()),
+              path + ":2:15: time.end_s: must be a number in (0, 10000] (got -1)");
   }
   try {
     load_scene(dir.string());
@@ -984,7 +1034,8 @@ TEST(SceneYaml, syntax_error_has_position) {
 TEST(SceneYaml, error_message_is_one_line) {
   const std::string error = error_of("boundaries: {left: \"wall\\nwall\"}\n");
   EXPECT_EQ(error.find('\n'), std::string::npos) << error;
-  EXPECT_NE(error.find("boundaries.left: must be one of wall, outflow"), std::string::npos) << error;
+  EXPECT_NE(error.find("boundaries.left: must be one of wall, outflow"), std::string::npos)
+      << error;
 }
 
 }  // namespace

@@ -90,8 +90,10 @@ struct ColumnRun {
   std::vector<Field> alpha;    // alpha_solid of every frame from `window_s` before the end on
 };
 
-ColumnRun run_column(double U, double end_s, double every_s, double window_s = 0.0) {
+ColumnRun run_column(double U, double end_s, double every_s, double window_s = 0.0,
+                     double ramp_s = 0.0) {
   Scene scene = blown_column_scene(U, end_s);
+  scene.boundaries.bottom.inflow_ramp_s = ramp_s;
   scene.time.output_every_s = every_s;
   ColumnRun r;
   FrameCapture cap({}, false);
@@ -156,10 +158,10 @@ TEST(ContinuumBedStatics, fixed_bed_pressure_drop_matches_ergun) {
   EXPECT_LE(std::abs(rel), 0.02);
 }
 
-// Below U* the bed rests on the tray: it does not rise, no grain moves from cell to cell, and the
-// tray carries the weight the stream does not. Above U* nothing is left on the tray and the bed
-// expands. The cells' solid velocity is not asserted below U*: the top rows keep a steady odd-even
-// pattern of a few mm/s (README, validation) that moves no mass, which the packing test checks.
+// Below U* the bed rests on the tray: it does not rise, no grain moves from cell to cell, no cell
+// moves, and the tray carries the weight the stream does not. Above U* nothing is left on the tray
+// and the bed expands. The distributor opens over 50 ms, as a fluidisation experiment raises its
+// flow: switched on at once, the unloading throws a few grains of the surface up (README).
 TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
   // U*: Ergun's drop over the layer equals its buoyant weight per unit area (rho at the bed's
   // mean pressure, p0 + W/2). Below it the skeleton carries what the stream does not and nothing
@@ -167,7 +169,7 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
   // packing equals the weight again: homogeneously, to the porosity at which Ergun's gradient at U
   // is the buoyant weight per unit volume, which raises the centre of mass by half the growth of
   // the bed's height (0.7 mm at 1.05 U*: a fraction of a cell, but measurable).
-  constexpr double end = 0.25, every = 0.005, window = 0.05;
+  constexpr double end = 0.25, every = 0.005, window = 0.05, ramp = 0.05;
   const Scene ref = blown_column_scene(0.0, end);
   const double weight = buoyant_weight_pa(ref);
   const double rho = ideal_gas_density(ref, ref.initial.gas.p_pa + 0.5 * weight, 293.0);
@@ -177,7 +179,7 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
               weight, U_star, rho);
   for (const double factor : {0.95, 1.05}) {
     const double U = factor * U_star;
-    const ColumnRun r = run_column(U, end, every, window);
+    const ColumnRun r = run_column(U, end, every, window, ramp);
     ASSERT_TRUE(r.sum.ok) << factor;
     ASSERT_GE(r.alpha.size(), 2u);
     const Grid g(ref.grid.nx, ref.grid.ny, ref.domain.length_m, ref.domain.height_m,
@@ -188,9 +190,8 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
         factor > 1.0 ? 0.5 * ref.layer.height_m * ((1.0 - ref.layer.porosity) / (1.0 - eps) - 1.0)
                      : 0.0;
     // Over the last 50 ms: the largest change of the packing of a bed cell (alpha_solid > 0.1),
-    // and for information the largest magnitude of the solid's mass-mean vertical velocity and
-    // the fastest bed cell (both carry the odd-even pattern). Over the run: the largest mass-mean
-    // upward velocity.
+    // the fastest bed cell, and for information the largest magnitude of the solid's mass-mean
+    // vertical velocity. Over the run: the largest mass-mean upward velocity.
     double dalpha = 0.0;
     const Field& a0 = r.alpha.front();
     const Field& a1 = r.alpha.back();
@@ -222,10 +223,11 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
         vmean, vbed, vup, r.j_above, dp, carried, r.bottom_stress);
     if (factor < 1.0) {
       // Stays: limits 0.02 dy for the rise; 1e-4 for a cell's packing change, below the bed's own
-      // compaction by its weight (1.3e-4 from top to bottom); the tray carries weight - dp within
-      // 10 % of it.
+      // compaction by its weight (1.3e-4 from top to bottom); 1 mm/s for the fastest bed cell; the
+      // tray carries weight - dp within 10 % of it.
       EXPECT_LT(std::abs(rise), 0.02 * dy) << "the bed below U* moved";
       EXPECT_LT(dalpha, 1e-4) << "grains of the bed below U* move between cells";
+      EXPECT_LT(vbed, 1e-3) << "a cell of the bed below U* moves";
       EXPECT_GT(carried, 0.0);
       EXPECT_NEAR(r.bottom_stress, carried, 0.1 * carried) << "the tray does not carry the rest";
     } else {
