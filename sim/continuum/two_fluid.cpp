@@ -361,7 +361,39 @@ double TwoFluidSolver::stable_dt() const {
   if (g.nx > 1) h = std::min(h, g.dx);
   if (g.ny > 1) h = std::min(h, g.dy);
   if (!std::isfinite(h)) h = std::min(g.dx, g.dy);
-  return scene_.time.courant * h / smax;
+  const double dt = scene_.time.courant * h / smax;
+  if (!check_pressure_) return dt;
+  const double dt_p = pressure_step_limit(h);
+  check_pressure_ = dt_p < dt;
+  return std::min(dt, dt_p);
+}
+
+double TwoFluidSolver::pressure_step_limit(double h) const {
+  // Where a charge has just been released the Eulerian stage accelerates the gas beside it by
+  // dt alpha1 |grad P| / rho1 within one step, far beyond the sound speed the Courant number
+  // bounds (a charge of 5e6 Pa next to ambient air: 1.6e8 m/s^2, about 1800 m/s in a step of the
+  // acoustic estimate), and the Lagrangian stage would move more gas out of a cell than it holds.
+  // The step is kept so that the face velocity the stage can produce, |u| + dt A with A that
+  // acceleration (the gas's alone: drag and added mass only lower it), crosses at most half a
+  // cell: dt (|u| + dt A) <= h / 2, solved per cell.
+  const Grid& g = grid_;
+  const GasState& gs = state_.gas;
+  const SolidState& ss = state_.solid;
+  const double c = 0.5 * h;
+  std::vector<double> row_min(g.ny + 1, std::numeric_limits<double>::infinity());
+  for_rows(g, scene_.numerics.threads, [&](int j) {
+    double m = std::numeric_limits<double>::infinity();
+    for (int i = 1; i <= g.nx; ++i) {
+      const double gx = (gs.p(i + 1, j) - gs.p(i - 1, j)) / (2.0 * g.dx);
+      const double gy = (gs.p(i, j + 1) - gs.p(i, j - 1)) / (2.0 * g.dy);
+      const double A =
+          (1.0 - ss.alpha(i, j)) * norm(g.nx > 1 ? gx : 0.0, g.ny > 1 ? gy : 0.0) / gs.rho(i, j);
+      const double s = norm(gs.u(i, j), gs.v(i, j));
+      m = std::min(m, 2.0 * c / (s + std::sqrt(s * s + 4.0 * A * c)));
+    }
+    row_min[j] = m;
+  });
+  return *std::min_element(row_min.begin(), row_min.end());
 }
 
 namespace {
@@ -900,6 +932,7 @@ inline GasCellEnd gas_cell_end(const GasState& gs, const TwoFluidWork& w, int k,
 void TwoFluidSolver::fire_source(double xc) {
   const Grid& g = grid_;
   speed_valid_ = false;
+  check_pressure_ = true;
   // Overlaps in cell units, from the distance to the charge's axis: mirrored cells see the same
   // numbers bit for bit, so a central charge fires a mirror-symmetric blast.
   const double half = 0.5 * charge_side_ / g.dx, centre = xc / g.dx;

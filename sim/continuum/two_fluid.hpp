@@ -169,6 +169,7 @@ class TwoFluidSolver {
     return scene_.model == Model::particles ? 0.0 : mat_.wave_speed;
   }
   double signal_speed_max() const;
+  double pressure_step_limit(double h) const;
 
   Grid grid_;
   Scene scene_;
@@ -186,6 +187,9 @@ class TwoFluidSolver {
   // The fastest signal of state_, when the step that produced it found it (stable_dt).
   double speed_max_ = 0.0;
   bool speed_valid_ = false;
+  // Whether stable_dt also bounds the gas's pressure-driven acceleration: from the start and after
+  // every firing, for as long as that bound is the tighter one (mutable: stable_dt is a query).
+  mutable bool check_pressure_ = true;
   double plane_sign_ = 1.0;
   double t_ = 0.0;  // time of state_, the sum of the steps taken
   // The distributor's superficial velocity at the time of state_ (its ramp, then the scene's).

@@ -14,14 +14,19 @@
 namespace pinblast::verification {
 namespace {
 
-TEST(ContinuumConservationSymmetry, closed_box_conserves_solid_and_gas_mass) {
+// A closed box with one source at its centre, to end_s: checks that the solid mass and the gas mass
+// less the injected gas stay what they were, and that the blast moved the solid.
+void expect_closed_box_conserves_mass(double pressure_pa, double energy_j, double end_s) {
   Scene scene = closed_tray_scene();
   scene.sources.x_m = {0.5};
-  scene.time.end_s = 0.02;
+  scene.sources.pressure_pa = pressure_pa;
+  scene.sources.energy_j = energy_j;
+  scene.time.end_s = end_s;
   scene.time.output_every_s = 0.001;
   FrameCapture cap;
   const RunSummary sum = run_scene(scene, cap);
-  ASSERT_TRUE(sum.ok);
+  ASSERT_TRUE(sum.ok) << "stopped at t = " << (sum.failure ? sum.failure->t : 0.0) << " s, step "
+                      << (sum.failure ? sum.failure->step : 0);
   const auto& rows = cap.rows();
   ASSERT_GE(rows.size(), 20u);
   const double m_solid0 = cap.row_scalar(0, "mass_solid");
@@ -37,17 +42,27 @@ TEST(ContinuumConservationSymmetry, closed_box_conserves_solid_and_gas_mass) {
   const double speed = max_solid_speed(end.field("alpha_solid"), end.field("u_solid"),
                                        end.field("v_solid"), cap.grid());
   std::printf(
-      "[closed box] one source at x = 0.5, t = %.3f s, %ld steps, %.2f s wall, %zu rows | "
-      "max |mass_solid / m0 - 1| %.2e (limit 1e-10) | max |(mass_gas - injected) / m0 - 1| %.2e "
-      "(limit 1e-10) | injected %.4e kg of %.4e kg | mass_solid_out %.1e kg | max solid speed at "
-      "end %.2f m/s\n",
-      sum.t, sum.steps, sum.wall_s, rows.size(), dev_solid, dev_gas,
+      "[closed box] one source of %.1e Pa, %.0f J at x = 0.5, t = %.3f s, %ld steps, %.2f s wall, "
+      "%zu rows | max |mass_solid / m0 - 1| %.2e (limit 1e-10) | max |(mass_gas - injected) / m0 - "
+      "1| %.2e (limit 1e-10) | injected %.4e kg of %.4e kg | mass_solid_out %.1e kg | max solid "
+      "speed at end %.2f m/s\n",
+      pressure_pa, energy_j, sum.t, sum.steps, sum.wall_s, rows.size(), dev_solid, dev_gas,
       cap.row_scalar(rows.size() - 1, "mass_gas_injected"), m_gas0, out, speed);
   EXPECT_GT(cap.row_scalar(0, "mass_gas_injected"), 0.0) << "the source did not fire";
   EXPECT_GT(speed, 1.0) << "the blast moved nothing: conservation would be trivial";
   EXPECT_LE(dev_solid, 1e-10);
   EXPECT_LE(dev_gas, 1e-10);
   EXPECT_EQ(out, 0.0) << "solid left a closed box";
+}
+
+TEST(ContinuumConservationSymmetry, closed_box_conserves_solid_and_gas_mass) {
+  expect_closed_box_conserves_mass(5.0e5, 40.0, 0.02);
+}
+
+// Ten times the paper's charge: released next to ambient air its gas accelerates faster than the
+// acoustic step estimate allows for, and the step must follow (pressure_step_limit).
+TEST(ContinuumConservationSymmetry, strong_source_runs_through_its_release_and_conserves_mass) {
+  expect_closed_box_conserves_mass(5.0e6, 400.0, 0.02);
 }
 
 // Largest |a(i, j) - sign * a(nx + 1 - i, j)| over the interior, relative to the largest |a|.
@@ -76,9 +91,8 @@ TEST(ContinuumConservationSymmetry, single_central_source_is_mirror_symmetric) {
     const char* field;
     double sign;
   };
-  const Check checks[] = {{"rho_gas", 1.0},     {"p_gas", 1.0},   {"alpha_solid", 1.0},
-                          {"v_gas", 1.0},       {"v_solid", 1.0}, {"u_gas", -1.0},
-                          {"u_solid", -1.0}};
+  const Check checks[] = {{"rho_gas", 1.0}, {"p_gas", 1.0},  {"alpha_solid", 1.0}, {"v_gas", 1.0},
+                          {"v_solid", 1.0}, {"u_gas", -1.0}, {"u_solid", -1.0}};
   for (const double t : {0.005, 0.02}) {
     const auto& snap = cap.at(t);
     std::string line;
@@ -92,9 +106,10 @@ TEST(ContinuumConservationSymmetry, single_central_source_is_mirror_symmetric) {
       line += buf;
       EXPECT_LE(m, 1e-9) << c.field << " at t = " << t;
     }
-    std::printf("[mirror symmetry] t = %.3f s (run %ld steps, %.2f s wall) | worst %.2e (limit "
-                "1e-9) |%s\n",
-                t, sum.steps, sum.wall_s, worst, line.c_str());
+    std::printf(
+        "[mirror symmetry] t = %.3f s (run %ld steps, %.2f s wall) | worst %.2e (limit "
+        "1e-9) |%s\n",
+        t, sum.steps, sum.wall_s, worst, line.c_str());
     // Not trivially symmetric: the blast has set the grains moving sideways.
     EXPECT_GT(snap.field("u_solid").abs().maxCoeff(), 0.1) << "t = " << t;
   }
