@@ -15,10 +15,19 @@
 //   sigma_f by Hooke's law on the tracked skeleton displacement h2                (1.23)-(1.26)
 //
 // A step:
-//   effective_stress        sigma_f on every face: volumetric part from the packing, deviatoric
-//                           part from h2 (compact differences), no tension, friction-capped
+//   effective_stress        sigma_f on every face: volumetric part from the packing (continued
+//                           linearly behind walls, stress_packing), deviatoric part from h2
+//                           (compact differences), no tension, friction-capped; the cells' mean
+//                           stress for the solid's face correction
+//   skeleton_viscosity      the odd-even artificial viscosity of the skeleton, added to sigma_f
+//   surface_impact          grains in flight landing on the skeleton: the face stress that stops
+//                           their approach
+//   gas_face_pressures      the gas pressure on every face (a bed's surface takes the free side's)
 //   velocity_stage          Eulerian stage of both phases: pressure, stress, gravity, and drag
 //                           and added mass implicit in one 2x2 solve per cell
+//   gas_face_velocities     superficial face fluxes of the gas with the Rhie-Chow correction
+//   solid_face_velocities   the solid's face velocities with the mean-stress correction; the
+//                           skeleton's surface moves with its top cell
 //   solid_fluxes            Lagrangian stage of the solid (alpha2 carrying V2, h2, T2)
 //   gas_energy_stage        Eulerian stage of the gas energy; the pore-volume work uses the
 //                           solid's own fluxes, so gas and grains exchange volume consistently
