@@ -34,8 +34,9 @@ std::string number(double v) {
 
 void require_finite(double v, std::string_view column) {
   if (!std::isfinite(v)) {
-    throw std::logic_error("pinblast output: non-finite value " + std::string(std::isnan(v) ? "nan" : "inf") +
-                           " in column '" + std::string(column) + "'");
+    throw std::logic_error("pinblast output: non-finite value " +
+                           std::string(std::isnan(v) ? "nan" : "inf") + " in column '" +
+                           std::string(column) + "'");
   }
 }
 
@@ -51,11 +52,20 @@ std::string xml_escaped(std::string_view s) {
   out.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -69,7 +79,8 @@ void require_valid_fields(const Frame& frame) {
   if (g.nx < 1 || g.ny < 1) throw std::logic_error("pinblast output: frame grid has no cells");
   require_finite(frame.t, "t");
   for (const NamedField& f : frame.fields) {
-    if (f.data == nullptr) throw std::logic_error("pinblast output: field '" + f.name + "' has no data");
+    if (f.data == nullptr)
+      throw std::logic_error("pinblast output: field '" + f.name + "' has no data");
     if (f.data->rows() != g.nx + 2 || f.data->cols() != g.ny + 2) {
       throw std::logic_error("pinblast output: field '" + f.name + "' does not match the grid");
     }
@@ -79,8 +90,8 @@ void require_valid_fields(const Frame& frame) {
         if (!std::isfinite(a(i, j))) {
           throw std::logic_error("pinblast output: non-finite value " +
                                  std::string(std::isnan(a(i, j)) ? "nan" : "inf") + " in column '" +
-                                 f.name + "' at cell i=" + std::to_string(i - 1) + " j=" +
-                                 std::to_string(j - 1) + " (0-based interior index)");
+                                 f.name + "' at cell i=" + std::to_string(i - 1) +
+                                 " j=" + std::to_string(j - 1) + " (0-based interior index)");
         }
       }
     }
@@ -106,8 +117,8 @@ std::string format_pvd(const std::vector<std::pair<double, std::string>>& snapsh
       "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
       "  <Collection>\n";
   for (const auto& [t, file] : snapshots) {
-    out += "    <DataSet timestep=\"" + number(t) + "\" group=\"\" part=\"0\" file=\"" + xml_escaped(file) +
-           "\"/>\n";
+    out += "    <DataSet timestep=\"" + number(t) + "\" group=\"\" part=\"0\" file=\"" +
+           xml_escaped(file) + "\"/>\n";
   }
   out += "  </Collection>\n</VTKFile>\n";
   return out;
@@ -127,6 +138,12 @@ void append_coordinates(std::string& out, const char* name, int n, double d) {
 }  // namespace
 
 void write_file_atomic(const fs::path& path, const std::string& content) {
+  write_file_atomic_with(path, [&content](std::ostream& out) {
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  });
+}
+
+void write_file_atomic_with(const fs::path& path, const std::function<void(std::ostream&)>& fill) {
   std::string tmp_name = ".";
   tmp_name += path.filename().string();
   tmp_name += ".tmp.";
@@ -140,8 +157,16 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
   {
     errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail(errno != 0 ? std::strerror(errno) : "cannot open temporary file " + tmp.string());
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    if (!out)
+      fail(errno != 0 ? std::strerror(errno) : "cannot open temporary file " + tmp.string());
+    try {
+      fill(out);
+    } catch (...) {
+      out.close();
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw;
+    }
     out.flush();
     out.close();
     if (out.fail()) fail(errno != 0 ? std::strerror(errno) : "write to temporary file failed");
@@ -155,7 +180,9 @@ OutputWriter::OutputWriter(fs::path dir, bool write_fields)
     : dir_(std::move(dir)), write_fields_(write_fields) {
   std::error_code ec;
   fs::create_directories(dir_ / "fields", ec);
-  if (ec) throw std::runtime_error("cannot create output folder " + (dir_ / "fields").string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create output folder " + (dir_ / "fields").string() + ": " +
+                             ec.message());
 }
 
 void append_particle_rows(std::string& out, double t, const ParticleColumns& p) {
@@ -178,7 +205,8 @@ void append_particle_rows(std::string& out, double t, const ParticleColumns& p) 
 }
 
 void OutputWriter::on_frame(const Frame& frame) {
-  // Everything is checked before anything is written, so a refused frame leaves the folder as it was.
+  // Everything is checked before anything is written, so a refused frame leaves the folder as it
+  // was.
   require_valid_scalars(frame);
   require_valid_fields(frame);
 
@@ -192,8 +220,8 @@ void OutputWriter::on_frame(const Frame& frame) {
       for (std::size_t k = 0; k < v.size(); ++k) s += (k > 0 ? "," : "") + v[k];
       return s;
     };
-    throw std::logic_error("pinblast output: series.csv columns changed at t=" + number(frame.t) + " from '" +
-                           joined(series_header_) + "' to '" + joined(names) + "'");
+    throw std::logic_error("pinblast output: series.csv columns changed at t=" + number(frame.t) +
+                           " from '" + joined(series_header_) + "' to '" + joined(names) + "'");
   }
 
   std::string series = series_;
@@ -222,12 +250,7 @@ void OutputWriter::on_frame(const Frame& frame) {
     snapshots_ = std::move(snapshots);
   }
 
-  if (frame.particles) {
-    std::string rows = particles_;
-    append_particle_rows(rows, frame.t, *frame.particles);
-    write_file_atomic(dir_ / "particles.csv", "t,id,x,y,u,v,mass,radius\n" + rows);
-    particles_ = std::move(rows);
-  }
+  if (frame.particles) write_particles(frame);
   if (!probes_.empty()) {
     write_file_atomic(dir_ / "probes.csv",
                       "t,probe,p_gas,T_gas,u_gas,v_gas,alpha_solid,u_solid,v_solid\n" + probes_);
@@ -236,11 +259,42 @@ void OutputWriter::on_frame(const Frame& frame) {
   ++frames_;
 }
 
+void OutputWriter::write_particles(const Frame& frame) {
+  static constexpr std::string_view header = "t,id,x,y,u,v,mass,radius\n";
+  const fs::path folder = dir_ / "particles";
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec)
+    throw std::runtime_error("cannot create output folder " + folder.string() + ": " +
+                             ec.message());
+  std::string rows(header);
+  append_particle_rows(rows, frame.t, *frame.particles);
+  char name[32];
+  std::snprintf(name, sizeof name, "%06ld.csv", frames_);
+  write_file_atomic(folder / name, rows);
+  particle_frames_.emplace_back(name);
+  if (!frame.last) return;
+  // The whole run: every frame's rows after one header, streamed from the frames' files.
+  write_file_atomic_with(dir_ / "particles.csv", [&](std::ostream& out) {
+    out << header;
+    for (const std::string& f : particle_frames_) {
+      std::ifstream in(folder / f, std::ios::binary);
+      std::string line;
+      if (!in || !std::getline(in, line))
+        throw std::runtime_error("cannot read back " + (folder / f).string());
+      if (in.peek() != std::char_traits<char>::eof()) out << in.rdbuf();  // (a frame may hold none)
+    }
+  });
+  fs::remove_all(folder, ec);  // particles.csv holds them now; a folder left behind is harmless
+}
+
 void OutputWriter::on_probes(double t, const std::vector<ProbeReading>& readings) {
   for (const ProbeReading& r : readings) {
-    const double values[] = {r.p_gas, r.T_gas, r.u_gas, r.v_gas, r.alpha_solid, r.u_solid, r.v_solid};
+    const double values[] = {r.p_gas,       r.T_gas,   r.u_gas,  r.v_gas,
+                             r.alpha_solid, r.u_solid, r.v_solid};
     for (double v : values) {
-      if (!std::isfinite(v)) throw std::logic_error("pinblast output: non-finite probe value at " + *r.name);
+      if (!std::isfinite(v))
+        throw std::logic_error("pinblast output: non-finite probe value at " + *r.name);
     }
     append_number(probes_, t);
     probes_ += ',';
@@ -287,17 +341,22 @@ std::string format_vtr(const Frame& frame) {
       "<?xml version=\"1.0\"?>\n"
       "<VTKFile type=\"RectilinearGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
       "header_type=\"UInt64\">\n"
-      "  <RectilinearGrid WholeExtent=\"" + extent + "\">\n"
+      "  <RectilinearGrid WholeExtent=\"" +
+      extent +
+      "\">\n"
       "    <FieldData>\n"
       "      <DataArray type=\"Float64\" Name=\"TIME\" NumberOfTuples=\"1\" format=\"ascii\">" +
       number(frame.t) +
       "</DataArray>\n"
       "    </FieldData>\n"
-      "    <Piece Extent=\"" + extent + "\">\n"
+      "    <Piece Extent=\"" +
+      extent +
+      "\">\n"
       "      <CellData>\n";
   out.reserve(out.size() + static_cast<std::size_t>(g.cells()) * frame.fields.size() * 24);
   for (const NamedField& f : frame.fields) {
-    out += "        <DataArray type=\"Float64\" Name=\"" + xml_escaped(f.name) + "\" format=\"ascii\">\n";
+    out += "        <DataArray type=\"Float64\" Name=\"" + xml_escaped(f.name) +
+           "\" format=\"ascii\">\n";
     // VTK numbers cells with x fastest, which is also the order of the column-major field.
     for (int j = 1; j <= g.ny; ++j) {
       out += "         ";

@@ -6,6 +6,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -15,6 +17,9 @@ namespace pinblast {
 
 // Writes `content` to `path` atomically (temporary file + rename). Throws std::runtime_error.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+// The same with the content streamed by fill (a failure inside it leaves the old file too).
+void write_file_atomic_with(const std::filesystem::path& path,
+                            const std::function<void(std::ostream&)>& fill);
 
 // Observer that writes a run's output folder:
 //   DIR/series.csv          a row per frame: the frame's scalars in order (header from the first)
@@ -23,7 +28,10 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 //   DIR/fields/run.pvd      the time collection, rewritten after every snapshot
 //   DIR/probes.csv          probe readings, for scenes with probes
 //   DIR/particles.csv       the particle model's particles at every frame: t, id, x, y, u, v, mass,
-//                           radius (rewritten whole at every frame, like series.csv)
+//                           radius, written at the last frame by joining
+//   DIR/particles/NNNNNN.csv  one frame's particles each (same columns), written as the run goes
+//                           and removed once particles.csv holds them: a run stopped on the way
+//                           keeps every frame it finished, and no frame is written twice
 // series.csv is rewritten atomically at every frame (it is small), so it always holds every
 // frame so far.
 class OutputWriter : public RunObserver {
@@ -35,8 +43,9 @@ class OutputWriter : public RunObserver {
   void on_probes(double t, const std::vector<ProbeReading>& readings) override;
 
  private:
-  std::string probes_;     // accumulated probes.csv rows
-  std::string particles_;  // accumulated particles.csv rows
+  void write_particles(const Frame& frame);
+  std::string probes_;                        // accumulated probes.csv rows
+  std::vector<std::string> particle_frames_;  // DIR/particles/ files written so far
   std::filesystem::path dir_;
   bool write_fields_;
   std::string series_;  // accumulated series.csv text

@@ -1,4 +1,5 @@
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <poll.h>
 #include <pty.h>
 #include <unistd.h>
@@ -18,8 +19,6 @@
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "interfaces/output/progress.hpp"
 #include "interfaces/output/writers.hpp"
 
@@ -31,7 +30,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A fresh folder per test, removed afterwards, so tests can run in parallel and leave nothing behind.
+// A fresh folder per test, removed afterwards, so tests can run in parallel and leave nothing
+// behind.
 class TempDir {
  public:
   TempDir() {
@@ -103,8 +103,11 @@ class FrameSource {
     f.dt = 1e-3;
     f.last = last;
     f.grid = &grid_;
-    f.scalars = {{"t", t}, {"step", static_cast<double>(step)}, {"dt", 1e-3},
-                 {"mass_gas", 1.5 + t}, {"energy_gas", 2.5e5 - t}};
+    f.scalars = {{"t", t},
+                 {"step", static_cast<double>(step)},
+                 {"dt", 1e-3},
+                 {"mass_gas", 1.5 + t},
+                 {"energy_gas", 2.5e5 - t}};
     for (std::size_t k = 0; k < names_.size(); ++k) f.fields.push_back({names_[k], &data_[k]});
     return f;
   }
@@ -197,6 +200,49 @@ TEST(OutputWriters, series_csv_has_a_row_per_frame_with_header) {
             "0.30000000000000004,20,0.001,1.8,249999.7");
   EXPECT_TRUE(fs::is_empty(dir.path() / "out" / "fields"));
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "final.csv"));
+}
+
+// particles.csv grows with the run only once: each frame's particles go to a file of their own as
+// the run goes (a run stopped on the way keeps every frame it finished), and the last frame joins
+// them into particles.csv and removes them.
+TEST(OutputWriters, particle_frames_are_written_as_the_run_goes_and_joined_at_the_last) {
+  TempDir dir;
+  FrameSource src(2, 2, 1.0, 1.0, {"alpha_gas"});
+  fill_interior(src, 0, [](int, int) { return 1.0; });
+  OutputWriter writer(dir.path(), false);
+  const std::vector<long> id = {4, 7};
+  std::vector<double> x = {0.1, 0.2};
+  const std::vector<double> y = {0.3, 0.4}, u = {0.0, 1.0}, v = {2.0, 3.0}, m = {0.5, 0.5},
+                            r = {0.01, 0.01};
+  const std::vector<double> times = {0.0, 0.1, 0.2};
+  const std::string header = "t,id,x,y,u,v,mass,radius";
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    Frame f = src.frame(times[k], static_cast<long>(k), k + 1 == times.size());
+    x[0] = 0.1 + static_cast<double>(k);  // the first particle moves
+    f.particles = ParticleColumns{id, x, y, u, v, m, r};
+    writer.on_frame(f);
+    if (k + 1 == times.size()) break;
+    EXPECT_FALSE(fs::exists(dir.path() / "particles.csv")) << "after frame " << k;
+    const std::set<std::string> files = names_in(dir.path() / "particles");
+    ASSERT_EQ(files.size(), k + 1) << "after frame " << k;
+    const auto lines = split(read_text(dir.path() / "particles" / *files.rbegin()), '\n');
+    ASSERT_EQ(lines.size(), 3u);
+    EXPECT_EQ(lines[0], header);
+    EXPECT_EQ(parse(split(lines[1], ',')[2]), x[0]);
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "particles")) << "the frames' files were not removed";
+  const auto lines = split(read_text(dir.path() / "particles.csv"), '\n');
+  ASSERT_EQ(lines.size(), 1 + 2 * times.size());
+  EXPECT_EQ(lines[0], header);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    for (std::size_t p = 0; p < 2; ++p) {
+      const auto cols = split(lines[1 + 2 * k + p], ',');
+      ASSERT_EQ(cols.size(), 8u);
+      EXPECT_EQ(parse(cols[0]), times[k]) << "row " << 2 * k + p;
+      EXPECT_EQ(cols[1], std::to_string(id[p]));
+      EXPECT_EQ(parse(cols[2]), p == 0 ? 0.1 + static_cast<double>(k) : 0.2);
+    }
+  }
 }
 
 TEST(OutputWriters, series_header_change_is_refused) {
@@ -325,7 +371,8 @@ TEST(OutputWriters, vtr_snapshot_reads_back_with_vtk) {
 
   const std::vector<double> bounds = {0.0, g.nx * g.dx, 0.0, g.ny * g.dy, 0.0, 0.0};
   ASSERT_EQ(seen["bounds"].size(), bounds.size()) << output;
-  for (std::size_t k = 0; k < bounds.size(); ++k) EXPECT_EQ(parse(seen["bounds"][k]), bounds[k]) << k;
+  for (std::size_t k = 0; k < bounds.size(); ++k)
+    EXPECT_EQ(parse(seen["bounds"][k]), bounds[k]) << k;
 
   const auto expect_coords = [&](const std::string& axis, int n, double d) {
     const auto& v = seen["coords " + axis];
@@ -363,7 +410,8 @@ TEST(OutputWriters, pvd_lists_every_snapshot_with_its_time) {
     const std::string pvd = read_text(dir.path() / "fields" / "run.pvd");
     EXPECT_NE(pvd.find("type=\"Collection\""), std::string::npos);
     std::vector<std::pair<double, std::string>> listed;
-    for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), dataset); it != std::sregex_iterator(); ++it) {
+    for (auto it = std::sregex_iterator(pvd.begin(), pvd.end(), dataset);
+         it != std::sregex_iterator(); ++it) {
       listed.emplace_back(parse((*it)[1]), (*it)[2]);
     }
     ASSERT_EQ(listed.size(), k + 1) << pvd;
@@ -417,7 +465,8 @@ TEST(Progress, progress_is_quiet_off_a_terminal_and_early_in_a_run) {
 
   int master = -1;
   int slave = -1;
-  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) GTEST_SKIP() << "no pseudo-terminal";
+  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0)
+    GTEST_SKIP() << "no pseudo-terminal";
   std::FILE* tty = ::fdopen(slave, "w");
   ASSERT_NE(tty, nullptr);
   {
@@ -433,7 +482,8 @@ TEST(Progress, progress_is_quiet_off_a_terminal_and_early_in_a_run) {
 TEST(Progress, progress_rewrites_one_line_on_a_terminal) {
   int master = -1;
   int slave = -1;
-  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0) GTEST_SKIP() << "no pseudo-terminal";
+  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0)
+    GTEST_SKIP() << "no pseudo-terminal";
   std::FILE* tty = ::fdopen(slave, "w");
   ASSERT_NE(tty, nullptr);
 
