@@ -12,16 +12,18 @@ struct Material {
   double d;          // grain diameter 2a, m
   double lambda_f;   // Lame moduli of the sand mass (1.26) with E, nu of the mass
   double mu_f;
-  double theta_f;    // cohesion modulus (1.25): bulk modulus of the mass / of the grain
-  double bulk_f;     // lambda_f + 2 mu_f / 3
-  double beta_T;     // volumetric thermal expansion, 1/K
-  double c2;         // specific heat of the grains
-  double lambda2;    // conductivity of the grains
-  double nu2;        // Nu_2
-  double T0;         // reference temperature of (1.24)
+  double theta_f;       // cohesion modulus (1.25): bulk modulus of the mass / of the grain
+  double bulk_f;        // lambda_f + 2 mu_f / 3
+  double beta_T;        // volumetric thermal expansion, 1/K
+  double c2;            // specific heat of the grains
+  double lambda2;       // conductivity of the grains
+  double nu2;           // Nu_2
+  double T0;            // reference temperature of (1.24)
   double alpha_ref;     // stress-free packing: the poured layer's, 1 - porosity
+  double packed;        // a cell with at least this solid fraction is part of the skeleton: half
+                        // the poured packing (below it the grains are loose or in flight)
   double sin_friction;  // sin of the internal friction angle: the cap of the shear stress
-  double wave_speed;  // longitudinal wave speed of the skeleton, sqrt((lambda+2mu)/rho_2^0)
+  double wave_speed;    // longitudinal wave speed of the skeleton, sqrt((lambda+2mu)/rho_2^0)
 };
 
 inline Material make_material(const LayerSpec& l) {
@@ -43,6 +45,7 @@ inline Material make_material(const LayerSpec& l) {
   m.nu2 = l.nusselt_solid;
   m.T0 = l.temperature_k;
   m.alpha_ref = 1.0 - l.porosity;
+  m.packed = 0.5 * m.alpha_ref;
   m.sin_friction = std::sin(l.friction_angle_deg * 3.14159265358979323846 / 180.0);
   m.wave_speed = std::sqrt((m.lambda_f + 2.0 * m.mu_f) / m.rho_grain);
   return m;

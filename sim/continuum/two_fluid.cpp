@@ -293,7 +293,7 @@ void TwoFluidSolver::stress_packing(const Field& a, Field& a2s) const {
   const Grid& g = grid_;
   a2s = a;
   // Only where both cells hold packed grains: beside a layer one cell deep the wall face copies.
-  const double packed = 0.5 * mat_.alpha_ref;
+  const double packed = mat_.packed;
   auto cont = [packed](double inner, double next) {
     return inner > packed && next > packed ? std::max(0.0, 2.0 * inner - next) : inner;
   };
@@ -522,7 +522,7 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
   // An outer cell of the stencil outside the skeleton (loose or empty: above a free surface its
   // velocity is that of grains in flight or the gas's placeholder) is replaced by the linear
   // continuation from the face's two cells, as in solid_face_velocities.
-  const double packed = 0.5 * a_ref;
+  const double packed = m.packed;
   auto odd_even = [a2, packed](const double* q, int k, int st) {
     const int n = k + st;
     const double ql = a2[k - st] < packed ? 2.0 * q[k] - q[n] : q[k - st];
@@ -565,7 +565,7 @@ void surface_impact(const Grid& g, const Material& m, const SolidState& s, doubl
                     TwoFluidWork& w, const unsigned char* grains, int threads) {
   const int sy = g.nx + 2;
   const double *a2 = s.alpha.data(), *u = s.u.data(), *v = s.v.data();
-  const double packed = 0.5 * m.alpha_ref, rho = m.rho_grain;
+  const double packed = m.packed, rho = m.rho_grain;
   // Normal stress on face k|n (n = k + st, vel the normal velocity): the loose side's grains
   // approaching the packed side.
   auto impact = [&](int k, int st, const double* vel, double h_over_dt) {
@@ -627,20 +627,18 @@ struct SolidFaceVelocity {
 // response to one would be unbounded. On the face between a packed cell and a loose one (the
 // free surface) the correction is what lets a surface cell packed beyond its neighbours by grains
 // landing on it pass them on upwards instead of releasing the compaction at once.
-void solid_face_velocities(const Grid& g, const SolidState& ss, double coefficient,
-                           double packing_ref, TwoFluidWork& w, int threads) {
+void solid_face_velocities(const Grid& g, const SolidState& ss, double coefficient, double packed,
+                           TwoFluidWork& w, int threads) {
   const int sy = g.nx + 2;
   const double cx = coefficient / g.dx, cy = coefficient / g.dy;
   const double* a2 = ss.alpha.data();
   const double *d = w.d2.data(), *s = w.s2.data();
-  const SolidFaceVelocity fu{a2, w.u2.data(), 0.5 * packing_ref},
-      fv{a2, w.v2.data(), 0.5 * packing_ref};
+  const SolidFaceVelocity fu{a2, w.u2.data(), packed}, fv{a2, w.v2.data(), packed};
   double *uf = w.uf2.data(), *vf = w.vf2.data();
   // An outer cell of the stencil outside the skeleton (loose or empty: a free surface, or an
   // open side) while the face's cell beside it is packed is replaced by the linear continuation
   // from the face's two cells: the tension cut of the stress above a surface is not a curvature.
   const double* ap = w.a2s.data();
-  const double packed = 0.5 * packing_ref;
   auto correction = [&](int k, int st, double c) {
     const int n = k + st;
     const bool pk = ap[k] >= packed, pn = ap[n] >= packed;
@@ -997,8 +995,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   const VelocityParams vp{
       dt,     ph.gravity_m_s2, ph.added_mass ? ph.added_mass_coefficient : 0.0, scene_.gas.mu_pa_s,
       mat_.d, mat_.rho_grain};
-  gas_face_pressures(g, gs, ss, 0.5 * mat_.alpha_ref, bounds_.inflow_superficial.has_value(), w,
-                     nt);
+  gas_face_pressures(g, gs, ss, mat_.packed, bounds_.inflow_superficial.has_value(), w, nt);
   if (ph.drag == DragLaw::ergun) {
     velocity_stage<DragLaw::ergun>(g, vp, gs, ss, w, nt);
   } else {
@@ -1084,7 +1081,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   // physics that reads them is on (slots 0-1: u2, v2; then hx, hy; then T2).
   const bool track_h = ph.effective_stress, track_T = ph.heat_exchange;
   const int t_slot = track_h ? 4 : 2;
-  solid_face_velocities(g, ss, scene_.numerics.stress_correction_solid, mat_.alpha_ref, w, nt);
+  solid_face_velocities(g, ss, scene_.numerics.stress_correction_solid, mat_.packed, w, nt);
   auto solid_fluxes = [&]<bool L>() {
     auto run = [&]<std::size_t N>(std::array<const double*, N> q) {
       std::array<double*, N> fx, fy;
