@@ -409,6 +409,20 @@ namespace {
 // as they are: the velocity stage reads the stress only on the faces of cells with grains.
 // Given grains (per row j: whether it holds a cell with grains; null: every row does), the rows of
 // cells and the rows of y faces (face j+1/2 between rows j and j+1) the skeleton's stress acts on.
+// The odd-even part of q across the face between k and n = k + st: the compact difference less the
+// mean of the two cells' central differences,
+//   (q_n - q_k) - [(q_n - q_{k-st}) + (q_{n+st} - q_k)] / 4,
+// zero wherever q is linear. An outer cell of the stencil outside the skeleton (solid fraction a
+// below `packed`: loose, empty, beyond a free surface) beside a packed cell of the face is replaced
+// by the linear continuation from the face's two cells: what lies there (grains in flight, the
+// gas's placeholder velocity, the stress cut at zero tension) is not part of the skeleton's field.
+inline double odd_even_part(const double* q, const double* a, double packed, int k, int st) {
+  const int n = k + st;
+  const double ql = a[k - st] < packed && a[k] >= packed ? 2.0 * q[k] - q[n] : q[k - st];
+  const double qr = a[n + st] < packed && a[n] >= packed ? 2.0 * q[n] - q[k] : q[n + st];
+  return (q[n] - q[k]) - 0.25 * ((q[n] - ql) + (qr - q[k]));
+}
+
 struct GrainRows {
   const unsigned char* grains;
   bool cells(int j) const { return !grains || grains[j] != 0; }
@@ -519,15 +533,10 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
   const double c = coefficient * m.rho_grain * m.wave_speed;  // mu_v / (alpha2f h)
   const double a_ref = m.alpha_ref;
   auto contact = [a_ref](double a) { return std::clamp(2.0 * a - a_ref, 0.0, a); };
-  // An outer cell of the stencil outside the skeleton (loose or empty: above a free surface its
-  // velocity is that of grains in flight or the gas's placeholder) is replaced by the linear
-  // continuation from the face's two cells, as in solid_face_velocities.
+  // Only faces between cells in contact get it (mu_h > 0), so both face cells are packed.
   const double packed = m.packed;
   auto odd_even = [a2, packed](const double* q, int k, int st) {
-    const int n = k + st;
-    const double ql = a2[k - st] < packed ? 2.0 * q[k] - q[n] : q[k - st];
-    const double qr = a2[n + st] < packed ? 2.0 * q[n] - q[k] : q[n + st];
-    return (q[n] - q[k]) - 0.25 * ((q[n] - ql) + (qr - q[k]));
+    return odd_even_part(q, a2, packed, k, st);
   };
   double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
   double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
@@ -635,18 +644,14 @@ void solid_face_velocities(const Grid& g, const SolidState& ss, double coefficie
   const double *d = w.d2.data(), *s = w.s2.data();
   const SolidFaceVelocity fu{a2, w.u2.data(), packed}, fv{a2, w.v2.data(), packed};
   double *uf = w.uf2.data(), *vf = w.vf2.data();
-  // An outer cell of the stencil outside the skeleton (loose or empty: a free surface, or an
-  // open side) while the face's cell beside it is packed is replaced by the linear continuation
-  // from the face's two cells: the tension cut of the stress above a surface is not a curvature.
+  // The mean stress's odd-even part (odd_even_part: continued linearly past the skeleton, as the
+  // stress cut at zero tension above a surface is not a curvature), on the stress's own packing.
   const double* ap = w.a2s.data();
   auto correction = [&](int k, int st, double c) {
     const int n = k + st;
     const bool pk = ap[k] >= packed, pn = ap[n] >= packed;
     const double df = pk && pn ? 0.5 * (d[k] + d[n]) : pk ? d[k] : pn ? d[n] : 0.0;
-    const double sk = s[k], sn = s[n];
-    const double sl = ap[k - st] < packed && ap[k] >= packed ? 2.0 * sk - sn : s[k - st];
-    const double sr = ap[n + st] < packed && ap[n] >= packed ? 2.0 * sn - sk : s[n + st];
-    return c * df * ((sn - sk) - 0.25 * ((sn - sl) + (sr - sk)));
+    return c * df * odd_even_part(s, ap, packed, k, st);
   };
   const unsigned char* grains = w.grain_rows.data();
   for_rows(g, threads, [&](int j) {
