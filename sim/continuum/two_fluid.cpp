@@ -398,17 +398,6 @@ double TwoFluidSolver::pressure_step_limit(double h) const {
 
 namespace {
 
-// Effective stress on every face, seed (1.23)-(1.26), split into its volumetric and deviatoric
-// parts (README): the volumetric strain from the packing, e_vol = alpha_ref / alpha2 - 1 (the
-// bulk volume per grain volume against the poured layer's), which
-// mass conservation keeps exact however far the grains travel; the deviatoric strain from the
-// tracked displacement h2 by compact differences across the face. A loose medium carries no
-// tension (the mean stress is cut at zero) and its shear is bounded by dry friction,
-// |s_dev| <= sin(phi) |s_mean|, so no principal stress is ever tensile. Given grains (per row j:
-// whether it holds a cell with grains), the rows of faces between cells without grains are left
-// as they are: the velocity stage reads the stress only on the faces of cells with grains.
-// Given grains (per row j: whether it holds a cell with grains; null: every row does), the rows of
-// cells and the rows of y faces (face j+1/2 between rows j and j+1) the skeleton's stress acts on.
 // The odd-even part of q across the face between k and n = k + st: the compact difference less the
 // mean of the two cells' central differences,
 //   (q_n - q_k) - [(q_n - q_{k-st}) + (q_{n+st} - q_k)] / 4,
@@ -423,12 +412,32 @@ inline double odd_even_part(const double* q, const double* a, double packed, int
   return (q[n] - q[k]) - 0.25 * ((q[n] - ql) + (qr - q[k]));
 }
 
-struct GrainRows {
-  const unsigned char* grains;
-  bool cells(int j) const { return !grains || grains[j] != 0; }
-  bool faces(int j) const { return !grains || grains[j] != 0 || grains[j + 1] != 0; }
-};
+// The face loops of the skeleton's stress: x_row(j) for every row j of cells with grains, then
+// y_row(j) for every row of y faces j+1/2 (y_first <= j <= y_last) beside one, each kind of row
+// shared evenly among the threads. grains: per row j, whether it holds a cell with grains (null:
+// every row does).
+template <class XRow, class YRow>
+void for_skeleton_face_rows(const Grid& g, const unsigned char* grains, int threads, int y_first,
+                            int y_last, XRow&& x_row, YRow&& y_row) {
+  auto cells = [grains](int j) { return !grains || grains[j] != 0; };
+  auto faces = [grains](int j) { return !grains || grains[j] != 0 || grains[j + 1] != 0; };
+  for_each_row_balanced(1, g.ny, threads, cells, [&](int j) {
+    if (cells(j)) x_row(j);
+  });
+  for_each_row_balanced(y_first, y_last, threads, faces, [&](int j) {
+    if (faces(j)) y_row(j);
+  });
+}
 
+// Effective stress on every face, seed (1.23)-(1.26), split into its volumetric and deviatoric
+// parts (README): the volumetric strain from the packing, e_vol = alpha_ref / alpha2 - 1 (the
+// bulk volume per grain volume against the poured layer's), which
+// mass conservation keeps exact however far the grains travel; the deviatoric strain from the
+// tracked displacement h2 by compact differences across the face. A loose medium carries no
+// tension (the mean stress is cut at zero) and its shear is bounded by dry friction,
+// |s_dev| <= sin(phi) |s_mean|, so no principal stress is ever tensile. Given grains (per row j:
+// whether it holds a cell with grains), the rows of faces between cells without grains are left
+// as they are: the velocity stage reads the stress only on the faces of cells with grains.
 template <bool Deviatoric>
 void effective_stress(const Grid& g, const Material& m, const SolidState& s, const Field& p,
                       double p_ref, TwoFluidWork& w, const unsigned char* grains, int threads) {
@@ -492,29 +501,26 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
   };
   double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
   double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
-  const GrainRows rows{grains};
-  auto cells = [rows](int j) { return rows.cells(j); };
-  auto faces = [rows](int j) { return rows.faces(j); };
-  for_each_row_balanced(1, g.ny, threads, cells, [&](int j) {
-    if (!cells(j)) return;
+  for_skeleton_face_rows(
+      g, grains, threads, 0, g.ny,
+      [&](int j) {
 #pragma omp simd
-    for (int k = j * sy; k <= g.nx + j * sy; ++k) {
-      double sxx, syy, sxy;
-      face(k, k + 1, true, sxx, syy, sxy);
-      sxx_x[k] = sxx;
-      sxy_x[k] = sxy;
-    }
-  });
-  for_each_row_balanced(0, g.ny, threads, faces, [&](int j) {
-    if (!faces(j)) return;
+        for (int k = j * sy; k <= g.nx + j * sy; ++k) {
+          double sxx, syy, sxy;
+          face(k, k + 1, true, sxx, syy, sxy);
+          sxx_x[k] = sxx;
+          sxy_x[k] = sxy;
+        }
+      },
+      [&](int j) {
 #pragma omp simd
-    for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
-      double sxx, syy, sxy;
-      face(k, k + sy, false, sxx, syy, sxy);
-      sxy_y[k] = sxy;
-      syy_y[k] = syy;
-    }
-  });
+        for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
+          double sxx, syy, sxy;
+          face(k, k + sy, false, sxx, syy, sxy);
+          sxy_y[k] = sxy;
+          syy_y[k] = syy;
+        }
+      });
 }
 
 // Artificial viscosity of the skeleton against odd-even modes, added to the face stresses. On
@@ -540,27 +546,24 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
   };
   double *sxx_x = w.sxx_x.data(), *sxy_x = w.sxy_x.data();
   double *sxy_y = w.sxy_y.data(), *syy_y = w.syy_y.data();
-  const GrainRows rows{grains};
-  auto cells = [rows](int j) { return rows.cells(j); };
-  auto faces = [rows](int j) { return rows.faces(j); };
-  for_each_row_balanced(1, g.ny, threads, cells, [&](int j) {
-    if (!cells(j)) return;
+  for_skeleton_face_rows(
+      g, grains, threads, 1, g.ny - 1,
+      [&](int j) {
 #pragma omp simd
-    for (int k = 1 + j * sy; k < g.nx + j * sy; ++k) {
-      const double mu_h = c * contact(std::min(a2[k], a2[k + 1]));
-      sxx_x[k] += mu_h * odd_even(u, k, 1);
-      sxy_x[k] += mu_h * odd_even(v, k, 1);
-    }
-  });
-  for_each_row_balanced(1, g.ny - 1, threads, faces, [&](int j) {
-    if (!faces(j)) return;
+        for (int k = 1 + j * sy; k < g.nx + j * sy; ++k) {
+          const double mu_h = c * contact(std::min(a2[k], a2[k + 1]));
+          sxx_x[k] += mu_h * odd_even(u, k, 1);
+          sxy_x[k] += mu_h * odd_even(v, k, 1);
+        }
+      },
+      [&](int j) {
 #pragma omp simd
-    for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
-      const double mu_h = c * contact(std::min(a2[k], a2[k + sy]));
-      sxy_y[k] += mu_h * odd_even(u, k, sy);
-      syy_y[k] += mu_h * odd_even(v, k, sy);
-    }
-  });
+        for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) {
+          const double mu_h = c * contact(std::min(a2[k], a2[k + sy]));
+          sxy_y[k] += mu_h * odd_even(u, k, sy);
+          syy_y[k] += mu_h * odd_even(v, k, sy);
+        }
+      });
 }
 
 // Grains in flight landing on the skeleton: on a face between a packed cell and a looser one whose
@@ -587,18 +590,16 @@ void surface_impact(const Grid& g, const Material& m, const SolidState& s, doubl
     return hit ? -reduced * rho * closing * h_over_dt : 0.0;
   };
   double *sxx_x = w.sxx_x.data(), *syy_y = w.syy_y.data();
-  auto cells = [grains](int j) { return grains[j] != 0; };
-  auto faces = [grains](int j) { return grains[j] != 0 || grains[j + 1] != 0; };
-  for_each_row_balanced(1, g.ny, threads, cells, [&](int j) {
-    if (!grains[j]) return;
+  for_skeleton_face_rows(
+      g, grains, threads, 1, g.ny - 1,
+      [&](int j) {
 #pragma omp simd
-    for (int k = 1 + j * sy; k < g.nx + j * sy; ++k) sxx_x[k] += impact(k, 1, u, g.dx / dt);
-  });
-  for_each_row_balanced(1, g.ny - 1, threads, faces, [&](int j) {
-    if (!grains[j] && !grains[j + 1]) return;
+        for (int k = 1 + j * sy; k < g.nx + j * sy; ++k) sxx_x[k] += impact(k, 1, u, g.dx / dt);
+      },
+      [&](int j) {
 #pragma omp simd
-    for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) syy_y[k] += impact(k, sy, v, g.dy / dt);
-  });
+        for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) syy_y[k] += impact(k, sy, v, g.dy / dt);
+      });
 }
 
 // Face velocity of the solid: the mean of the two cells', except at the surface of the skeleton.
