@@ -105,10 +105,20 @@ void require_valid_scalars(const Frame& frame) {
   }
 }
 
-std::string snapshot_name(long index) {
+// The file of frame `index` in a folder of per-frame files: NNNNNN and the extension.
+std::string frame_file_name(long index, const char* extension) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%06ld.vtr", index);
+  std::snprintf(buf, sizeof buf, "%06ld%s", index, extension);
   return buf;
+}
+
+void create_folder(const fs::path& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) {
+    throw std::runtime_error("cannot create output folder " + folder.string() + ": " +
+                             ec.message());
+  }
 }
 
 std::string format_pvd(const std::vector<std::pair<double, std::string>>& snapshots) {
@@ -178,11 +188,7 @@ void write_file_atomic_with(const fs::path& path, const std::function<void(std::
 
 OutputWriter::OutputWriter(fs::path dir, bool write_fields)
     : dir_(std::move(dir)), write_fields_(write_fields) {
-  std::error_code ec;
-  fs::create_directories(dir_ / "fields", ec);
-  if (ec)
-    throw std::runtime_error("cannot create output folder " + (dir_ / "fields").string() + ": " +
-                             ec.message());
+  create_folder(dir_ / "fields");
 }
 
 void append_particle_rows(std::string& out, double t, const ParticleColumns& p) {
@@ -242,7 +248,7 @@ void OutputWriter::on_frame(const Frame& frame) {
   if (first) series_header_ = std::move(names);
 
   if (write_fields_) {
-    const std::string file = snapshot_name(frames_);
+    const std::string file = frame_file_name(frames_, ".vtr");
     write_file_atomic(dir_ / "fields" / file, format_vtr(frame));
     auto snapshots = snapshots_;
     snapshots.emplace_back(frame.t, file);
@@ -262,17 +268,12 @@ void OutputWriter::on_frame(const Frame& frame) {
 void OutputWriter::write_particles(const Frame& frame) {
   static constexpr std::string_view header = "t,id,x,y,u,v,mass,radius\n";
   const fs::path folder = dir_ / "particles";
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec)
-    throw std::runtime_error("cannot create output folder " + folder.string() + ": " +
-                             ec.message());
+  if (particle_frames_.empty()) create_folder(folder);
   std::string rows(header);
   append_particle_rows(rows, frame.t, *frame.particles);
-  char name[32];
-  std::snprintf(name, sizeof name, "%06ld.csv", frames_);
+  const std::string name = frame_file_name(frames_, ".csv");
   write_file_atomic(folder / name, rows);
-  particle_frames_.emplace_back(name);
+  particle_frames_.push_back(name);
   if (!frame.last) return;
   // The whole run: every frame's rows after one header, streamed from the frames' files.
   write_file_atomic_with(dir_ / "particles.csv", [&](std::ostream& out) {
@@ -285,7 +286,8 @@ void OutputWriter::write_particles(const Frame& frame) {
       if (in.peek() != std::char_traits<char>::eof()) out << in.rdbuf();  // (a frame may hold none)
     }
   });
-  fs::remove_all(folder, ec);  // particles.csv holds them now; a folder left behind is harmless
+  std::error_code ignored;  // particles.csv holds them now; a folder left behind is harmless
+  fs::remove_all(folder, ignored);
 }
 
 void OutputWriter::on_probes(double t, const std::vector<ProbeReading>& readings) {
