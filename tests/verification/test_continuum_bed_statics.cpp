@@ -88,6 +88,7 @@ struct ColumnRun {
   int j_above = 0;
   double bottom_stress = 0.0;  // series scalar bottom_stress_pa of the last frame (0 if absent)
   std::vector<Field> alpha;    // alpha_solid of every frame from `window_s` before the end on
+  Grid grid;                   // the run's
 };
 
 ColumnRun run_column(double U, double end_s, double every_s, double window_s = 0.0,
@@ -118,6 +119,7 @@ ColumnRun run_column(double U, double end_s, double every_s, double window_s = 0
     if (window_s > 0.0 && f.t >= end_s - window_s - 1e-12) r.alpha.push_back(*a);
   };
   r.sum = run_scene(scene, cap);
+  r.grid = cap.grid();
   if (cap.has_scalar("bottom_stress_pa"))
     r.bottom_stress = cap.row_scalar(cap.rows().size() - 1, "bottom_stress_pa");
   return r;
@@ -182,8 +184,7 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
     const ColumnRun r = run_column(U, end, every, window, ramp);
     ASSERT_TRUE(r.sum.ok) << factor;
     ASSERT_GE(r.alpha.size(), 2u);
-    const Grid g(ref.grid.nx, ref.grid.ny, ref.domain.length_m, ref.domain.height_m,
-                 ref.domain.thickness_m);
+    const Grid& g = r.grid;
     const double rise = r.ycm.back() - r.ycm.front();
     const double eps = expanded_porosity(ref, U, rho);
     const double rise_expected =
