@@ -14,7 +14,6 @@ namespace pinblast {
 
 namespace {
 
-constexpr double kEmpty = 1e-9;             // alpha2 below this: no grains, V2 follows the gas
 constexpr double kDensestPacking = 0.7405;  // pi / sqrt(18): face-centred cubic / hexagonal
 
 // |(x, y)| without std::hypot's overflow guard, which costs more than the rest of a drag law.
@@ -27,7 +26,7 @@ inline double signal_speed(double gamma, double cs, double a2, double p, double 
   const double a1 = 1.0 - a2;
   const double a = std::sqrt(gamma * p * a1 / rho);
   const double s1 = a + norm(u1, v1);
-  const double s2 = a2 > kEmpty ? cs + norm(u2, v2) : 0.0;
+  const double s2 = a2 > kNoGrains ? cs + norm(u2, v2) : 0.0;
   return std::max(s1, s2);
 }
 
@@ -459,7 +458,7 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
       rep[k] = a2[k] > kDensestPacking ? -a2[k] * kvol * (a2[k] / kDensestPacking - 1.0) : 0.0;
       // The same mean stress from the cell's own packing: the compact differences of the
       // solid's face velocity correction (solid_face_velocities) read it.
-      const double a = std::max(a2[k], kEmpty);
+      const double a = std::max(a2[k], kNoGrains);
       s2[k] = a2[k] * std::min(0.0, kvol * (a_ref / a - 1.0) + th * (P[k] - p_ref) -
                                         thermal * (T2[k] - m.T0)) +
               rep[k];
@@ -585,7 +584,7 @@ void surface_impact(const Grid& g, const Material& m, const SolidState& s, doubl
     const bool pk = a2[k] >= packed, pn = a2[n] >= packed;
     const double closing = vel[k] - vel[n];  // > 0: the two sides approach
     const double loose = pk ? a2[n] : a2[k];
-    const bool hit = pk != pn && closing > 0.0 && loose >= kEmpty;
+    const bool hit = pk != pn && closing > 0.0 && loose >= kNoGrains;
     const double reduced = loose * a2[pk ? k : n] / (loose + a2[pk ? k : n]);
     return hit ? -reduced * rho * closing * h_over_dt : 0.0;
   };
@@ -618,7 +617,7 @@ struct SolidFaceVelocity {
     const int n = k + s;
     const double vk = vel[k], vn = vel[n], mean = 0.5 * (vk + vn);  // symmetric in k and n
     const bool pk = a2[k] >= packed, pn = a2[n] >= packed;
-    const bool empty_k = a2[k] < kEmpty, empty_n = a2[n] < kEmpty;
+    const bool empty_k = a2[k] < kNoGrains, empty_n = a2[n] < kNoGrains;
     const double grains_side = empty_k == empty_n ? mean : empty_k ? vn : vk;
     return pk != pn ? (pk ? vk : vn) : grains_side;
   }
@@ -772,7 +771,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
         if constexpr (Law != DragLaw::ergun) {
           for (int k = row + 1; k <= row + g.nx; ++k) {
             const double a2 = a2p[k];
-            cbp[k] = a2 >= kEmpty && drag_needs_dilute<Law>(a2) ? std::cbrt(a2 * a2) : 0.0;
+            cbp[k] = a2 >= kNoGrains && drag_needs_dilute<Law>(a2) ? std::cbrt(a2 * a2) : 0.0;
           }
         }
     // Every cell forms both branches (no grains: the gas alone, the solid velocity following the
@@ -785,7 +784,7 @@ void velocity_stage(const Grid& g, const VelocityParams& vp, const GasState& gs,
           const double gpy = (pfy[k] - pfy[k - sy]) * idy;
           gpxp[k] = gpx;
           gpyp[k] = gpy;
-          const bool empty = a2 < kEmpty;
+          const bool empty = a2 < kNoGrains;
           const double d1_gas = dt * a1 / r1;
           const double u_gas = u1[k] - dt * a1 * gpx / r1;
           const double v_gas = v1[k] - dt * a1 * gpy / r1;
@@ -982,7 +981,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   // Rows (fictitious cells included) that hold a cell with grains.
   for (int j = 0; j < g.ny + 2; ++j) {
     bool any = false;
-    for (int i = 0; i < g.nx + 2; ++i) any |= !(ss.alpha(i, j) < kEmpty);
+    for (int i = 0; i < g.nx + 2; ++i) any |= !(ss.alpha(i, j) < kNoGrains);
     w.grain_rows[j] = any ? 1 : 0;
   }
   if (continuum_stress) {
@@ -1170,7 +1169,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
                                 : 0.0;
           const double a1 = 1.0 - a2;
           const auto [r1, U1, V1, E1, P] = gas_cell_end(gs, w, k, sy, gm1, a1);
-          const bool empty = a2 < kEmpty;
+          const bool empty = a2 < kNoGrains;
           const double inv = 1.0 / a2;
           const double U2 = empty ? U1 : q0 * inv, V2 = empty ? V1 : q1 * inv;
           const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
