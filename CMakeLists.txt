@@ -11,11 +11,27 @@ endif()
 # -fno-math-errno: sqrt and friends inline and vectorise; no result changes (errno is never read).
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno")
 
+# The cell loops are written for the compiler's vectoriser; the host's own vector instructions
+# (AVX2, AVX-512) make them about 1.5x faster than the x86-64 baseline (SSE2). OFF for a binary
+# that must run on other machines (an embedded target, a cross build). -ffp-contract=off keeps
+# a*b+c as two roundings, so both builds compute the same states bit for bit.
+option(PINBLAST_NATIVE "Compile for the vector instructions of the build machine" ON)
 option(PINBLAST_WERROR "Treat warnings as errors" OFF)
 option(PINBLAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PINBLAST_BENCHMARKS "Build the Google Benchmark programs" ON)
 
-add_compile_options(-Wall -Wextra -Wpedantic -Wshadow)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
+if(PINBLAST_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native PINBLAST_HAS_MARCH_NATIVE)
+  if(PINBLAST_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+    # Eigen's own vector code is not needed (the cell loops are plain loops the compiler
+    # vectorises), and its AVX-512 reductions trip GCC 12.2's false -Wmaybe-uninitialized in
+    # avx512fintrin.h (GCC bug 105593, fixed in 12.3).
+    add_compile_definitions(EIGEN_DONT_VECTORIZE)
+  endif()
+endif()
 if(PINBLAST_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -1309,17 +1309,15 @@ std::optional<NumericalFailure> TwoFluidSolver::step_with(double dt, SolidMover&
 }
 
 double TwoFluidSolver::mass_gas() const {
-  return state_.gas.rho.block(1, 1, grid_.nx, grid_.ny).sum() * grid_.cell_volume();
+  return interior_sum(grid_, state_.gas.rho) * grid_.cell_volume();
 }
 
 double TwoFluidSolver::energy_gas() const {
-  const auto r = state_.gas.rho.block(1, 1, grid_.nx, grid_.ny);
-  const auto e = state_.gas.E.block(1, 1, grid_.nx, grid_.ny);
-  return (r * e).sum() * grid_.cell_volume();
+  return interior_dot(grid_, state_.gas.rho, state_.gas.E) * grid_.cell_volume();
 }
 
 double TwoFluidSolver::mass_solid() const {
-  return state_.solid.alpha.block(1, 1, grid_.nx, grid_.ny).sum() * mat_.rho_grain *
+  return interior_sum(grid_, state_.solid.alpha) * mat_.rho_grain *
          grid_.cell_volume();
 }
 

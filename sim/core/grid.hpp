@@ -30,4 +30,21 @@ struct Grid {
   [[nodiscard]] long cells() const { return static_cast<long>(nx) * ny; }
 };
 
+// Sums over the interior cells, row by row in one fixed order, so a total is the same number on
+// every build whatever its vector width (a vectorised reduction would add in another order).
+[[nodiscard]] inline double interior_sum(const Grid& g, const Field& f) {
+  double s = 0.0;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) s += f(i, j);
+  }
+  return s;
+}
+[[nodiscard]] inline double interior_dot(const Grid& g, const Field& f, const Field& h) {
+  double s = 0.0;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) s += f(i, j) * h(i, j);
+  }
+  return s;
+}
+
 }  // namespace pinblast

@@ -243,14 +243,12 @@ std::optional<NumericalFailure> GasSolver::step(double dt) {
 
 double GasSolver::mass() const {
   const double v = grid_.cell_volume();
-  return state_.rho.block(1, 1, grid_.nx, grid_.ny).sum() * v;
+  return interior_sum(grid_, state_.rho) * v;
 }
 
 double GasSolver::energy() const {
   const double v = grid_.cell_volume();
-  return (state_.rho.block(1, 1, grid_.nx, grid_.ny) * state_.E.block(1, 1, grid_.nx, grid_.ny))
-             .sum() *
-         v;
+  return interior_dot(grid_, state_.rho, state_.E) * v;
 }
 
 }  // namespace pinblast
