@@ -30,11 +30,13 @@ void BM_continuum_step(benchmark::State& st) {
 
 }  // namespace
 
-// Arguments: nx, ny, threads.
+// Arguments: nx, ny, threads. The 320 x 200 cases take the same 150 steps from the blast, so that
+// one and two threads time the same states (the cavity grows, and with it the work per step).
+BENCHMARK(BM_continuum_step)->Args({80, 50, 1})->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_continuum_step)
-    ->Args({80, 50, 1})
     ->Args({320, 200, 1})
     ->Args({320, 200, 2})
+    ->Iterations(150)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
