@@ -1218,21 +1218,26 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         }
         // The exchange's result where a cell exchanges heat, and the fastest signal of the new
         // state.
+        // Local copies of the pointers: the lambda reaches its captures through references, and
+        // the vectoriser would otherwise load every pointer again in each lane (gathers).
+        const double *tm_r = hTm, *t1_r = hT1, *decay_r = hq, *hot_r = hot, *rho0_r = hrho0;
+        const double *a2_r = a2n, *r1_r = r1n, *u1_r = u1n, *v1_r = v1n, *u2_r = u2n, *v2_r = v2n;
+        double *e1_r = E1n, *p1_r = p1n, *t2_r = T2n;
         double smax_row = 0.0;
 #pragma omp simd reduction(max : smax_row)
         for (int k = first; k <= last; ++k) {
-          const double Tm = hTm[k], T1 = hT1[k], decay = hq[k];
+          const double Tm = tm_r[k], T1 = t1_r[k], decay = decay_r[k];
           const double T1n = Tm + (T1 - Tm) * decay;
-          const bool h = hot[k] != 0.0;
-          const double E = E1n[k], P = p1n[k], T2 = T2n[k];
-          const double E_h = E + cv * (T1n - T1), P_h = hrho0[k] * R * T1n;
+          const bool h = hot_r[k] != 0.0;
+          const double E = e1_r[k], P = p1_r[k], T2 = t2_r[k];
+          const double E_h = E + cv * (T1n - T1), P_h = rho0_r[k] * R * T1n;
           const double T2_h = Tm + (T2 - Tm) * decay;
           const double Pk = h ? P_h : P;
-          E1n[k] = h ? E_h : E;
-          p1n[k] = Pk;
-          T2n[k] = h ? T2_h : T2;
-          smax_row = std::max(smax_row, signal_speed(gamma, cs, a2n[k], Pk, r1n[k], u1n[k], v1n[k],
-                                                     u2n[k], v2n[k]));
+          e1_r[k] = h ? E_h : E;
+          p1_r[k] = Pk;
+          t2_r[k] = h ? T2_h : T2;
+          smax_row = std::max(smax_row, signal_speed(gamma, cs, a2_r[k], Pk, r1_r[k], u1_r[k],
+                                                     v1_r[k], u2_r[k], v2_r[k]));
         }
         w.row_speed[j] = smax_row;
       });
