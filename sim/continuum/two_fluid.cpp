@@ -919,13 +919,30 @@ struct GasCellEnd {
   double r1, U1, V1, E1, P;
 };
 
-inline GasCellEnd gas_cell_end(const GasState& gs, const TwoFluidWork& w, int k, int sy, double gm1,
-                               double a1) {
-  const double r1o = gs.rho.data()[k];
-  const double r1 = r1o + net_inflow(w.fm_x.data(), w.fm_y.data(), k, sy);
-  const double m1u = r1o * w.u1.data()[k] + net_inflow(w.fg_x[0].data(), w.fg_y[0].data(), k, sy);
-  const double m1v = r1o * w.v1.data()[k] + net_inflow(w.fg_x[1].data(), w.fg_y[1].data(), k, sy);
-  const double m1e = r1o * w.E1.data()[k] + net_inflow(w.fg_x[2].data(), w.fg_y[2].data(), k, sy);
+// The arrays it reads, as plain pointers: a vector loop that reached them through the containers
+// would load each pointer again in every lane. A loop takes a local copy.
+struct GasEndInputs {
+  const double *rho, *u, *v, *E, *fm_x, *fm_y;
+  std::array<const double*, 3> fg_x, fg_y;
+};
+
+inline GasEndInputs gas_end_inputs(const GasState& gs, const TwoFluidWork& w) {
+  return {gs.rho.data(),
+          w.u1.data(),
+          w.v1.data(),
+          w.E1.data(),
+          w.fm_x.data(),
+          w.fm_y.data(),
+          {w.fg_x[0].data(), w.fg_x[1].data(), w.fg_x[2].data()},
+          {w.fg_y[0].data(), w.fg_y[1].data(), w.fg_y[2].data()}};
+}
+
+inline GasCellEnd gas_cell_end(const GasEndInputs& in, int k, int sy, double gm1, double a1) {
+  const double r1o = in.rho[k];
+  const double r1 = r1o + net_inflow(in.fm_x, in.fm_y, k, sy);
+  const double m1u = r1o * in.u[k] + net_inflow(in.fg_x[0], in.fg_y[0], k, sy);
+  const double m1v = r1o * in.v[k] + net_inflow(in.fg_x[1], in.fg_y[1], k, sy);
+  const double m1e = r1o * in.E[k] + net_inflow(in.fg_x[2], in.fg_y[2], k, sy);
   const double U1 = m1u / r1, V1 = m1v / r1;
   return {r1, U1, V1, m1e / r1, gm1 * (m1e - 0.5 * (m1u * U1 + m1v * V1)) / a1};
 }
@@ -1141,6 +1158,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   double *r1n = gn.rho.data(), *u1n = gn.u.data(), *v1n = gn.v.data(), *E1n = gn.E.data(),
          *p1n = gn.p.data();
   double *a2n = sn.alpha.data(), *u2n = sn.u.data(), *v2n = sn.v.data(), *T2n = sn.T.data();
+  const GasEndInputs gas_in = gas_end_inputs(gs, w);
   for_each_row_balanced(
       1, g.ny, nt, [&w](int j) { return w.grain_rows[j] != 0; },
       [&](int j) {
@@ -1148,27 +1166,35 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         // heat exchange by themselves in the cells that exchange heat, and the exchange's remaining
         // arithmetic on vectors again.
         const int row = j * sy, first = row + 1, last = row + g.nx;
+        // Local copies of the pointers, as in the last pass below.
+        const GasEndInputs gas = gas_in;
+        const double *a2_o = ss.alpha.data(), *fax = w.fa_x.data(), *fay = w.fa_y.data();
+        const double *u2_o = w.u2.data(), *v2_o = w.v2.data(), *hx_o = w.hx.data(),
+                     *hy_o = w.hy.data(), *T2_o = ss.T.data();
+        const double *fux = w.fs_x[0].data(), *fuy = w.fs_y[0].data(), *fvx = w.fs_x[1].data(),
+                     *fvy = w.fs_y[1].data();
+        const double *fhxx = track_h ? w.fs_x[2].data() : nullptr,
+                     *fhxy = track_h ? w.fs_y[2].data() : nullptr;
+        const double *fhyx = track_h ? w.fs_x[3].data() : nullptr,
+                     *fhyy = track_h ? w.fs_y[3].data() : nullptr;
+        const double *fTx = track_T ? w.fs_x[t_slot].data() : nullptr,
+                     *fTy = track_T ? w.fs_y[t_slot].data() : nullptr;
+        double *hx_n = sn.hx.data(), *hy_n = sn.hy.data();
+        double *r1_w = r1n, *u1_w = u1n, *v1_w = v1n, *e1_w = E1n, *p1_w = p1n;
+        double *a2_w = a2n, *u2_w = u2n, *v2_w = v2n, *t2_w = T2n;
+        double *hot_w = hot, *rho0_w = hrho0, *t1_w = hT1, *re_w = hq;
         int bad_row = 0;
 #pragma omp simd reduction(| : bad_row)
         for (int k = first; k <= last; ++k) {
-          const double a2o = ss.alpha.data()[k];
-          const double a2 = a2o + net_inflow(w.fa_x.data(), w.fa_y.data(), k, sy);
-          const double q0 =
-              a2o * w.u2.data()[k] + net_inflow(w.fs_x[0].data(), w.fs_y[0].data(), k, sy);
-          const double q1 =
-              a2o * w.v2.data()[k] + net_inflow(w.fs_x[1].data(), w.fs_y[1].data(), k, sy);
-          const double q2 =
-              track_h ? a2o * w.hx.data()[k] + net_inflow(w.fs_x[2].data(), w.fs_y[2].data(), k, sy)
-                      : 0.0;
-          const double q3 =
-              track_h ? a2o * w.hy.data()[k] + net_inflow(w.fs_x[3].data(), w.fs_y[3].data(), k, sy)
-                      : 0.0;
-          const double q4 = track_T
-                                ? a2o * ss.T.data()[k] + net_inflow(w.fs_x[t_slot].data(),
-                                                                    w.fs_y[t_slot].data(), k, sy)
-                                : 0.0;
+          const double a2o = a2_o[k];
+          const double a2 = a2o + net_inflow(fax, fay, k, sy);
+          const double q0 = a2o * u2_o[k] + net_inflow(fux, fuy, k, sy);
+          const double q1 = a2o * v2_o[k] + net_inflow(fvx, fvy, k, sy);
+          const double q2 = track_h ? a2o * hx_o[k] + net_inflow(fhxx, fhxy, k, sy) : 0.0;
+          const double q3 = track_h ? a2o * hy_o[k] + net_inflow(fhyx, fhyy, k, sy) : 0.0;
+          const double q4 = track_T ? a2o * T2_o[k] + net_inflow(fTx, fTy, k, sy) : 0.0;
           const double a1 = 1.0 - a2;
-          const auto [r1, U1, V1, E1, P] = gas_cell_end(gs, w, k, sy, gm1, a1);
+          const auto [r1, U1, V1, E1, P] = gas_cell_end(gas, k, sy, gm1, a1);
           const bool empty = a2 < kNoGrains;
           const double inv = 1.0 / a2;
           const double U2 = empty ? U1 : q0 * inv, V2 = empty ? V1 : q1 * inv;
@@ -1176,27 +1202,27 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
                             std::abs(U1) + std::abs(V1) < 1e300 &&
                             std::abs(U2) + std::abs(V2) < 1e300;
           bad_row |= static_cast<int>(!good);
-          r1n[k] = r1;
-          u1n[k] = U1;
-          v1n[k] = V1;
-          E1n[k] = E1;
-          p1n[k] = P;
-          a2n[k] = a2;
-          u2n[k] = U2;
-          v2n[k] = V2;
+          r1_w[k] = r1;
+          u1_w[k] = U1;
+          v1_w[k] = V1;
+          e1_w[k] = E1;
+          p1_w[k] = P;
+          a2_w[k] = a2;
+          u2_w[k] = U2;
+          v2_w[k] = V2;
           // A cell without grains keeps the displacement it had, so strains formed across a free
           // surface see no jump.
-          sn.hx.data()[k] = empty ? w.hx.data()[k] : q2 * inv;
-          sn.hy.data()[k] = empty ? w.hy.data()[k] : q3 * inv;
-          T2n[k] = empty || !track_T ? T0 : q4 * inv;
+          hx_n[k] = empty ? hx_o[k] : q2 * inv;
+          hy_n[k] = empty ? hy_o[k] : q3 * inv;
+          t2_w[k] = empty || !track_T ? T0 : q4 * inv;
           // The heat exchange's inputs: the gas's material density and temperature, Re of the slip.
           const double rho0 = r1 / a1;
           const double T1 = P / (rho0 * R);
           const double slip = norm(U1 - U2, V1 - V2);
-          hot[k] = heat && good && !empty ? 1.0 : 0.0;
-          hrho0[k] = rho0;
-          hT1[k] = T1;
-          hq[k] = d * rho0 * slip / mu;  // Re
+          hot_w[k] = heat && good && !empty ? 1.0 : 0.0;
+          rho0_w[k] = rho0;
+          t1_w[k] = T1;
+          re_w[k] = d * rho0 * slip / mu;  // Re
         }
         w.row_bad[j] = static_cast<unsigned char>(bad_row);
         if (heat) {
@@ -1285,12 +1311,13 @@ std::optional<NumericalFailure> TwoFluidSolver::step_with(double dt, SolidMover&
   const double gm1 = scene_.gas.gamma - 1.0;
   const GasState& gs = state_.gas;
   GasState& gn = next_.gas;
+  const GasEndInputs gas_in = gas_end_inputs(gs, w);
   for_rows(g, nt, [&](int j) {
     unsigned char bad_row = 0;
     for (int i = 1; i <= g.nx; ++i) {
       const int k = i + j * sy;
       const double a2 = a_new[k], a1 = 1.0 - a2;
-      const auto [r1, U1, V1, E1, P] = gas_cell_end(gs, w, k, sy, gm1, a1);
+      const auto [r1, U1, V1, E1, P] = gas_cell_end(gas_in, k, sy, gm1, a1);
       gn.rho.data()[k] = r1;
       gn.u.data()[k] = U1;
       gn.v.data()[k] = V1;
