@@ -82,11 +82,6 @@ TwoFluidWork::TwoFluidWork(const Grid& g)
       ui1(g.make_field()),
       vi1(g.make_field()),
       cb(g.make_field()),
-      hot(g.make_field()),
-      hq(g.make_field()),
-      hrho0(g.make_field()),
-      hT1(g.make_field()),
-      hTm(g.make_field()),
       grain_rows(g.ny + 2, 1),
       row_bad(g.ny + 2, 0),
       row_speed(g.ny + 2, 0.0),
@@ -654,22 +649,27 @@ void solid_face_velocities(const Grid& g, const SolidState& ss, double coefficie
     return c * df * odd_even_part(s, ap, packed, k, st);
   };
   const unsigned char* grains = w.grain_rows.data();
-  for_rows(g, threads, [&](int j) {
-    const int row = j * sy;
-    uf[row] = fu(row, 1);
-    if (grains[j]) {
+  for_each_row_balanced(
+      1, g.ny, threads, [grains](int j) { return grains[j] != 0; },
+      [&](int j) {
+        const int row = j * sy;
+        uf[row] = fu(row, 1);
+        if (grains[j]) {
 #pragma omp simd
-      for (int k = row + 1; k < row + g.nx; ++k) uf[k] = fu(k, 1) + correction(k, 1, cx);
-    } else {
-      const double* u = w.u2.data();
+          for (int k = row + 1; k < row + g.nx; ++k) uf[k] = fu(k, 1) + correction(k, 1, cx);
+        } else {
+          const double* u = w.u2.data();
 #pragma omp simd
-      for (int k = row + 1; k < row + g.nx; ++k) uf[k] = 0.5 * (u[k] + u[k + 1]);
-    }
-    uf[row + g.nx] = fu(row + g.nx, 1);
-  });
-  for_each_row(0, g.ny, threads, [&](int j) {
+          for (int k = row + 1; k < row + g.nx; ++k) uf[k] = 0.5 * (u[k] + u[k + 1]);
+        }
+        uf[row + g.nx] = fu(row + g.nx, 1);
+      });
+  auto corrected = [grains, ny = g.ny](int j) {
+    return j > 0 && j < ny && (grains[j] || grains[j + 1]);
+  };
+  for_each_row_balanced(0, g.ny, threads, corrected, [&](int j) {
     const int first = 1 + j * sy, last = g.nx + j * sy;
-    if (j > 0 && j < g.ny && (grains[j] || grains[j + 1])) {
+    if (corrected(j)) {
 #pragma omp simd
       for (int k = first; k <= last; ++k) vf[k] = fv(k, sy) + correction(k, sy, cy);
     } else if (j > 0 && j < g.ny) {
@@ -1153,8 +1153,6 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   const double gamma = scene_.gas.gamma, cs = skeleton_wave_speed();
   GasState& gn = next_.gas;
   SolidState& sn = next_.solid;
-  double *hot = w.hot.data(), *hq = w.hq.data(), *hrho0 = w.hrho0.data(), *hT1 = w.hT1.data(),
-         *hTm = w.hTm.data();
   double *r1n = gn.rho.data(), *u1n = gn.u.data(), *v1n = gn.v.data(), *E1n = gn.E.data(),
          *p1n = gn.p.data();
   double *a2n = sn.alpha.data(), *u2n = sn.u.data(), *v2n = sn.v.data(), *T2n = sn.T.data();
@@ -1182,7 +1180,13 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         double *hx_n = sn.hx.data(), *hy_n = sn.hy.data();
         double *r1_w = r1n, *u1_w = u1n, *v1_w = v1n, *e1_w = E1n, *p1_w = p1n;
         double *a2_w = a2n, *u2_w = u2n, *v2_w = v2n, *t2_w = T2n;
-        double *hot_w = hot, *rho0_w = hrho0, *t1_w = hT1, *re_w = hq;
+        // The heat exchange's values of this row, indexed by i = k - row (a row's worth stays in
+        // the cache): 1 where the cell exchanges heat, rho1^0, T1, Re (then Re^0.55, the
+        // exponent, the decay) and the mixture temperature.
+        thread_local std::vector<double> heat_row;
+        heat_row.resize(5 * static_cast<std::size_t>(sy));
+        double *hot_w = heat_row.data(), *rho0_w = hot_w + sy, *t1_w = rho0_w + sy,
+               *re_w = t1_w + sy, *tm_w = re_w + sy;
         int bad_row = 0;
 #pragma omp simd reduction(| : bad_row)
         for (int k = first; k <= last; ++k) {
@@ -1219,51 +1223,48 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
           const double rho0 = r1 / a1;
           const double T1 = P / (rho0 * R);
           const double slip = norm(U1 - U2, V1 - V2);
-          hot_w[k] = heat && good && !empty ? 1.0 : 0.0;
-          rho0_w[k] = rho0;
-          t1_w[k] = T1;
-          re_w[k] = d * rho0 * slip / mu;  // Re
+          hot_w[k - row] = heat && good && !empty ? 1.0 : 0.0;
+          rho0_w[k - row] = rho0;
+          t1_w[k - row] = T1;
+          re_w[k - row] = d * rho0 * slip / mu;  // Re
         }
         w.row_bad[j] = static_cast<unsigned char>(bad_row);
         if (heat) {
-          for (int k = first; k <= last; ++k) {
-            if (hot[k] != 0.0) hq[k] = std::pow(hq[k], 0.55);
+          for (int i = 1; i <= g.nx; ++i) {
+            if (hot_w[i] != 0.0) re_w[i] = std::pow(re_w[i], 0.55);
           }
 #pragma omp simd
           for (int k = first; k <= last; ++k) {
-            const double a2 = a2n[k], r1 = r1n[k], T1 = hT1[k], T2 = T2n[k];
-            const double ln1 = lam1 * (2.0 + 0.459 * hq[k] * pr033);
+            const int i = k - row;
+            const double a2 = a2_w[k], r1 = r1_w[k], T1 = t1_w[i], T2 = t2_w[k];
+            const double ln1 = lam1 * (2.0 + 0.459 * re_w[i] * pr033);
             const double H = 6.0 * a2 / d * (ln1 * ln2 / (ln1 + ln2)) / d;  // S12 h, W/(m3 K)
             const double C1 = r1 * cv, C2 = a2 * rho_g * c2;
-            hTm[k] = (C1 * T1 + C2 * T2) / (C1 + C2);
-            hq[k] = -H * dt * (1.0 / C1 + 1.0 / C2);
+            tm_w[i] = (C1 * T1 + C2 * T2) / (C1 + C2);
+            re_w[i] = -H * dt * (1.0 / C1 + 1.0 / C2);
           }
-          for (int k = first; k <= last; ++k) {
-            if (hot[k] != 0.0) hq[k] = std::exp(hq[k]);
+          for (int i = 1; i <= g.nx; ++i) {
+            if (hot_w[i] != 0.0) re_w[i] = std::exp(re_w[i]);
           }
         }
         // The exchange's result where a cell exchanges heat, and the fastest signal of the new
         // state.
-        // Local copies of the pointers: the lambda reaches its captures through references, and
-        // the vectoriser would otherwise load every pointer again in each lane (gathers).
-        const double *tm_r = hTm, *t1_r = hT1, *decay_r = hq, *hot_r = hot, *rho0_r = hrho0;
-        const double *a2_r = a2n, *r1_r = r1n, *u1_r = u1n, *v1_r = v1n, *u2_r = u2n, *v2_r = v2n;
-        double *e1_r = E1n, *p1_r = p1n, *t2_r = T2n;
         double smax_row = 0.0;
 #pragma omp simd reduction(max : smax_row)
         for (int k = first; k <= last; ++k) {
-          const double Tm = tm_r[k], T1 = t1_r[k], decay = decay_r[k];
+          const int i = k - row;
+          const double Tm = tm_w[i], T1 = t1_w[i], decay = re_w[i];
           const double T1n = Tm + (T1 - Tm) * decay;
-          const bool h = hot_r[k] != 0.0;
-          const double E = e1_r[k], P = p1_r[k], T2 = t2_r[k];
-          const double E_h = E + cv * (T1n - T1), P_h = rho0_r[k] * R * T1n;
+          const bool h = hot_w[i] != 0.0;
+          const double E = e1_w[k], P = p1_w[k], T2 = t2_w[k];
+          const double E_h = E + cv * (T1n - T1), P_h = rho0_w[i] * R * T1n;
           const double T2_h = Tm + (T2 - Tm) * decay;
           const double Pk = h ? P_h : P;
-          e1_r[k] = h ? E_h : E;
-          p1_r[k] = Pk;
-          t2_r[k] = h ? T2_h : T2;
-          smax_row = std::max(smax_row, signal_speed(gamma, cs, a2_r[k], Pk, r1_r[k], u1_r[k],
-                                                     v1_r[k], u2_r[k], v2_r[k]));
+          e1_w[k] = h ? E_h : E;
+          p1_w[k] = Pk;
+          t2_w[k] = h ? T2_h : T2;
+          smax_row = std::max(smax_row, signal_speed(gamma, cs, a2_w[k], Pk, r1_w[k], u1_w[k],
+                                                     v1_w[k], u2_w[k], v2_w[k]));
         }
         w.row_speed[j] = smax_row;
       });
@@ -1349,8 +1350,7 @@ double TwoFluidSolver::energy_gas() const {
 }
 
 double TwoFluidSolver::mass_solid() const {
-  return interior_sum(grid_, state_.solid.alpha) * mat_.rho_grain *
-         grid_.cell_volume();
+  return interior_sum(grid_, state_.solid.alpha) * mat_.rho_grain * grid_.cell_volume();
 }
 
 double TwoFluidSolver::x_cm_solid() const {

@@ -79,8 +79,6 @@ struct TwoFluidWork {
   Field uf1, vf1;        // gas face fluxes as superficial velocities alpha1 V1 (x faces, y faces)
   Field ui1, vi1;        // the same over the donor cell's porosity: the transport's velocity
   Field cb;              // cbrt(alpha2^2) of the cells the dilute drag law reads
-  Field hot, hq;  // heat exchange: 1 where a cell exchanges heat; Re, Re^0.55, exponent, decay
-  Field hrho0, hT1, hTm;                  // heat exchange: rho1^0, T1 and the mixture temperature
   std::vector<unsigned char> grain_rows;  // per row j: 1 where a cell of it holds grains
   std::vector<unsigned char> row_bad;     // per row j: 1 where the final stage found a bad cell
   std::vector<double> row_speed;          // per row j: the fastest signal of the new state
