@@ -1171,12 +1171,12 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
                      *hy_o = w.hy.data(), *T2_o = ss.T.data();
         const double *fux = w.fs_x[0].data(), *fuy = w.fs_y[0].data(), *fvx = w.fs_x[1].data(),
                      *fvy = w.fs_y[1].data();
-        const double *fhxx = track_h ? w.fs_x[2].data() : nullptr,
-                     *fhxy = track_h ? w.fs_y[2].data() : nullptr;
-        const double *fhyx = track_h ? w.fs_x[3].data() : nullptr,
-                     *fhyy = track_h ? w.fs_y[3].data() : nullptr;
-        const double *fTx = track_T ? w.fs_x[t_slot].data() : nullptr,
-                     *fTy = track_T ? w.fs_y[t_slot].data() : nullptr;
+        // Untracked slots point at a tracked one: the vectoriser may load both sides of a select,
+        // so every pointer the loop names stays valid; their values are not used.
+        const double *fhxx = w.fs_x[track_h ? 2 : 0].data(), *fhxy = w.fs_y[track_h ? 2 : 0].data();
+        const double *fhyx = w.fs_x[track_h ? 3 : 0].data(), *fhyy = w.fs_y[track_h ? 3 : 0].data();
+        const double *fTx = w.fs_x[track_T ? t_slot : 0].data(),
+                     *fTy = w.fs_y[track_T ? t_slot : 0].data();
         double *hx_n = sn.hx.data(), *hy_n = sn.hy.data();
         double *r1_w = r1n, *u1_w = u1n, *v1_w = v1n, *e1_w = E1n, *p1_w = p1n;
         double *a2_w = a2n, *u2_w = u2n, *v2_w = v2n, *t2_w = T2n;
