@@ -1029,9 +1029,10 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   gas_face_velocities(g, gs, ss, w, nt);
   if (bounds_.inflow_superficial) {
     // The distributor's face passes exactly the superficial inflow velocity.
+    const double inflow = inflow_now();
     for (int i = 1; i <= g.nx; ++i) {
-      w.vf1(i, 0) = inflow_now();
-      w.vi1(i, 0) = inflow_now() / (1.0 - ss.alpha(i, 0));
+      w.vf1(i, 0) = inflow;
+      w.vi1(i, 0) = inflow / (1.0 - ss.alpha(i, 0));
     }
   }
 }
@@ -1153,9 +1154,6 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
   const double gamma = scene_.gas.gamma, cs = skeleton_wave_speed();
   GasState& gn = next_.gas;
   SolidState& sn = next_.solid;
-  double *r1n = gn.rho.data(), *u1n = gn.u.data(), *v1n = gn.v.data(), *E1n = gn.E.data(),
-         *p1n = gn.p.data();
-  double *a2n = sn.alpha.data(), *u2n = sn.u.data(), *v2n = sn.v.data(), *T2n = sn.T.data();
   const GasEndInputs gas_in = gas_end_inputs(gs, w);
   for_each_row_balanced(
       1, g.ny, nt, [&w](int j) { return w.grain_rows[j] != 0; },
@@ -1164,7 +1162,8 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         // heat exchange by themselves in the cells that exchange heat, and the exchange's remaining
         // arithmetic on vectors again.
         const int row = j * sy, first = row + 1, last = row + g.nx;
-        // Local copies of the pointers, as in the last pass below.
+        // The row's passes read and write through local pointers: the lambda reaches its captures
+        // through references, and the vectoriser would load each pointer again in every lane.
         const GasEndInputs gas = gas_in;
         const double *a2_o = ss.alpha.data(), *fax = w.fa_x.data(), *fay = w.fa_y.data();
         const double *u2_o = w.u2.data(), *v2_o = w.v2.data(), *hx_o = w.hx.data(),
@@ -1178,8 +1177,10 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
         const double *fTx = w.fs_x[track_T ? t_slot : 0].data(),
                      *fTy = w.fs_y[track_T ? t_slot : 0].data();
         double *hx_n = sn.hx.data(), *hy_n = sn.hy.data();
-        double *r1_w = r1n, *u1_w = u1n, *v1_w = v1n, *e1_w = E1n, *p1_w = p1n;
-        double *a2_w = a2n, *u2_w = u2n, *v2_w = v2n, *t2_w = T2n;
+        double *r1_w = gn.rho.data(), *u1_w = gn.u.data(), *v1_w = gn.v.data(), *e1_w = gn.E.data(),
+               *p1_w = gn.p.data();
+        double *a2_w = sn.alpha.data(), *u2_w = sn.u.data(), *v2_w = sn.v.data(),
+               *t2_w = sn.T.data();
         // The heat exchange's values of this row, indexed by i = k - row (a row's worth stays in
         // the cache): 1 where the cell exchanges heat, rho1^0, T1, Re (then Re^0.55, the
         // exponent, the decay) and the mixture temperature.

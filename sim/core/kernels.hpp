@@ -98,7 +98,8 @@ inline void for_each_row(int first, int last, int threads, Body&& body) {
   }
   const int n = last - first + 1;
   run_shares(threads, [&](const RowShares& sh, int t) {
-    for (int j = first + sh.bound(t, n); j < first + sh.bound(t + 1, n); ++j) body(j);
+    const int j0 = first + sh.bound(t, n), j1 = first + sh.bound(t + 1, n);
+    for (int j = j0; j < j1; ++j) body(j);
   });
 }
 
