@@ -58,9 +58,9 @@ TEST(ContinuumBedStatics, layer_without_sources_stays_at_rest) {
                                 : "-sigma_yy extrapolated to the wall from rows 1, 2";
   const double rel = stress / weight - 1.0;
   std::printf(
-      "[layer at rest] t = %.3f s, %ld steps, %.2f s wall | max solid speed over all frames %.3e "
-      "m/s "
-      "(limit 1e-4) | bottom effective stress %.2f Pa (%s; extrapolated -sigma_yy %.2f Pa) vs "
+      "[layer at rest] t = %.3f s, %ld steps, %.2f s wall | max solid speed over all frames "
+      "%.3e m/s (limit 1e-4) | bottom effective stress %.2f Pa (%s; extrapolated -sigma_yy %.2f "
+      "Pa) vs "
       "buoyant weight %.2f Pa: %+.3f %% (limit 1 %%)\n",
       sum.t, sum.steps, sum.wall_s, max_speed, stress, source, extrapolated, weight, 100.0 * rel);
   EXPECT_LT(max_speed, 1e-4);
@@ -213,10 +213,9 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
     const double carried = weight - dp;  // what the tray must carry, from the measured drop
     std::printf(
         "[bed lift] U = %.2f U* = %.4f m/s, t = %.3f s, %ld steps, %.2f s wall | rise of the "
-        "solid's "
-        "centre of mass %.3e m = %.4f dy (homogeneous expansion to porosity %.4f: %.3e m) | over "
-        "the "
-        "last 50 ms: largest packing change of a bed cell %.2e, largest |mass-mean v_solid| %.2e "
+        "solid's centre of mass %.3e m = %.4f dy (homogeneous expansion to porosity %.4f: %.3e m) "
+        "| over the last 50 ms: largest packing change of a bed cell %.2e, largest |mass-mean "
+        "v_solid| %.2e "
         "m/s, fastest bed cell %.2e m/s | largest mass-mean v_solid of the run %+.3e m/s | "
         "dp(tray bottom - row %d) %.1f Pa, weight - dp %.1f Pa, bottom effective stress %.1f Pa at "
         "end\n",
