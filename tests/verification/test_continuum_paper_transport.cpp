@@ -116,10 +116,11 @@ TEST(ContinuumPaperTransport, DISABLED_centre_of_mass_moves_against_firing_by_0_
 }
 
 // Disabled: the model contradicts the seed here. Transported mass 0.07 s after the second firing,
-// delay 0.02 s vs 0.03 s: 5.90 vs 4.35 kg/m at 80 x 50, 7.48 vs 3.65 kg/m at 160 x 100 (README: the
-// layer between the sources keeps moving away from the first charge, carrying no stress, until the
-// second fires, so an earlier second firing cuts that loss short). The seed's counter-motion
-// finding is not reproduced.
+// delay 0.02 s vs 0.03 s: 5.90 vs 4.35 kg/m at 80 x 50, 7.48 vs 3.65 kg/m at 160 x 100. What the
+// second firing moves is smaller for the earlier firing (12.16 vs 12.73 kg/m: the seed's counter
+// motion), but until it fires the layer between the sources keeps moving away from the first
+// charge, carrying no stress (-6.26 vs -8.39 kg/m across the plane), and that loss decides
+// (README: "Why (f) fails", tools/delay_scan.sh).
 TEST(ContinuumPaperTransport, DISABLED_shorter_delay_transports_less) {
   ASSERT_TRUE(ensure({Which::forward, Which::delay20})) << "a paper run stopped early";
   const PaperRun& fwd = paper(Which::forward);
