@@ -187,8 +187,44 @@ void write_file_atomic_with(const fs::path& path, const std::function<void(std::
 }
 
 OutputWriter::OutputWriter(fs::path dir, bool write_fields)
-    : dir_(std::move(dir)), write_fields_(write_fields) {
+    : dir_(std::move(dir)),
+      probes_(dir_ / "probes", dir_ / "probes.csv",
+              "t,probe,p_gas,T_gas,u_gas,v_gas,alpha_solid,u_solid,v_solid\n"),
+      particles_(dir_ / "particles", dir_ / "particles.csv", "t,id,x,y,u,v,mass,radius\n"),
+      write_fields_(write_fields) {
   create_folder(dir_ / "fields");
+}
+
+OutputWriter::FrameChunks::FrameChunks(fs::path folder, fs::path joined, std::string header)
+    : folder_(std::move(folder)), joined_(std::move(joined)), header_(std::move(header)) {}
+
+void OutputWriter::FrameChunks::add(long index, const std::string& rows) {
+  used_ = true;
+  if (rows.empty()) return;
+  if (files_.empty()) create_folder(folder_);
+  const std::string name = frame_file_name(index, ".csv");
+  write_file_atomic_with(folder_ / name, [&](std::ostream& out) {
+    out << header_;
+    out.write(rows.data(), static_cast<std::streamsize>(rows.size()));
+  });
+  files_.push_back(name);
+}
+
+void OutputWriter::FrameChunks::join() {
+  if (!used_) return;
+  // Every frame's rows after one header, streamed from the frames' files.
+  write_file_atomic_with(joined_, [&](std::ostream& out) {
+    out << header_;
+    for (const std::string& f : files_) {
+      std::ifstream in(folder_ / f, std::ios::binary);
+      std::string line;
+      if (!in || !std::getline(in, line))
+        throw std::runtime_error("cannot read back " + (folder_ / f).string());
+      if (in.peek() != std::char_traits<char>::eof()) out << in.rdbuf();
+    }
+  });
+  std::error_code ignored;  // the joined file holds them now; a folder left behind is harmless
+  if (!files_.empty()) fs::remove_all(folder_, ignored);
 }
 
 void append_particle_rows(std::string& out, double t, const ParticleColumns& p) {
@@ -256,38 +292,19 @@ void OutputWriter::on_frame(const Frame& frame) {
     snapshots_ = std::move(snapshots);
   }
 
-  if (frame.particles) write_particles(frame);
-  if (!probes_.empty()) {
-    write_file_atomic(dir_ / "probes.csv",
-                      "t,probe,p_gas,T_gas,u_gas,v_gas,alpha_solid,u_solid,v_solid\n" + probes_);
+  if (frame.particles) {
+    std::string rows;
+    append_particle_rows(rows, frame.t, *frame.particles);
+    particles_.add(frames_, rows);
   }
-  if (frame.last) write_file_atomic(dir_ / "final.csv", format_cells_csv(frame));
+  if (!probe_rows_.empty()) probes_.add(frames_, probe_rows_);
+  probe_rows_.clear();
+  if (frame.last) {
+    particles_.join();
+    probes_.join();
+    write_file_atomic(dir_ / "final.csv", format_cells_csv(frame));
+  }
   ++frames_;
-}
-
-void OutputWriter::write_particles(const Frame& frame) {
-  static constexpr std::string_view header = "t,id,x,y,u,v,mass,radius\n";
-  const fs::path folder = dir_ / "particles";
-  if (particle_frames_.empty()) create_folder(folder);
-  std::string rows(header);
-  append_particle_rows(rows, frame.t, *frame.particles);
-  const std::string name = frame_file_name(frames_, ".csv");
-  write_file_atomic(folder / name, rows);
-  particle_frames_.push_back(name);
-  if (!frame.last) return;
-  // The whole run: every frame's rows after one header, streamed from the frames' files.
-  write_file_atomic_with(dir_ / "particles.csv", [&](std::ostream& out) {
-    out << header;
-    for (const std::string& f : particle_frames_) {
-      std::ifstream in(folder / f, std::ios::binary);
-      std::string line;
-      if (!in || !std::getline(in, line))
-        throw std::runtime_error("cannot read back " + (folder / f).string());
-      if (in.peek() != std::char_traits<char>::eof()) out << in.rdbuf();  // (a frame may hold none)
-    }
-  });
-  std::error_code ignored;  // particles.csv holds them now; a folder left behind is harmless
-  fs::remove_all(folder, ignored);
 }
 
 void OutputWriter::on_probes(double t, const std::vector<ProbeReading>& readings) {
@@ -298,14 +315,14 @@ void OutputWriter::on_probes(double t, const std::vector<ProbeReading>& readings
       if (!std::isfinite(v))
         throw std::logic_error("pinblast output: non-finite probe value at " + *r.name);
     }
-    append_number(probes_, t);
-    probes_ += ',';
-    probes_ += *r.name;
+    append_number(probe_rows_, t);
+    probe_rows_ += ',';
+    probe_rows_ += *r.name;
     for (double v : values) {
-      probes_ += ',';
-      append_number(probes_, v);
+      probe_rows_ += ',';
+      append_number(probe_rows_, v);
     }
-    probes_ += '\n';
+    probe_rows_ += '\n';
   }
 }
 

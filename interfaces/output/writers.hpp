@@ -26,27 +26,43 @@ void write_file_atomic_with(const std::filesystem::path& path,
 //   DIR/final.csv           a row per cell of the last frame: x, y, then the frame's fields
 //   DIR/fields/NNNNNN.vtr   a snapshot per frame (if write_fields), cell data, RectilinearGrid
 //   DIR/fields/run.pvd      the time collection, rewritten after every snapshot
-//   DIR/probes.csv          probe readings, for scenes with probes
+//   DIR/probes.csv          probe readings, for scenes with probes: t, probe, p_gas, T_gas, u_gas,
+//                           v_gas, alpha_solid, u_solid, v_solid
 //   DIR/particles.csv       the particle model's particles at every frame: t, id, x, y, u, v, mass,
-//                           radius, written at the last frame by joining
-//   DIR/particles/NNNNNN.csv  one frame's particles each (same columns), written as the run goes
-//                           and removed once particles.csv holds them: a run stopped on the way
-//                           keeps every frame it finished, and no frame is written twice
+//                           radius
+// Both grow with the run, so neither is rewritten at every frame: the rows since the last frame go
+// to a file of their own, DIR/probes/NNNNNN.csv and DIR/particles/NNNNNN.csv (same columns), as
+// the run goes, and the last frame joins them into the one file and removes them. A run stopped
+// on the way keeps every frame it finished, and no row is written twice.
 // series.csv is rewritten atomically at every frame (it is small), so it always holds every
 // frame so far.
 class OutputWriter : public RunObserver {
  public:
   OutputWriter(std::filesystem::path dir, bool write_fields);
   void on_frame(const Frame& frame) override;
-  // Buffers probe rows; DIR/probes.csv is rewritten with every frame (and so holds every reading
-  // up to the last frame): t, probe, p_gas, T_gas, u_gas, v_gas, alpha_solid, u_solid, v_solid.
+  // Buffers probe rows until the next frame writes them (DIR/probes/, joined at the last frame).
   void on_probes(double t, const std::vector<ProbeReading>& readings) override;
 
  private:
-  void write_particles(const Frame& frame);
-  std::string probes_;                        // accumulated probes.csv rows
-  std::vector<std::string> particle_frames_;  // DIR/particles/ files written so far
+  // A file that grows with the run, written a frame's rows at a time (see above).
+  class FrameChunks {
+   public:
+    FrameChunks(std::filesystem::path folder, std::filesystem::path joined, std::string header);
+    // Writes the rows (after the header) as frame `index`'s file; empty rows write no file.
+    void add(long index, const std::string& rows);
+    // Joins every frame's rows after one header into the joined file and removes the frames'
+    // files (nothing happens if add was never called; a header alone if no frame had rows).
+    void join();
+
+   private:
+    std::filesystem::path folder_, joined_;
+    std::string header_;
+    std::vector<std::string> files_;  // the frames' files written so far
+    bool used_ = false;
+  };
+  std::string probe_rows_;  // probes.csv rows since the last frame
   std::filesystem::path dir_;
+  FrameChunks probes_, particles_;
   bool write_fields_;
   std::string series_;  // accumulated series.csv text
   std::vector<std::string> series_header_;

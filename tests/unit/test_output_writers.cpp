@@ -245,6 +245,51 @@ TEST(OutputWriters, particle_frames_are_written_as_the_run_goes_and_joined_at_th
   }
 }
 
+// probes.csv likewise: the readings since the last frame go to a file of their own at each frame,
+// and the last frame joins them, so a reading is written once however long the run.
+TEST(OutputWriters, probe_readings_are_written_a_frame_at_a_time_and_joined_at_the_last) {
+  TempDir dir;
+  FrameSource src(2, 2, 1.0, 1.0, {"alpha_gas"});
+  fill_interior(src, 0, [](int, int) { return 1.0; });
+  OutputWriter writer(dir.path(), false);
+  const std::string gauge = "gauge", other = "other";
+  const std::string header = "t,probe,p_gas,T_gas,u_gas,v_gas,alpha_solid,u_solid,v_solid";
+  auto reading = [](const std::string* name, double p) {
+    ProbeReading r;
+    r.name = name;
+    r.p_gas = p;
+    r.T_gas = 293.0;
+    return r;
+  };
+  // Frames at 0, 0.1 and 0.2; readings at 0.05 and 0.1 between the first two, none between the
+  // second and third (a frame without new readings writes no file), one at 0.2.
+  writer.on_frame(src.frame(0.0, 0));
+  EXPECT_FALSE(fs::exists(dir.path() / "probes"));
+  writer.on_probes(0.05, {reading(&gauge, 1.0), reading(&other, 2.0)});
+  writer.on_probes(0.1, {reading(&gauge, 3.0), reading(&other, 4.0)});
+  writer.on_frame(src.frame(0.1, 1));
+  EXPECT_FALSE(fs::exists(dir.path() / "probes.csv"));
+  ASSERT_EQ(names_in(dir.path() / "probes").size(), 1u);
+  const auto chunk = split(read_text(dir.path() / "probes" / "000001.csv"), '\n');
+  ASSERT_EQ(chunk.size(), 5u);
+  EXPECT_EQ(chunk[0], header);
+  EXPECT_EQ(chunk[4], "0.1,other,4,293,0,0,0,0,0");
+  writer.on_frame(src.frame(0.15, 2));
+  EXPECT_EQ(names_in(dir.path() / "probes").size(), 1u);
+  writer.on_probes(0.2, {reading(&gauge, 5.0), reading(&other, 6.0)});
+  writer.on_frame(src.frame(0.2, 3, true));
+  EXPECT_FALSE(fs::exists(dir.path() / "probes")) << "the frames' files were not removed";
+  const auto lines = split(read_text(dir.path() / "probes.csv"), '\n');
+  ASSERT_EQ(lines.size(), 7u);
+  EXPECT_EQ(lines[0], header);
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const auto cols = split(lines[k], ',');
+    ASSERT_EQ(cols.size(), 9u);
+    EXPECT_EQ(cols[1], k % 2 == 1 ? gauge : other) << "row " << k;
+    EXPECT_EQ(parse(cols[2]), static_cast<double>(k)) << "row " << k;
+  }
+}
+
 TEST(OutputWriters, series_header_change_is_refused) {
   TempDir dir;
   FrameSource src(2, 2, 1.0, 1.0, {});
