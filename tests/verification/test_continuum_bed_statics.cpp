@@ -59,9 +59,8 @@ TEST(ContinuumBedStatics, layer_without_sources_stays_at_rest) {
   const double rel = stress / weight - 1.0;
   std::printf(
       "[layer at rest] t = %.3f s, %ld steps, %.2f s wall | max solid speed over all frames "
-      "%.3e m/s (limit 1e-4) | bottom effective stress %.2f Pa (%s; extrapolated -sigma_yy %.2f "
-      "Pa) vs "
-      "buoyant weight %.2f Pa: %+.3f %% (limit 1 %%)\n",
+      "%.3e m/s (limit 1e-4) | bottom effective stress %.2f Pa (%s; extrapolated -sigma_yy "
+      "%.2f Pa) vs buoyant weight %.2f Pa: %+.3f %% (limit 1 %%)\n",
       sum.t, sum.steps, sum.wall_s, max_speed, stress, source, extrapolated, weight, 100.0 * rel);
   EXPECT_LT(max_speed, 1e-4);
   EXPECT_LE(std::abs(rel), 0.01);
@@ -215,10 +214,9 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
         "[bed lift] U = %.2f U* = %.4f m/s, t = %.3f s, %ld steps, %.2f s wall | rise of the "
         "solid's centre of mass %.3e m = %.4f dy (homogeneous expansion to porosity %.4f: %.3e m) "
         "| over the last 50 ms: largest packing change of a bed cell %.2e, largest |mass-mean "
-        "v_solid| %.2e "
-        "m/s, fastest bed cell %.2e m/s | largest mass-mean v_solid of the run %+.3e m/s | "
-        "dp(tray bottom - row %d) %.1f Pa, weight - dp %.1f Pa, bottom effective stress %.1f Pa at "
-        "end\n",
+        "v_solid| %.2e m/s, fastest bed cell %.2e m/s | largest mass-mean v_solid of the run "
+        "%+.3e m/s | dp(tray bottom - row %d) %.1f Pa, weight - dp %.1f Pa, bottom effective "
+        "stress %.1f Pa at end\n",
         factor, U, r.sum.t, r.sum.steps, r.sum.wall_s, rise, rise / dy, eps, rise_expected, dalpha,
         vmean, vbed, vup, r.j_above, dp, carried, r.bottom_stress);
     if (factor < 1.0) {

@@ -107,8 +107,8 @@ TEST(ContinuumConservationSymmetry, single_central_source_is_mirror_symmetric) {
       EXPECT_LE(m, 1e-9) << c.field << " at t = " << t;
     }
     std::printf(
-        "[mirror symmetry] t = %.3f s (run %ld steps, %.2f s wall) | worst %.2e (limit "
-        "1e-9) |%s\n",
+        "[mirror symmetry] t = %.3f s (run %ld steps, %.2f s wall) | worst %.2e "
+        "(limit 1e-9) |%s\n",
         t, sum.steps, sum.wall_s, worst, line.c_str());
     // Not trivially symmetric: the blast has set the grains moving sideways.
     EXPECT_GT(snap.field("u_solid").abs().maxCoeff(), 0.1) << "t = " << t;

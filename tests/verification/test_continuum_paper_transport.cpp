@@ -91,8 +91,8 @@ TEST(ContinuumPaperTransport, two_sources_move_mass_against_firing_and_reverse_m
   std::printf(
       "[transport] forward: transported %.4f kg/m at 0.10 s, %.4f kg/m at 0.15 s; x_cm shift "
       "%+.3e m at 0.10 s, %+.3e m at 0.15 s | reverse: transported %.4f kg/m at 0.10 s, x_cm shift "
-      "%+.3e m | |F - R| / |F| = %.2e (limit 1e-2), |shift_F + shift_R| / |shift_F| = %.2e (not "
-      "asserted)\n",
+      "%+.3e m | |F - R| / |F| = %.2e (limit 1e-2), |shift_F + shift_R| / |shift_F| = %.2e "
+      "(not asserted)\n",
       f10, f15, sf10, sf15, r10, sr10, mismatch, shift_mismatch);
   EXPECT_GT(f10, 0.0);
   EXPECT_GT(f15, 0.0);
