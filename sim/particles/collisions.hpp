@@ -36,13 +36,12 @@
 //
 // Resolution of many simultaneous contacts: pairs are processed one after another in (i, j)
 // order, each seeing the velocities and positions its predecessors left (Gauss-Seidel). Every pair
-// conserves momentum and loses energy, so the sweep does; the order is fixed ((i, j), and the reverse
-// on alternate sweeps: CollisionOptions::alternate), so the result does
-// not depend on how the pairs were found. A sweep leaves some overlaps in dense clusters (a
-// separation can push a third particle into a neighbour); `sweeps` repeats detection, pairs and
-// walls that many times per step. One sweep (default) is the seed's single pass: the remaining
-// overlaps are taken up in the next steps. The walls come last in every sweep, so no particle
-// ends a step beyond a wall.
+// conserves momentum and loses energy, so the sweep does; the order is fixed ((i, j), and the
+// reverse on alternate sweeps: CollisionOptions::alternate), so the result does not depend on how
+// the pairs were found. A sweep leaves some overlaps in dense clusters (a separation can push a
+// third particle into a neighbour); `sweeps` repeats detection, pairs and walls that many times per
+// step. One sweep (default) is the seed's single pass: the remaining overlaps are taken up in the
+// next steps. The walls come last in every sweep, so no particle ends a step beyond a wall.
 #pragma once
 
 #include <cmath>
@@ -55,17 +54,6 @@
 #include "sim/particles/particles.hpp"
 
 namespace pinblast {
-
-enum class BoxSide { wall, open };
-
-struct ParticleBox {
-  double length = 1.0;  // L, x extent
-  double height = 0.5;  // H, y extent (y up)
-  BoxSide left = BoxSide::wall, right = BoxSide::wall, bottom = BoxSide::wall, top = BoxSide::open;
-  // The left and right walls stand below these heights; infinity: the whole side.
-  double left_wall_top = std::numeric_limits<double>::infinity();
-  double right_wall_top = std::numeric_limits<double>::infinity();
-};
 
 enum class PairSearch {
   cell_list,   // O(N)
@@ -171,9 +159,9 @@ class CellList {
 };
 
 struct CollisionCounts {
-  long pairs = 0;       // overlapping pairs found, over all sweeps
-  long collisions = 0;  // pairs collided
-  long wall_hits = 0;   // particle-wall contacts
+  long pairs = 0;               // overlapping pairs found, over all sweeps
+  long collisions = 0;          // pairs collided
+  long wall_hits = 0;           // particle-wall contacts
   double bottom_impulse = 0.0;  // kg m/s the bottom wall gave the particles (upward positive)
 };
 
@@ -202,7 +190,8 @@ long collide_walls(Particles& p, const ParticleBox& box, double e, double* botto
 // Whether a centre lies in the box widened by margin_x (left, right) and margin_y (bottom, top).
 inline bool inside_box(const ParticleBox& box, double x, double y, double margin_x = 0.0,
                        double margin_y = 0.0) {
-  return x >= -margin_x && x <= box.length + margin_x && y >= -margin_y && y <= box.height + margin_y;
+  return x >= -margin_x && x <= box.length + margin_x && y >= -margin_y &&
+         y <= box.height + margin_y;
 }
 
 // Takes out the particles whose centre has left the box (through an open side) by more than

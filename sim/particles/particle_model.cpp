@@ -11,63 +11,6 @@ namespace pinblast {
 
 namespace {
 
-// The part of a particle's box beyond a wall is counted in the cell inside it: the deposit then
-// keeps a particle touching a wall whole in the domain's cells, and the gather reads the cells it
-// lies in, not the wall's fictitious values. Beyond an open side the part lies in the fictitious
-// cell, outside the domain: a particle leaving through it takes its mass out of the domain's cells
-// continuously, and is removed once its whole box has left (its centre half a cell beyond). A
-// side that is a wall below the layer's surface and open above folds the part by a fraction that
-// goes from 1 to 0 over the cell height around the wall's top, so that a particle crossing that
-// height does not move mass between cells in a jump.
-struct PartWeights {
-  CellWeights w;
-  double fold_x = 0.0;  // fraction of the part beyond the left or right side counted inside
-  double fold_y = 0.0;  // likewise beyond the bottom or top
-};
-
-inline double side_fold(BoxSide side, double wall_top, double y, double dy) {
-  if (side != BoxSide::wall) return 0.0;
-  return std::clamp((wall_top - y) / dy + 0.5, 0.0, 1.0);
-}
-
-inline PartWeights part_weights(const Grid& g, const ParticleBox& box, double x, double y) {
-  PartWeights p{cell_weights(g, x, y)};
-  if (p.w.x.next == 0) p.fold_x = side_fold(box.left, box.left_wall_top, y, g.dy);
-  if (p.w.x.next == g.nx + 1) p.fold_x = side_fold(box.right, box.right_wall_top, y, g.dy);
-  if (p.w.y.next == 0) p.fold_y = box.bottom == BoxSide::wall ? 1.0 : 0.0;
-  if (p.w.y.next == g.ny + 1) p.fold_y = box.top == BoxSide::wall ? 1.0 : 0.0;
-  return p;
-}
-
-// Calls f(i, j, weight) for the cells of a particle's box: the (up to) four overlapped cells, a
-// part beyond a side split between the fictitious cell and the interior one by the fold.
-template <class F>
-inline void for_parts(const PartWeights& p, F&& f) {
-  const CellWeights& w = p.w;
-  auto column = [&](int i, int j, double weight) {
-    if (i == w.x.own || p.fold_x == 0.0) {
-      f(i, j, weight);
-    } else {
-      f(w.x.own, j, weight * p.fold_x);
-      if (p.fold_x < 1.0) f(i, j, weight * (1.0 - p.fold_x));
-    }
-  };
-  auto row = [&](int j, double weight) {
-    auto both = [&](int jj, double ww) {
-      column(w.x.own, jj, ww * w.x.w_own);
-      column(w.x.next, jj, ww * w.x.w_next);
-    };
-    if (j == w.y.own || p.fold_y == 0.0) {
-      both(j, weight);
-    } else {
-      both(w.y.own, weight * p.fold_y);
-      if (p.fold_y < 1.0) both(j, weight * (1.0 - p.fold_y));
-    }
-  };
-  row(w.y.own, w.y.w_own);
-  row(w.y.next, w.y.w_next);
-}
-
 // Two sweeps a step, the second in the reverse order of the first: a symmetric Gauss-Seidel pass,
 // whose result hardly depends on which end of the tray the particles are numbered from. With one
 // sweep the transported mass of the paper scene fired forward and in reverse differed by 3 %; with
@@ -82,13 +25,18 @@ CollisionOptions model_collision_options(const LayerSpec& layer) {
 }  // namespace
 
 ParticleSolver::ParticleSolver(const Grid& g, const Scene& scene)
-    : grid_(g), scene_(scene), p_(initial_particles(scene, g)),
-      collisions_(particle_box(scene), model_collision_options(scene.layer)), mass_(g.make_field()),
-      px_(g.make_field()), py_(g.make_field()), ke_(g.make_field()), du_(g.make_field()),
-      dv_(g.make_field()), relax_(g.make_field()),
-      sxx_sum_(g.make_field()), syy_sum_(g.make_field()), sxy_sum_(g.make_field()),
-      mix_(g, scene, initial_state(scene)) {
-}
+    : grid_(g),
+      scene_(scene),
+      p_(initial_particles(scene, g)),
+      collisions_(particle_box(scene), model_collision_options(scene.layer)),
+      dep_(g),
+      du_(g.make_field()),
+      dv_(g.make_field()),
+      relax_(g.make_field()),
+      sxx_sum_(g.make_field()),
+      syy_sum_(g.make_field()),
+      sxy_sum_(g.make_field()),
+      mix_(g, scene, initial_state(scene)) {}
 
 TwoFluidState ParticleSolver::initial_state(const Scene& scene) {
   // The continuum's initial state gives the gas; the solid is the particles' deposit, and the gas's
@@ -108,28 +56,8 @@ TwoFluidState ParticleSolver::initial_state(const Scene& scene) {
 }
 
 void ParticleSolver::deposit(SolidState& s) {
-  const Grid& g = grid_;
-  for (Field* f : {&mass_, &px_, &py_, &ke_}) f->setZero();
-  const std::size_t n = p_.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const double m = p_.mass[k], u = p_.u[k], v = p_.v[k];
-    const double mu = m * u, mv = m * v, e = m * (u * u + v * v);
-    for_parts(part_weights(g, collisions_.box(), p_.x[k], p_.y[k]), [&](int i, int j, double w) {
-      mass_(i, j) += w * m;
-      px_(i, j) += w * mu;
-      py_(i, j) += w * mv;
-      ke_(i, j) += w * e;
-    });
-  }
-  const double grains = scene_.layer.grain_density_kg_m3 * g.cell_volume();
-  for (int j = 1; j <= g.ny; ++j) {
-    for (int i = 1; i <= g.nx; ++i) {
-      const double M = mass_(i, j);
-      s.alpha(i, j) = M / grains;
-      s.u(i, j) = M > 0.0 ? px_(i, j) / M : 0.0;
-      s.v(i, j) = M > 0.0 ? py_(i, j) / M : 0.0;
-    }
-  }
+  pinblast::deposit(grid_, collisions_.box(), p_, dep_);
+  cell_solid(grid_, dep_, scene_.layer.grain_density_kg_m3, s.alpha, s.u, s.v);
 }
 
 template <DragLaw Law>
@@ -162,9 +90,9 @@ void ParticleSolver::cell_updates(double dt, const TwoFluidState& before, const 
       relax_(i, j) = f;
       // Kinetic energy of the parts' deviations from the cell's mean velocity, which the drag
       // takes down by f^2; the rest heats the gas.
-      const double M = mass_(i, j);
+      const double M = dep_.mass(i, j);
       const double dev =
-          std::max(0.0, ke_(i, j) - M * (ss.u(i, j) * ss.u(i, j) + ss.v(i, j) * ss.v(i, j)));
+          std::max(0.0, dep_.ke(i, j) - M * (ss.u(i, j) * ss.u(i, j) + ss.v(i, j) * ss.v(i, j)));
       src(i, j) += 0.5 * (1.0 - f * f) * dev * per_volume;
     }
   }

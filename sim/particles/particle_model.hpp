@@ -13,9 +13,9 @@
 //                      cell's dV2, and its deviation from the cell's mean velocity relaxes under
 //                      the same implicit drag, by f = (rho2 + m) / (rho2 + m + dt K) (rho2 = alpha2
 //                      rho2^0, m the added mass). The particle's new velocity is the mean over its
-//                      parts. The cell's momentum changes by exactly M_cell dV2, the reaction the gas
-//                      received, so gas and particles exchange momentum to round-off; the kinetic
-//                      energy the deviations lose heats the gas.
+//                      parts. The cell's momentum changes by exactly M_cell dV2, the reaction the
+//                      gas received, so gas and particles exchange momentum to round-off; the
+//                      kinetic energy the deviations lose heats the gas.
 //   move               x += V dt
 //   collisions         pairs and walls (CollisionStage); particles that left the box are removed
 //   deposit            the new alpha2, solid cell velocity and kinetic energy
@@ -32,6 +32,7 @@
 #include "sim/particles/collisions.hpp"
 #include "sim/particles/packing.hpp"
 #include "sim/particles/particles.hpp"
+#include "sim/particles/remap.hpp"
 
 namespace pinblast {
 
@@ -88,16 +89,17 @@ class ParticleSolver final : private SolidMover {
   const Scene& scene_;
   Particles p_;
   CollisionStage collisions_;
-  Field mass_, px_, py_, ke_;  // deposit of the particles: mass, momentum, 2 x kinetic energy
-  Field du_, dv_, relax_;      // per cell: the solid's dV2 and the deviations' relaxation factor
-  ContactStress contacts_;     // the step's contacts, per particle
+  ParticleDeposit dep_;
+  Field du_, dv_, relax_;   // per cell: the solid's dV2 and the deviations' relaxation factor
+  ContactStress contacts_;  // the step's contacts, per particle
   Field sxx_sum_, syy_sum_, sxy_sum_;  // contacts' impulse-branch products since the last frame
   TwoFluidSolver mix_;
   double mass_out_ = 0.0, transported_ = 0.0, bottom_impulse_ = 0.0;
   double stress_impulse_ = 0.0, stress_t_ = 0.0;  // at the last cell_stress call
   bool plane_ = false;
   double plane_x_ = 0.0, plane_sign_ = 1.0;
-  double plane_origin_ = 0.0, out_plus_ = 0.0;  // mass beyond the plane at the start; left beyond it
+  double plane_origin_ = 0.0,
+         out_plus_ = 0.0;  // mass beyond the plane at the start; left beyond it
 };
 
 }  // namespace pinblast

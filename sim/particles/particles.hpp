@@ -10,6 +10,7 @@
 
 #include <cassert>
 #include <cstddef>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -20,7 +21,7 @@ struct Particles {
   std::vector<double> u, v;    // velocity, m/s
   std::vector<double> mass;    // kg
   std::vector<double> radius;  // m
-  std::vector<long> id;        // for the outputs: numbered in the order added, kept when others leave
+  std::vector<long> id;  // for the outputs: numbered in the order added, kept when others leave
 
   [[nodiscard]] std::size_t size() const {
     assert(y.size() == x.size() && u.size() == x.size() && v.size() == x.size() &&
@@ -42,6 +43,19 @@ struct Particles {
     radius.push_back(radius_m);
     id.push_back(id.empty() ? 0 : id.back() + 1);
   }
+};
+
+// The box the particles live in, [0, L] x [0, H]; its sides are walls or open (collisions.hpp
+// reflects the particles at the walls, remap.hpp folds their boxes into the cells inside them).
+enum class BoxSide { wall, open };
+
+struct ParticleBox {
+  double length = 1.0;  // L, x extent
+  double height = 0.5;  // H, y extent (y up)
+  BoxSide left = BoxSide::wall, right = BoxSide::wall, bottom = BoxSide::wall, top = BoxSide::open;
+  // The left and right walls stand below these heights; infinity: the whole side.
+  double left_wall_top = std::numeric_limits<double>::infinity();
+  double right_wall_top = std::numeric_limits<double>::infinity();
 };
 
 inline double sphere_mass(double radius, double density) {

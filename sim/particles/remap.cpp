@@ -1,5 +1,5 @@
-// Deposit of the particles' mass on the grid and the porosity it gives (remap.hpp has the
-// equations and the corrections of the seed's Fig. 4).
+// Deposit of the particles on the grid and the cells' solid it gives (remap.hpp has the equations
+// and the corrections of the seed's Fig. 4).
 #include "sim/particles/remap.hpp"
 
 #include <stdexcept>
@@ -7,32 +7,40 @@
 
 namespace pinblast {
 
-Field deposit_mass(const Grid& g, std::span<const double> x, std::span<const double> y,
-                   std::span<const double> mass) {
-  if (y.size() != x.size() || mass.size() != x.size()) {
-    throw std::invalid_argument("deposit_mass: x, y and mass differ in length");
-  }
-  Field m = g.make_field();
+void deposit(const Grid& g, const ParticleBox& box, const Particles& p, ParticleDeposit& d) {
+  for (Field* f : {&d.mass, &d.px, &d.py, &d.ke}) f->setZero();
   // Serial on purpose: particles scatter into shared cells, and a fixed order of the additions
   // keeps the result reproducible bit for bit.
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    if (!inside_ghost_layer(g, x[k], y[k])) {
-      throw std::out_of_range("deposit_mass: particle " + std::to_string(k) + " at (" +
-                              std::to_string(x[k]) + ", " + std::to_string(y[k]) +
+  const std::size_t n = p.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const double x = p.x[k], y = p.y[k];
+    if (!inside_ghost_layer(g, x, y)) {
+      throw std::out_of_range("deposit: particle " + std::to_string(k) + " at (" +
+                              std::to_string(x) + ", " + std::to_string(y) +
                               ") m is outside the domain and its ghost layer");
     }
-    const CellWeights w = cell_weights(g, x[k], y[k]);
-    const double mk = mass[k];
-    m(w.x.own, w.y.own) += mk * (w.x.w_own * w.y.w_own);
-    m(w.x.next, w.y.own) += mk * (w.x.w_next * w.y.w_own);
-    m(w.x.own, w.y.next) += mk * (w.x.w_own * w.y.w_next);
-    m(w.x.next, w.y.next) += mk * (w.x.w_next * w.y.w_next);
+    const double m = p.mass[k], u = p.u[k], v = p.v[k];
+    const double mu = m * u, mv = m * v, e = m * (u * u + v * v);
+    for_parts(part_weights(g, box, x, y), [&](int i, int j, double w) {
+      d.mass(i, j) += w * m;
+      d.px(i, j) += w * mu;
+      d.py(i, j) += w * mv;
+      d.ke(i, j) += w * e;
+    });
   }
-  return m;
 }
 
-Field porosity(const Grid& g, const Field& solid_mass, double rho_grain) {
-  return 1.0 - solid_mass / (rho_grain * g.cell_volume());
+void cell_solid(const Grid& g, const ParticleDeposit& d, double rho_grain, Field& alpha2, Field& u2,
+                Field& v2) {
+  const double grains = rho_grain * g.cell_volume();
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const double M = d.mass(i, j);
+      alpha2(i, j) = M / grains;
+      u2(i, j) = M > 0.0 ? d.px(i, j) / M : 0.0;
+      v2(i, j) = M > 0.0 ? d.py(i, j) / M : 0.0;
+    }
+  }
 }
 
 }  // namespace pinblast

@@ -29,15 +29,22 @@
 // general it is M / (dx dy), for a particle of any mass. "The same principle" for the other
 // directions is the neighbour on the side of the displacement, the sign of r (and of s).
 //
-// Ghost cells collect the part of a box that lies outside the domain, so the deposit conserves
-// mass for every particle inside the domain and the ghost layer reports what straddles a side.
+// The sides. The part of a particle's box beyond a wall is counted in the cell inside it: the
+// deposit then keeps a particle touching a wall whole in the domain's cells, and the gather reads
+// the cells it lies in, not the wall's fictitious values. Beyond an open side the part lies in the
+// fictitious cell, outside the domain: a particle leaving through it takes its mass out of the
+// domain's cells continuously, and is removed once its whole box has left (its centre half a cell
+// beyond). A side that is a wall below the layer's surface and open above folds the part by a
+// fraction that goes from 1 to 0 over the cell height around the wall's top, so that a particle
+// crossing that height does not move mass between cells in a jump. Deposit and gather go through
+// the same parts (for_parts), so what a particle gives a cell and what it reads there agree.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
-#include <span>
 
 #include "sim/core/grid.hpp"
+#include "sim/particles/particles.hpp"
 
 namespace pinblast {
 
@@ -75,7 +82,7 @@ struct CellWeights {
   AxisWeights y;
 };
 
-// Precondition (checked by deposit_mass): the box lies inside the domain and its ghost layer,
+// Precondition (checked by deposit): the box lies inside the domain and its ghost layer,
 // -dx/2 <= x <= (nx + 1/2) dx, likewise y.
 inline CellWeights cell_weights(const Grid& g, double x, double y) {
   const int i = own_cell(x, g.dx, g.nx);
@@ -89,50 +96,89 @@ inline bool inside_ghost_layer(const Grid& g, double x, double y) {
          y <= (g.ny + 0.5) * g.dy;
 }
 
-// Cell field at a particle's position: bilinear between the cell centres, the deposit's weights.
-// Near a side the ghost cell takes part, so the field's boundary fill (a wall's mirrored normal
-// velocity, say) is what the particle sees there.
-inline double gather(const Field& f, const CellWeights& w) {
-  const auto row = [&](int j) { return w.x.w_own * f(w.x.own, j) + w.x.w_next * f(w.x.next, j); };
-  return w.y.w_own * row(w.y.own) + w.y.w_next * row(w.y.next);
+// A particle's box with the folds of the sides it reaches beyond (see the top).
+struct PartWeights {
+  CellWeights w;
+  double fold_x = 0.0;  // fraction of the part beyond the left or right side counted inside
+  double fold_y = 0.0;  // likewise beyond the bottom or top
+};
+
+inline double side_fold(BoxSide side, double wall_top, double y, double dy) {
+  if (side != BoxSide::wall) return 0.0;
+  return std::clamp((wall_top - y) / dy + 0.5, 0.0, 1.0);
 }
 
-// Gradient of the same bilinear interpolant (exact for a linear field). Across a column of centres
-// the interpolant's slope jumps; exactly at a centre (w_next = 0) the mean of the two sides, the
-// central difference, is taken so that mirroring the field negates the gradient bit for bit.
-inline double gather_ddx(const Field& f, const CellWeights& w, double dx) {
-  const auto slope = [&](int j) {
-    if (w.x.w_next == 0.0) return (f(w.x.own + 1, j) - f(w.x.own - 1, j)) * (0.5 / dx);
-    const double s = w.x.next > w.x.own ? 1.0 : -1.0;
-    return s * (f(w.x.next, j) - f(w.x.own, j)) / dx;
+inline PartWeights part_weights(const Grid& g, const ParticleBox& box, double x, double y) {
+  PartWeights p{cell_weights(g, x, y)};
+  if (p.w.x.next == 0) p.fold_x = side_fold(box.left, box.left_wall_top, y, g.dy);
+  if (p.w.x.next == g.nx + 1) p.fold_x = side_fold(box.right, box.right_wall_top, y, g.dy);
+  if (p.w.y.next == 0) p.fold_y = box.bottom == BoxSide::wall ? 1.0 : 0.0;
+  if (p.w.y.next == g.ny + 1) p.fold_y = box.top == BoxSide::wall ? 1.0 : 0.0;
+  return p;
+}
+
+// Calls f(i, j, weight) for the parts of a particle's box: the (up to) four overlapped cells, a
+// part beyond a side split between the fictitious cell and the interior one by the fold. The
+// weights add up to 1 (to round-off).
+template <class F>
+inline void for_parts(const PartWeights& p, F&& f) {
+  const CellWeights& w = p.w;
+  auto column = [&](int i, int j, double weight) {
+    if (i == w.x.own || p.fold_x == 0.0) {
+      f(i, j, weight);
+    } else {
+      f(w.x.own, j, weight * p.fold_x);
+      if (p.fold_x < 1.0) f(i, j, weight * (1.0 - p.fold_x));
+    }
   };
-  return w.y.w_own * slope(w.y.own) + w.y.w_next * slope(w.y.next);
-}
-
-inline double gather_ddy(const Field& f, const CellWeights& w, double dy) {
-  const auto slope = [&](int i) {
-    if (w.y.w_next == 0.0) return (f(i, w.y.own + 1) - f(i, w.y.own - 1)) * (0.5 / dy);
-    const double s = w.y.next > w.y.own ? 1.0 : -1.0;
-    return s * (f(i, w.y.next) - f(i, w.y.own)) / dy;
+  auto row = [&](int j, double weight) {
+    auto both = [&](int jj, double ww) {
+      column(w.x.own, jj, ww * w.x.w_own);
+      column(w.x.next, jj, ww * w.x.w_next);
+    };
+    if (j == w.y.own || p.fold_y == 0.0) {
+      both(j, weight);
+    } else {
+      both(w.y.own, weight * p.fold_y);
+      if (p.fold_y < 1.0) both(j, weight * (1.0 - p.fold_y));
+    }
   };
-  return w.x.w_own * slope(w.x.own) + w.x.w_next * slope(w.x.next);
+  row(w.y.own, w.y.w_own);
+  row(w.y.next, w.y.w_next);
 }
 
-// Solid mass per cell (kg), ghost cells included. x, y, mass: one entry per particle. Throws
-// std::invalid_argument if the spans differ in length and std::out_of_range for a particle whose
-// box leaves the ghost layer (or whose position is not finite): it should have been removed as
-// escaped before the deposit.
-Field deposit_mass(const Grid& g, std::span<const double> x, std::span<const double> y,
-                   std::span<const double> mass);
-
-// alpha1 = 1 - M_cell / (rho2^0 V_calc) on every cell. Not clamped: alpha1 < 0 means more grains in
-// a cell than its volume holds, which the collision stage must prevent (the gas solver's state
-// check stops the run if it happens).
-Field porosity(const Grid& g, const Field& solid_mass, double rho_grain);
-
-// rho1 = rho1^0 alpha1: the gas mass per unit volume of the mixture from its material density.
-inline Field gas_bulk_density(const Field& alpha1, const Field& rho_gas_material) {
-  return alpha1 * rho_gas_material;
+// A cell quantity at a particle: sum over the parts of weight q(i, j), q a callable of the cell
+// (it may depend on the particle too). Bilinear between the cell centres where no side folds, so
+// exact for a linear field.
+template <class Q>
+inline double gather(const PartWeights& p, Q&& q) {
+  double s = 0.0;
+  for_parts(p, [&](int i, int j, double w) { s += w * q(i, j); });
+  return s;
 }
+
+inline double gather(const Field& f, const PartWeights& p) {
+  return gather(p, [&](int i, int j) { return f(i, j); });
+}
+
+// Per cell, ghost cells included: the particles' mass (kg), momentum (kg m/s) and twice their
+// kinetic energy (sum of m |V|^2, J).
+struct ParticleDeposit {
+  Field mass, px, py, ke;
+  explicit ParticleDeposit(const Grid& g)
+      : mass(g.make_field()), px(g.make_field()), py(g.make_field()), ke(g.make_field()) {}
+};
+
+// Deposits the particles through their parts. Throws std::out_of_range for a particle whose box
+// leaves the ghost layer (or whose position is not finite): it should have been removed as escaped
+// before the deposit.
+void deposit(const Grid& g, const ParticleBox& box, const Particles& p, ParticleDeposit& d);
+
+// On the interior cells: the solid fraction alpha2 = M_cell / (rho2^0 V_calc), so the porosity
+// alpha1 = 1 - alpha2, and the solid's mass-mean velocity (px, py) / M_cell (0 in a cell without
+// grains). Not clamped: alpha2 > 1 means more grains in a cell than its volume holds, which the
+// collision stage must prevent (the gas solver's state check stops the run if it happens).
+void cell_solid(const Grid& g, const ParticleDeposit& d, double rho_grain, Field& alpha2, Field& u2,
+                Field& v2);
 
 }  // namespace pinblast

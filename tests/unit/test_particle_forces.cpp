@@ -11,6 +11,7 @@
 #include "sim/core/grid.hpp"
 #include "sim/particles/forces.hpp"
 #include "sim/particles/remap.hpp"
+#include "tests/particle_lump.hpp"
 
 namespace pinblast {
 namespace {
@@ -162,7 +163,7 @@ TEST(ParticleForces, archimedes_balances_hydrostatic_gas) {
   for (int j = 0; j <= g.ny + 1; ++j) p.col(j).setConstant(p0 - kRhoAir * kG * g.yc(j));
   for (const auto& [x, y] : {std::pair{0.37, 0.61}, std::pair{g.xc(4), g.yc(7)}}) {
     const CellWeights w = cell_weights(g, x, y);
-    const Vector2d grad(gather_ddx(p, w, g.dx), gather_ddy(p, w, g.dy));
+    const Vector2d grad(testing::gather_ddx(p, w, g.dx), testing::gather_ddy(p, w, g.dy));
     // A particle of the gas's own density, at rest in the gas at rest.
     ParticleForceConstants c = quartz();
     c.rho_grain = kRhoAir;

@@ -1,6 +1,7 @@
-// Cellular-continuous representation (sim/particles/remap.hpp): the deposit conserves mass in
-// every direction of displacement, reproduces the overlap areas of the seed's Fig. 4, is mirror
-// symmetric, and the gather with the same weights is exact for linear fields.
+// Cellular-continuous representation (sim/particles/remap.hpp), the deposit and gather the particle
+// model runs: the deposit conserves mass in every direction of displacement, reproduces the overlap
+// areas of the seed's Fig. 4, is mirror symmetric, keeps a box beyond a wall in the cell inside it,
+// and the gather with the same weights is exact for linear fields.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "sim/particles/remap.hpp"
+#include "tests/particle_lump.hpp"
 
 namespace pinblast {
 namespace {
@@ -22,16 +24,31 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 // The seed's tray at 80 x 50: dx = 12.5 mm, dy = 10 mm, neither exact in binary.
 Grid seed_grid() { return Grid(80, 50, 1.0, 0.5, 0.02); }
 
+// Every side open: the ghost cells collect the part of a box outside the domain.
+ParticleBox open_box(const Grid& g) {
+  return {g.nx * g.dx, g.ny * g.dy, BoxSide::open, BoxSide::open, BoxSide::open, BoxSide::open};
+}
+
+// The seed's tray: walls left, right and at the bottom, open at the top.
+ParticleBox tray_box(const Grid& g) { return {g.nx * g.dx, g.ny * g.dy}; }
+
+// Particles at rest (the mass deposit is the same at any velocity); m lists their masses.
 struct Cloud {
-  std::vector<double> x, y, m;
-  void add(double xi, double yi, double mi) {
-    x.push_back(xi);
-    y.push_back(yi);
+  Particles p;
+  std::vector<double> m;
+  void add(double xi, double yi, double mi, double ui = 0.0, double vi = 0.0) {
+    p.add(xi, yi, ui, vi, mi, 0.0);
     m.push_back(mi);
   }
 };
 
-Field deposit(const Grid& g, const Cloud& c) { return deposit_mass(g, c.x, c.y, c.m); }
+ParticleDeposit deposit_all(const Grid& g, const Cloud& c, const ParticleBox& box) {
+  ParticleDeposit d(g);
+  deposit(g, box, c.p, d);
+  return d;
+}
+
+Field deposit(const Grid& g, const Cloud& c) { return deposit_all(g, c, open_box(g)).mass; }
 
 // Sums in long double, so the comparison measures the deposit, not the test's own summation.
 long double total(const Field& f) {
@@ -215,14 +232,17 @@ TEST(ParticleRemap, gather_of_a_linear_field_is_exact) {
   for (int j = 0; j <= g.ny + 1; ++j) {
     for (int i = 0; i <= g.nx + 1; ++i) f(i, j) = a + bx * g.xc(i) + by * g.yc(j);
   }
+  // Inside the centres of the outer cells no part reaches beyond a side: the walls fold nothing.
+  const ParticleBox box = tray_box(g);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> ux(g.xc(1), g.xc(g.nx)), uy(g.yc(1), g.yc(g.ny));
   double worst = 0.0, worst_grad = 0.0;
   auto check = [&](double x, double y) {
+    worst =
+        std::max(worst, std::abs(gather(f, part_weights(g, box, x, y)) - (a + bx * x + by * y)));
     const CellWeights w = cell_weights(g, x, y);
-    worst = std::max(worst, std::abs(gather(f, w) - (a + bx * x + by * y)));
-    worst_grad = std::max(worst_grad, std::abs(gather_ddx(f, w, g.dx) - bx));
-    worst_grad = std::max(worst_grad, std::abs(gather_ddy(f, w, g.dy) - by));
+    worst_grad = std::max(worst_grad, std::abs(testing::gather_ddx(f, w, g.dx) - bx));
+    worst_grad = std::max(worst_grad, std::abs(testing::gather_ddy(f, w, g.dy) - by));
   };
   for (int k = 0; k < 10000; ++k) check(ux(rng), uy(rng));
   for (int i = 1; i <= g.nx; ++i) check(g.xc(i), g.yc(1 + i % g.ny));  // centres: central slopes
@@ -237,12 +257,14 @@ TEST(ParticleRemap, porosity_follows_deposited_mass) {
   const double rho_grain = 2650.0, alpha = 0.3;
   const double lump = (1.0 - alpha) * rho_grain * g.cell_volume();  // the seed's M
   Cloud c;
-  c.add(g.xc(5), g.yc(5), lump);                // at rest: its cell at the poured porosity
+  c.add(g.xc(5), g.yc(5), lump, 2.0, -1.0);     // at rest: its cell at the poured porosity
   c.add(g.xc(20) + 0.5 * g.dx, g.yc(5), lump);  // on a face: half in each of two cells
-  c.add(g.xc(40), g.yc(30), lump);              // two lumps in one cell: alpha2 = 1.4
-  c.add(g.xc(40), g.yc(30), lump);
-  const Field m = deposit(g, c);
-  const Field a1 = porosity(g, m, rho_grain);
+  c.add(g.xc(40), g.yc(30), lump, 3.0, 1.0);    // two lumps in one cell: alpha2 = 1.4
+  c.add(g.xc(40), g.yc(30), lump, -1.0, 2.0);
+  const ParticleDeposit d = deposit_all(g, c, tray_box(g));
+  Field a2 = g.make_field(), u2 = g.make_field(), v2 = g.make_field();
+  cell_solid(g, d, rho_grain, a2, u2, v2);
+  const Field a1 = 1.0 - a2;
   EXPECT_NEAR(a1(5, 5), alpha, 4 * kEps);
   // Placed on the face by arithmetic: its offset from the centre carries the rounding of x
   // (ulp(0.25 m) / dx = 4e-15 of a cell).
@@ -253,26 +275,94 @@ TEST(ParticleRemap, porosity_follows_deposited_mass) {
   // Solid volume is conserved: sum (1 - alpha1) V_calc = sum M / rho2^0.
   const double solid = ((1.0 - a1) * g.cell_volume()).sum();
   EXPECT_NEAR(solid, 4 * lump / rho_grain, 1e-14 * solid);
-  // Gas bulk density follows: rho1 = rho1^0 alpha1.
-  const Field rho0 = g.make_field(1.19);
-  const Field rho1 = gas_bulk_density(a1, rho0);
-  EXPECT_EQ(rho1(5, 5), 1.19 * a1(5, 5));
-  EXPECT_EQ(rho1(60, 40), 1.19);
+  // The cell's solid velocity is its particles' mass-mean velocity; 0 where there are none.
+  EXPECT_EQ(u2(5, 5), 2.0);
+  EXPECT_EQ(v2(5, 5), -1.0);
+  EXPECT_NEAR(u2(40, 30), 1.0, 4 * kEps);
+  EXPECT_NEAR(v2(40, 30), 1.5, 4 * kEps);
+  EXPECT_EQ(u2(60, 40), 0.0);
+  // Twice the kinetic energy: sum of m |V|^2 of the cell's particles.
+  EXPECT_NEAR(d.ke(40, 30), lump * (10.0 + 5.0), 4 * kEps * lump * 15.0);
+}
+
+TEST(ParticleRemap, deposit_keeps_a_box_beyond_a_wall_in_the_cell_inside) {
+  const Grid g = seed_grid();
+  const double mass = 4.6e-3;
+  const double x = 0.2 * g.dx, y = g.yc(7) + 0.1 * g.dy;  // 0.3 of the box beyond the left side
+  Cloud c;
+  c.add(x, y, mass);
+  // A wall: the whole mass in the domain's cells, the part beyond counted in column 1.
+  {
+    const Field m = deposit_all(g, c, tray_box(g)).mass;
+    EXPECT_EQ(m.row(0).abs().sum(), 0.0);
+    EXPECT_NEAR(m(1, 7) + m(1, 8), mass, 4 * kEps * mass);
+    EXPECT_NEAR(m(1, 8), 0.1 * mass, 4 * kEps * mass);
+  }
+  // An open side: the part beyond lies in the fictitious cells.
+  {
+    const Field m = deposit_all(g, c, open_box(g)).mass;
+    EXPECT_NEAR(m(0, 7) + m(0, 8), 0.3 * mass, 4 * kEps * mass);
+    EXPECT_NEAR(m(1, 7) + m(1, 8), 0.7 * mass, 4 * kEps * mass);
+  }
+  // A wall below a height, open above: the folded fraction goes from 1 to 0 over the cell height
+  // around the wall's top, continuously (half at the top itself).
+  ParticleBox partial = tray_box(g);
+  partial.left_wall_top = y;
+  double last = 1.0, worst_jump = 0.0;
+  for (int k = -6; k <= 6; ++k) {
+    Cloud ck;
+    ck.add(x, y + k * 0.1 * g.dy, mass);
+    const Field m = deposit_all(g, ck, partial).mass;
+    const double fold = 1.0 - m.row(0).sum() / (0.3 * mass);
+    const double expected = std::clamp(0.5 - k * 0.1, 0.0, 1.0);
+    EXPECT_NEAR(fold, expected, 1e-13) << k;
+    EXPECT_NEAR(m.sum(), mass, 4 * kEps * mass) << k;
+    worst_jump = std::max(worst_jump, std::abs(fold - last));
+    last = fold;
+  }
+  std::printf("fold of a box at a wall's top: largest change %.3f per tenth of a cell\n",
+              worst_jump);
+  EXPECT_LE(worst_jump, 0.1 + 1e-12);
+}
+
+TEST(ParticleRemap, gather_reads_the_cells_a_particle_gives_its_mass_to) {
+  // The gather's weights are the deposit's: a particle gathering a field that is 1 in one cell and
+  // 0 elsewhere reads the fraction of its mass it gave that cell, walls' folds included.
+  const Grid g = seed_grid();
+  const ParticleBox box = tray_box(g);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ux(-0.5 * g.dx, (g.nx + 0.5) * g.dx);
+  std::uniform_real_distribution<double> uy(-0.5 * g.dy, (g.ny + 0.5) * g.dy);
+  double worst = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    Cloud c;
+    c.add(ux(rng), uy(rng), 1.0);
+    const Field m = deposit_all(g, c, box).mass;
+    const PartWeights p = part_weights(g, box, c.p.x[0], c.p.y[0]);
+    for (int j = 0; j <= g.ny + 1; ++j) {
+      for (int i = 0; i <= g.nx + 1; ++i) {
+        const double q = gather(p, [&](int ii, int jj) { return ii == i && jj == j ? 1.0 : 0.0; });
+        worst = std::max(worst, std::abs(q - m(i, j)));
+      }
+    }
+  }
+  std::printf("gather of a cell's indicator against the deposit: max difference %.2e\n", worst);
+  EXPECT_EQ(worst, 0.0);
 }
 
 TEST(ParticleRemap, deposit_refuses_particles_outside_the_ghost_layer) {
   const Grid g = seed_grid();
-  const std::vector<double> ok{0.5}, m{1.0};
   for (double bad : {-0.51 * g.dx, 1.0 + 0.51 * g.dx, std::nan("")}) {
-    const std::vector<double> x{bad};
-    EXPECT_THROW(deposit_mass(g, x, ok, m), std::out_of_range);
-    EXPECT_THROW(deposit_mass(g, ok, x, m), std::out_of_range);
+    Cloud cx, cy;
+    cx.add(bad, 0.25, 1.0);
+    cy.add(0.5, bad, 1.0);
+    EXPECT_THROW(deposit(g, cx), std::out_of_range);
+    EXPECT_THROW(deposit(g, cy), std::out_of_range);
   }
-  const std::vector<double> two{0.5, 0.25};
-  EXPECT_THROW(deposit_mass(g, two, ok, m), std::invalid_argument);
   // The half cell outside each side is accepted: the box still lies in the ghost layer.
-  const std::vector<double> edge{-0.5 * g.dx}, mid{0.25};
-  const Field f = deposit_mass(g, edge, mid, m);
+  Cloud edge;
+  edge.add(-0.5 * g.dx, 0.25, 1.0);
+  const Field f = deposit(g, edge);
   EXPECT_EQ(f(0, 25) + f(0, 26), 1.0);
   EXPECT_EQ((f.row(1) != 0.0).count(), 0);
 }
