@@ -1,5 +1,5 @@
-// Forces of the gas on one particle of the particle model (the seed's section 2), from the gas
-// state at the particle's position (remap.hpp gathers it), and the particle's velocity update.
+// Forces of the gas on the particles of the particle model (the seed's section 2), and the
+// particles' velocity stage, which applies them per cell.
 //
 //   M dV2/dt = F_mu + F_A + F_m + F_G
 //   F_mu = beta V_p (V1 - V2),  beta = K(alpha2, rho1^0, |w|) / alpha2     drag (1.6)-(1.10)
@@ -30,22 +30,23 @@
 //   volume. In a dilute suspension (alpha1 -> 1) it is the single sphere's chi rho1^0 V.
 // * F_G = rho2 g W2 reads rho2 as the true density rho2^0 and W2 as V_p: F_G = M g.
 //
-// Velocity update over dt (advance_particle_velocity). It is semi-implicit: the gas state at the
-// particle is frozen, and the drag and the particle's added inertia are implicit (backward Euler):
-//   (M + m_a)(V2' - V2) = dt [beta(|w'|) V_p (V1 - V2') + G],   G = F_A + m_a dV1/dt + M g.
-// With w' = V2' - V1 this is w' (m + dt V_p beta(|w'|)) = R = dt G + m (V2 - V1), m = M + m_a. So
-// w' is parallel to R, and its magnitude s solves s (m + dt V_p beta(s)) = |R|. The left side is
-// increasing and convex in s for every regime and blend (s beta(s) sums s, s^1.5 and s^2 terms
-// with non-negative coefficients). Newton's method from s0 = |R| / (m + dt V_p beta(0)), which lies
-// at or above the root, with a forward-difference slope (never below the true slope of a convex
-// function) decreases monotonically to the root. The step is stable at any dt and does not
-// overshoot the gas velocity. At dt -> infinity one step gives the steady slip, the terminal
-// velocity.
+// The velocity stage. The forces act on the parts of a lump in each cell (remap.hpp), implicitly:
+// the continuum's velocity stage (two_fluid.hpp) solves drag and added mass implicitly with the
+// pressure (-alpha2 grad P: F_A) and gravity explicit, one 2x2 solve per cell, and gives the cell's
+// solid the change dV2 with the gas's reaction. Then each part of a particle receives its cell's
+// dV2, and its deviation from the cell's mean velocity V2c relaxes under the same implicit drag
+// (cell_velocity_update per cell, advance_particle_velocity per particle),
 //
-// The gas receives -dt (F_mu + F_A + F_m), the reaction of every interphase force, so that
-// M (V2' - V2) + gas momentum = dt M g exactly. This is the seed's F_s in its gas equations, which
-// carry the whole grad P: the reaction of F_A turns it into the continuum's -alpha1 grad P. A gas
-// step that carries -alpha1 grad P itself must leave the F_A part (-dt archimedes_force) out.
+//   f = (rho2 + m) / (rho2 + m + dt K),   rho2 = alpha2 rho2^0, m = chi alpha2 rho1 (added mass)
+//   V2' = V2 + sum over the parts of w [dV2 + (f - 1)(V2 - V2c)]
+//
+// The cell's momentum changes by exactly M_cell dV2 (sum of m_k w (V2_k - V2c) = 0 for the
+// deposit's V2c), the reaction the gas received, so gas and particles exchange momentum to
+// round-off. f is in (0, 1] at any dt: the deviations shrink and never change sign. Their kinetic
+// energy, (sum m |V2|^2 - M_cell |V2c|^2) / 2, drops by f^2, and the rest heats the gas. Outside
+// the domain (the fictitious cells beyond an open side) and in a cell the continuum's velocity
+// stage treats as gas alone, a part falls freely. For a single lump in a frozen gas, the reference
+// update that the unit tests solve exactly is tests/particle_lump.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,7 +54,9 @@
 #include <cmath>
 
 #include "sim/continuum/drag.hpp"
+#include "sim/continuum/two_fluid.hpp"
 #include "sim/core/scene.hpp"
+#include "sim/particles/remap.hpp"
 
 namespace pinblast {
 
@@ -72,95 +75,60 @@ inline ParticleForceConstants particle_force_constants(const Scene& s) {
           Eigen::Vector2d(0.0, -s.physics.gravity_m_s2)};
 }
 
-// The gas as a particle sees it, gathered at its position.
-struct GasAtParticle {
-  Eigen::Vector2d velocity;      // V1
-  Eigen::Vector2d acceleration;  // dV1/dt following the gas, for the added mass (zero if unknown)
-  Eigen::Vector2d grad_p;        // grad P
-  double rho;                    // rho1^0, the gas's material density
-  double alpha2;                 // solid fraction at the particle (< 1)
+// Per cell, ghost cells included: the solid's velocity change over the step and the deviations'
+// relaxation factor f.
+struct CellVelocityUpdate {
+  Field du, dv, relax;
+  explicit CellVelocityUpdate(const Grid& g)
+      : du(g.make_field()), dv(g.make_field()), relax(g.make_field()) {}
 };
 
-// Below this solid fraction beta is taken at it. K / alpha2 is regular as alpha2 -> 0, but
-// evaluating it there directly would give 0/0. At 1e-12 the limit is reached to 1e-8 relative
-// (through b alpha2^(2/3) of Re*).
-inline constexpr double kLoneParticleAlpha2 = 1e-12;
-
-// beta = K / alpha2: the drag on a lump per unit volume of its grains per unit slip, kg/(m3 s).
+// before: the state at the start of the step, its solid the deposit dep; u2, v2: the solid's cell
+// velocities after the continuum's velocity stage. Fills out and adds the deviations' lost kinetic
+// energy to the gas energy source src (J/m3 over dt).
 template <DragLaw Law>
-inline double drag_rate(const ParticleForceConstants& c, double alpha2, double rho_gas,
-                        double slip) {
-  const double a2 = std::max(alpha2, kLoneParticleAlpha2);
-  return drag_coefficient<Law>({a2, rho_gas, slip, c.mu, c.d}) / a2;
-}
-
-inline double grain_volume(const ParticleForceConstants& c, double mass) {
-  return mass / c.rho_grain;
-}
-
-template <DragLaw Law>
-inline Eigen::Vector2d drag_force(const ParticleForceConstants& c, const GasAtParticle& gas,
-                                  double mass, const Eigen::Vector2d& v2) {
-  const Eigen::Vector2d w = v2 - gas.velocity;
-  return -drag_rate<Law>(c, gas.alpha2, gas.rho, w.norm()) * grain_volume(c, mass) * w;
-}
-
-inline Eigen::Vector2d archimedes_force(const ParticleForceConstants& c, const GasAtParticle& gas,
-                                        double mass) {
-  return -grain_volume(c, mass) * gas.grad_p;
-}
-
-// m_a of (2.2) per particle.
-inline double added_mass(const ParticleForceConstants& c, const GasAtParticle& gas, double mass) {
-  return c.chi * (1.0 - gas.alpha2) * gas.rho * grain_volume(c, mass);
-}
-
-// Magnitude s of the end-of-step slip: the root of s (m + vp_dt beta(s)) = r (see the top).
-template <DragLaw Law>
-inline double implicit_slip(const ParticleForceConstants& c, const GasAtParticle& gas, double m,
-                            double vp_dt, double r) {
-  const auto h = [&](double s) {
-    return s * (m + vp_dt * drag_rate<Law>(c, gas.alpha2, gas.rho, s)) - r;
-  };
-  double s = r / (m + vp_dt * drag_rate<Law>(c, gas.alpha2, gas.rho, 0.0));
-  // Each pass about halves the distance to the root or better (the left side grows no faster than
-  // s^2), so the cap is reached only if the inputs are not finite.
-  for (int pass = 0; pass < 200; ++pass) {
-    const double hs = h(s);
-    if (!(hs > 0.0)) break;  // at the root to round-off (hs > 0 also means s > 0)
-    const double ds = 1e-7 * s;
-    const double dh = h(s + ds) - hs;
-    if (!(dh > 0.0)) break;
-    const double next = s - hs * ds / dh;
-    if (!(next < s)) break;  // no further decrease: converged
-    s = std::max(next, 0.0);
+inline void cell_velocity_update(const Grid& g, const ParticleForceConstants& c, double dt,
+                                 const TwoFluidState& before, const Field& u2, const Field& v2,
+                                 const ParticleDeposit& dep, CellVelocityUpdate& out, Field& src) {
+  const GasState& gs = before.gas;
+  const SolidState& ss = before.solid;
+  const double per_volume = 1.0 / g.cell_volume();
+  out.du.setZero();
+  out.dv.setConstant(dt * c.g.y());
+  out.relax.setOnes();
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int i = 1; i <= g.nx; ++i) {
+      const double a2 = ss.alpha(i, j);
+      if (a2 < kNoGrains) continue;
+      out.du(i, j) = u2(i, j) - ss.u(i, j);
+      out.dv(i, j) = v2(i, j) - ss.v(i, j);
+      const double a1 = 1.0 - a2, r1 = gs.rho(i, j);
+      const double slip = std::sqrt((gs.u(i, j) - ss.u(i, j)) * (gs.u(i, j) - ss.u(i, j)) +
+                                    (gs.v(i, j) - ss.v(i, j)) * (gs.v(i, j) - ss.v(i, j)));
+      const double K = drag_coefficient<Law>({a2, r1 / a1, slip, c.mu, c.d});
+      const double inertia = a2 * c.rho_grain + c.chi * a2 * r1;
+      const double f = inertia / (inertia + dt * K);
+      out.relax(i, j) = f;
+      const double M = dep.mass(i, j);
+      const double dev =
+          std::max(0.0, dep.ke(i, j) - M * (ss.u(i, j) * ss.u(i, j) + ss.v(i, j) * ss.v(i, j)));
+      src(i, j) += 0.5 * (1.0 - f * f) * dev * per_volume;
+    }
   }
-  return s;
 }
 
-struct ParticleUpdate {
-  Eigen::Vector2d velocity;      // V2 at the end of the step
-  Eigen::Vector2d gas_momentum;  // given to the gas over the step, -dt (F_mu + F_A + F_m), kg m/s
-};
-
-// mass > 0, dt >= 0.
-template <DragLaw Law>
-inline ParticleUpdate advance_particle_velocity(const ParticleForceConstants& c,
-                                                const GasAtParticle& gas, double mass,
-                                                const Eigen::Vector2d& v2, double dt) {
-  const double vp_dt = grain_volume(c, mass) * dt;
-  const double ma = added_mass(c, gas, mass);
-  const double m = mass + ma;
-  const Eigen::Vector2d f_a = archimedes_force(c, gas, mass);
-  const Eigen::Vector2d r =
-      dt * (f_a + ma * gas.acceleration + mass * c.g) + m * (v2 - gas.velocity);
-  const double beta =
-      drag_rate<Law>(c, gas.alpha2, gas.rho, implicit_slip<Law>(c, gas, m, vp_dt, r.norm()));
-  const Eigen::Vector2d w = r / (m + vp_dt * beta);
-  const Eigen::Vector2d v_new = gas.velocity + w;
-  const Eigen::Vector2d drag_impulse = -vp_dt * beta * w;
-  const Eigen::Vector2d added_mass_impulse = ma * (dt * gas.acceleration - (v_new - v2));
-  return {v_new, -(drag_impulse + dt * f_a + added_mass_impulse)};
+// One particle's velocity (u, v) over the step; uc, vc: the cells' mean solid velocity at the start
+// of the step (read only where relax < 1, cells with grains, so the fictitious cells' boundary
+// values never enter).
+inline void advance_particle_velocity(const PartWeights& parts, const CellVelocityUpdate& c,
+                                      const Field& uc, const Field& vc, double& u, double& v) {
+  const double u0 = u, v0 = v;
+  u = u0 + gather(parts, [&](int i, int j) {
+        return c.du(i, j) + (c.relax(i, j) - 1.0) * (u0 - uc(i, j));
+      });
+  v = v0 + gather(parts, [&](int i, int j) {
+        return c.dv(i, j) + (c.relax(i, j) - 1.0) * (v0 - vc(i, j));
+      });
 }
 
 }  // namespace pinblast

@@ -4,9 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/continuum/drag.hpp"
-#include "sim/particles/remap.hpp"
-
 namespace pinblast {
 
 namespace {
@@ -30,9 +27,8 @@ ParticleSolver::ParticleSolver(const Grid& g, const Scene& scene)
       p_(initial_particles(scene, g)),
       collisions_(particle_box(scene), model_collision_options(scene.layer)),
       dep_(g),
-      du_(g.make_field()),
-      dv_(g.make_field()),
-      relax_(g.make_field()),
+      forces_(particle_force_constants(scene)),
+      cells_(g),
       sxx_sum_(g.make_field()),
       syy_sum_(g.make_field()),
       sxy_sum_(g.make_field()),
@@ -60,66 +56,18 @@ void ParticleSolver::deposit(SolidState& s) {
   cell_solid(grid_, dep_, scene_.layer.grain_density_kg_m3, s.alpha, s.u, s.v);
 }
 
-template <DragLaw Law>
-void ParticleSolver::cell_updates(double dt, const TwoFluidState& before, const Field& u2,
-                                  const Field& v2, Field& src) {
-  const Grid& g = grid_;
-  const GasState& gs = before.gas;
-  const SolidState& ss = before.solid;
-  const PhysicsSpec& ph = scene_.physics;
-  const double chi = ph.added_mass ? ph.added_mass_coefficient : 0.0;
-  const double rho_grain = material().rho_grain, d = material().d, mu = scene_.gas.mu_pa_s;
-  const double per_volume = 1.0 / g.cell_volume();
-  // Outside the domain (the fictitious cells beyond an open side) a part flies freely.
-  du_.setZero();
-  dv_.setConstant(-dt * ph.gravity_m_s2);
-  relax_.setOnes();
-  for (int j = 1; j <= g.ny; ++j) {
-    for (int i = 1; i <= g.nx; ++i) {
-      const double a2 = ss.alpha(i, j);
-      // A sliver of a box in a cell the velocity stage treats as gas alone falls freely too.
-      if (a2 < kNoGrains) continue;
-      du_(i, j) = u2(i, j) - ss.u(i, j);
-      dv_(i, j) = v2(i, j) - ss.v(i, j);
-      const double a1 = 1.0 - a2, r1 = gs.rho(i, j);
-      const double slip = std::sqrt((gs.u(i, j) - ss.u(i, j)) * (gs.u(i, j) - ss.u(i, j)) +
-                                    (gs.v(i, j) - ss.v(i, j)) * (gs.v(i, j) - ss.v(i, j)));
-      const double K = drag_coefficient<Law>({a2, r1 / a1, slip, mu, d});
-      const double inertia = a2 * rho_grain + chi * a2 * r1;
-      const double f = inertia / (inertia + dt * K);
-      relax_(i, j) = f;
-      // Kinetic energy of the parts' deviations from the cell's mean velocity, which the drag
-      // takes down by f^2; the rest heats the gas.
-      const double M = dep_.mass(i, j);
-      const double dev =
-          std::max(0.0, dep_.ke(i, j) - M * (ss.u(i, j) * ss.u(i, j) + ss.v(i, j) * ss.v(i, j)));
-      src(i, j) += 0.5 * (1.0 - f * f) * dev * per_volume;
-    }
-  }
-}
-
 void ParticleSolver::move(double dt, const TwoFluidState& before, const Field& u2, const Field& v2,
                           Field& src, SolidState& after) {
   const Grid& g = grid_;
   if (scene_.physics.drag == DragLaw::ergun) {
-    cell_updates<DragLaw::ergun>(dt, before, u2, v2, src);
+    cell_velocity_update<DragLaw::ergun>(g, forces_, dt, before, u2, v2, dep_, cells_, src);
   } else {
-    cell_updates<DragLaw::seed>(dt, before, u2, v2, src);
+    cell_velocity_update<DragLaw::seed>(g, forces_, dt, before, u2, v2, dep_, cells_, src);
   }
-  // The cells' mean solid velocity at the start of the step; read only where relax_ < 1 (cells
-  // with grains), so the fictitious cells' boundary values never enter.
-  const Field &uc = before.solid.u, &vc = before.solid.v;
   const std::size_t n = p_.size();
   for (std::size_t k = 0; k < n; ++k) {
-    double du = 0.0, dv = 0.0;
-    const double u = p_.u[k], v = p_.v[k];
-    for_parts(part_weights(g, collisions_.box(), p_.x[k], p_.y[k]), [&](int i, int j, double w) {
-      const double f1 = relax_(i, j) - 1.0;
-      du += w * (du_(i, j) + f1 * (u - uc(i, j)));
-      dv += w * (dv_(i, j) + f1 * (v - vc(i, j)));
-    });
-    p_.u[k] = u + du;
-    p_.v[k] = v + dv;
+    const PartWeights parts = part_weights(g, collisions_.box(), p_.x[k], p_.y[k]);
+    advance_particle_velocity(parts, cells_, before.solid.u, before.solid.v, p_.u[k], p_.v[k]);
     p_.x[k] += dt * p_.u[k];
     p_.y[k] += dt * p_.v[k];
   }

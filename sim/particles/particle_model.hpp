@@ -30,6 +30,7 @@
 
 #include "sim/continuum/two_fluid.hpp"
 #include "sim/particles/collisions.hpp"
+#include "sim/particles/forces.hpp"
 #include "sim/particles/packing.hpp"
 #include "sim/particles/particles.hpp"
 #include "sim/particles/remap.hpp"
@@ -78,9 +79,6 @@ class ParticleSolver final : private SolidMover {
  private:
   void move(double dt, const TwoFluidState& before, const Field& u2, const Field& v2, Field& src,
             SolidState& after) override;
-  template <DragLaw Law>
-  void cell_updates(double dt, const TwoFluidState& before, const Field& u2, const Field& v2,
-                    Field& src);
   void deposit(SolidState& s);
   TwoFluidState initial_state(const Scene& scene);
   double mass_beyond_plane() const;
@@ -90,16 +88,17 @@ class ParticleSolver final : private SolidMover {
   Particles p_;
   CollisionStage collisions_;
   ParticleDeposit dep_;
-  Field du_, dv_, relax_;   // per cell: the solid's dV2 and the deviations' relaxation factor
-  ContactStress contacts_;  // the step's contacts, per particle
+  ParticleForceConstants forces_;
+  CellVelocityUpdate cells_;  // per cell: the solid's dV2 and the deviations' relaxation factor
+  ContactStress contacts_;    // the step's contacts, per particle
   Field sxx_sum_, syy_sum_, sxy_sum_;  // contacts' impulse-branch products since the last frame
   TwoFluidSolver mix_;
   double mass_out_ = 0.0, transported_ = 0.0, bottom_impulse_ = 0.0;
   double stress_impulse_ = 0.0, stress_t_ = 0.0;  // at the last cell_stress call
   bool plane_ = false;
   double plane_x_ = 0.0, plane_sign_ = 1.0;
-  double plane_origin_ = 0.0,
-         out_plus_ = 0.0;  // mass beyond the plane at the start; left beyond it
+  // Mass beyond the plane at the start; mass that left the domain beyond it.
+  double plane_origin_ = 0.0, out_plus_ = 0.0;
 };
 
 }  // namespace pinblast

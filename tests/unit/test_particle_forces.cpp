@@ -1,11 +1,15 @@
-// Forces on a particle and its velocity update (sim/particles/forces.hpp): a lone lump falls at
-// the terminal velocity of the seed's drag law, the implicit drag is stable at any dt, a particle
-// of the gas's density floats in a hydrostatic gas, and the gas receives the reaction exactly.
+// The particle model's velocity stage (sim/particles/forces.hpp): the particles receive exactly the
+// cells' momentum change, their deviations from the cell's mean relax by the lone lump's implicit
+// drag factor and the kinetic energy they lose heats the gas. The forces on a lone lump in a frozen
+// gas and its exact implicit update (the reference, tests/particle_lump.hpp): it falls at the
+// terminal velocity of the seed's drag law, the implicit drag is stable at any dt, a particle of
+// the gas's density floats in a hydrostatic gas, and the gas receives the reaction exactly.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 #include <utility>
 
 #include "sim/core/grid.hpp"
@@ -17,6 +21,7 @@ namespace pinblast {
 namespace {
 
 using Eigen::Vector2d;
+using namespace pinblast::testing;
 
 constexpr double kG = 9.81;
 constexpr double kMu = 1.7e-5;
@@ -74,8 +79,7 @@ double fall_until_steady(double alpha2, double dt, double rho = kRhoAir, double 
   const GasAtParticle gas = still_air(alpha2, rho);
   Vector2d v = Vector2d::Zero();
   for (long n = 0; n < 2000000; ++n) {
-    const Vector2d next =
-        advance_particle_velocity<DragLaw::seed>(c, gas, kLumpMass, v, dt).velocity;
+    const Vector2d next = advance_lump_velocity<DragLaw::seed>(c, gas, kLumpMass, v, dt).velocity;
     const double change = (next - v).norm();
     v = next;
     if (n > 10 && change <= 1e-14 * v.norm()) break;
@@ -107,9 +111,9 @@ TEST(ParticleForces, drag_is_implicit_and_stable_at_large_dt) {
   // One step of 1e8 s from rest lands on the terminal velocity. The drag is implicit, and what
   // remains of the inertia, m v / dt, is 7e-9 of the weight.
   {
-    const double v = -advance_particle_velocity<DragLaw::seed>(c, still_air(0.0), kLumpMass,
-                                                               Vector2d::Zero(), 1e8)
-                          .velocity.y();
+    const double v =
+        -advance_lump_velocity<DragLaw::seed>(c, still_air(0.0), kLumpMass, Vector2d::Zero(), 1e8)
+             .velocity.y();
     std::printf("one step of 1e8 s from rest: %.9f m/s (root %.9f)\n", v, terminal_velocity(0.0));
     EXPECT_NEAR(v, terminal_velocity(0.0), 1e-7 * v);
   }
@@ -127,8 +131,7 @@ TEST(ParticleForces, drag_is_implicit_and_stable_at_large_dt) {
   Vector2d v = Vector2d::Zero();
   double slip = 300.0;
   for (int n = 0; n < 200; ++n) {
-    const ParticleUpdate up =
-        advance_particle_velocity<DragLaw::seed>(weightless, blast, kLumpMass, v, dt);
+    const LumpUpdate up = advance_lump_velocity<DragLaw::seed>(weightless, blast, kLumpMass, v, dt);
     // The backward-Euler equation holds at the end of the step: the implicit solve converged.
     const Vector2d residual = m * (up.velocity - v) / dt -
                               drag_force<DragLaw::seed>(weightless, blast, kLumpMass, up.velocity);
@@ -145,8 +148,8 @@ TEST(ParticleForces, drag_is_implicit_and_stable_at_large_dt) {
   // Huge dt and a particle thrown against the gas: the slip shrinks along its own direction, so
   // the particle ends between its old velocity and the gas's.
   const Vector2d thrown(-1e3, 50.0);
-  const ParticleUpdate up =
-      advance_particle_velocity<DragLaw::seed>(weightless, blast, kLumpMass, thrown, 1e6);
+  const LumpUpdate up =
+      advance_lump_velocity<DragLaw::seed>(weightless, blast, kLumpMass, thrown, 1e6);
   const Vector2d w0 = thrown - blast.velocity, w1 = up.velocity - blast.velocity;
   EXPECT_TRUE(up.velocity.allFinite());
   EXPECT_LT(w1.norm(), 1e-6 * w0.norm());
@@ -163,7 +166,7 @@ TEST(ParticleForces, archimedes_balances_hydrostatic_gas) {
   for (int j = 0; j <= g.ny + 1; ++j) p.col(j).setConstant(p0 - kRhoAir * kG * g.yc(j));
   for (const auto& [x, y] : {std::pair{0.37, 0.61}, std::pair{g.xc(4), g.yc(7)}}) {
     const CellWeights w = cell_weights(g, x, y);
-    const Vector2d grad(testing::gather_ddx(p, w, g.dx), testing::gather_ddy(p, w, g.dy));
+    const Vector2d grad(gather_ddx(p, w, g.dx), gather_ddy(p, w, g.dy));
     // A particle of the gas's own density, at rest in the gas at rest.
     ParticleForceConstants c = quartz();
     c.rho_grain = kRhoAir;
@@ -174,8 +177,8 @@ TEST(ParticleForces, archimedes_balances_hydrostatic_gas) {
                 y, net.norm(), mass * kG);
     EXPECT_LE(net.norm(), 1e-9 * mass * kG);
     for (double dt : {1e-3, 10.0}) {
-      const ParticleUpdate up =
-          advance_particle_velocity<DragLaw::seed>(c, gas, mass, Vector2d::Zero(), dt);
+      const LumpUpdate up =
+          advance_lump_velocity<DragLaw::seed>(c, gas, mass, Vector2d::Zero(), dt);
       EXPECT_LE(up.velocity.norm(), 1e-9 * kG * dt);
       // The gas carries the particle's weight: it receives dt M g through the pressure.
       EXPECT_NEAR(up.gas_momentum.y(), -dt * mass * kG, 1e-9 * dt * mass * kG);
@@ -184,10 +187,9 @@ TEST(ParticleForces, archimedes_balances_hydrostatic_gas) {
     // -g (rho2^0 - rho1^0) / (rho2^0 + chi alpha1 rho1^0).
     const ParticleForceConstants q = quartz();
     const double dt = 1e-7;
-    const double a =
-        -advance_particle_velocity<DragLaw::seed>(q, gas, kLumpMass, Vector2d::Zero(), dt)
-             .velocity.y() /
-        dt;
+    const double a = -advance_lump_velocity<DragLaw::seed>(q, gas, kLumpMass, Vector2d::Zero(), dt)
+                          .velocity.y() /
+                     dt;
     const double expected = kG * (kRhoGrain - kRhoAir) / (kRhoGrain + 0.5 * 0.99 * kRhoAir);
     EXPECT_NEAR(a, expected, 1e-6 * expected);
   }
@@ -199,13 +201,130 @@ TEST(ParticleForces, momentum_given_to_gas_balances_the_particle) {
   const GasAtParticle gas{Vector2d(30.0, -5.0), Vector2d(1e3, 2e2), Vector2d(-2e5, 1e4), 1.7, 0.3};
   const Vector2d v0(-3.0, 7.0);
   for (double dt : {1e-6, 1e-4, 1.0}) {
-    const ParticleUpdate up = advance_particle_velocity<DragLaw::seed>(c, gas, kLumpMass, v0, dt);
+    const LumpUpdate up = advance_lump_velocity<DragLaw::seed>(c, gas, kLumpMass, v0, dt);
     const Vector2d particle = kLumpMass * (up.velocity - v0);
     const Vector2d balance = particle + up.gas_momentum - dt * kLumpMass * c.g;
     // Exact but for the rounding of the velocities: scale by the momenta they carry.
     const double scale =
         kLumpMass * (v0.norm() + gas.velocity.norm() + up.velocity.norm()) + up.gas_momentum.norm();
     EXPECT_LE(balance.norm(), 1e-14 * scale) << dt;
+  }
+}
+
+// A small tray (walls left, right, bottom; open top) with the gas of one state and the particles'
+// deposit as the solid: the state at the start of the velocity stage.
+struct StageSetup {
+  Grid g{6, 5, 0.075, 0.05, 0.02};
+  ParticleBox box{0.075, 0.05};
+  Particles p;
+  ParticleDeposit dep{g};
+  TwoFluidState before{g};
+  Field u2 = g.make_field(), v2 = g.make_field(), src = g.make_field();
+  CellVelocityUpdate cells{g};
+
+  // Deposits the particles, gives the gas a slip and the cells' solid a velocity change.
+  void prepare(std::mt19937_64& rng, double dt, const ParticleForceConstants& c) {
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    deposit(g, box, p, dep);
+    cell_solid(g, dep, c.rho_grain, before.solid.alpha, before.solid.u, before.solid.v);
+    before.gas.rho.setConstant(1.19);
+    for (Eigen::Index k = 0; k < before.gas.u.size(); ++k) {
+      before.gas.u.data()[k] = 30.0 * unit(rng);
+      before.gas.v.data()[k] = 30.0 * unit(rng);
+    }
+    before.gas.rho *= 1.0 - before.solid.alpha;
+    for (Eigen::Index k = 0; k < u2.size(); ++k) {
+      u2.data()[k] = before.solid.u.data()[k] + unit(rng);
+      v2.data()[k] = before.solid.v.data()[k] + unit(rng);
+    }
+    src.setZero();
+    cell_velocity_update<DragLaw::seed>(g, c, dt, before, u2, v2, dep, cells, src);
+  }
+
+  void advance() {
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      advance_particle_velocity(part_weights(g, box, p.x[k], p.y[k]), cells, before.solid.u,
+                                before.solid.v, p.u[k], p.v[k]);
+    }
+  }
+};
+
+TEST(ParticleVelocityStage, particles_receive_exactly_the_cells_momentum_change) {
+  const ParticleForceConstants c = quartz();
+  const double lump = 0.7 * kRhoGrain * 0.0125 * 0.01 * 0.02;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0.0;
+  for (double dt : {1e-6, 1e-4, 1e-2}) {
+    StageSetup st;
+    // Particles anywhere below the open top, boxes beyond the walls included.
+    for (int k = 0; k < 60; ++k) {
+      st.p.add(unit(rng) * 0.075, unit(rng) * 0.045, 5.0 * (unit(rng) - 0.5),
+               5.0 * (unit(rng) - 0.5), lump * (0.2 + unit(rng)), 0.004);
+    }
+    st.prepare(rng, dt, c);
+    const std::vector<double> u0 = st.p.u, v0 = st.p.v;
+    st.advance();
+    // Sum over the particles of m dV against the sum over the cells of M_cell dV2 (free fall where
+    // a cell has no grains), in long double so that the test's own sums do not count.
+    long double px = 0.0L, py = 0.0L, cx = 0.0L, cy = 0.0L, scale = 0.0L;
+    for (std::size_t k = 0; k < st.p.size(); ++k) {
+      px += st.p.mass[k] * (st.p.u[k] - u0[k]);
+      py += st.p.mass[k] * (st.p.v[k] - v0[k]);
+      scale += st.p.mass[k] *
+               (std::abs(u0[k]) + std::abs(v0[k]) + std::abs(st.p.u[k]) + std::abs(st.p.v[k]));
+    }
+    for (Eigen::Index k = 0; k < st.dep.mass.size(); ++k) {
+      cx += st.dep.mass.data()[k] * st.cells.du.data()[k];
+      cy += st.dep.mass.data()[k] * st.cells.dv.data()[k];
+    }
+    const double err = static_cast<double>((std::abs(px - cx) + std::abs(py - cy)) / scale);
+    worst = std::max(worst, err);
+    EXPECT_LE(err, 1e-14) << dt;
+  }
+  std::printf("particles' momentum change against the cells' M dV2: %.2e of the momenta\n", worst);
+}
+
+TEST(ParticleVelocityStage, deviations_relax_by_the_lone_lumps_implicit_drag_and_heat_the_gas) {
+  const ParticleForceConstants c = quartz();
+  std::mt19937_64 rng(5);
+  for (double dt : {1e-5, 1e-3, 1e3}) {
+    // Four particles at the centre of one cell (their whole box in it), of different velocities.
+    StageSetup st;
+    const int ci = 3, cj = 2;
+    for (int k = 0; k < 4; ++k) {
+      st.p.add(st.g.xc(ci), st.g.yc(cj), 2.0 * k - 3.0, 1.0 - k, 1e-3 * (1.0 + k), 0.004);
+    }
+    st.prepare(rng, dt, c);
+    const double uc = st.before.solid.u(ci, cj), vc = st.before.solid.v(ci, cj);
+    const double du = st.cells.du(ci, cj), dv = st.cells.dv(ci, cj), f = st.cells.relax(ci, cj);
+    const std::vector<double> u0 = st.p.u, v0 = st.p.v;
+    st.advance();
+    // f is the lone lump's m / (m + dt V_p beta) under the drag of the cell's slip: the added mass
+    // chi alpha1 rho1^0 V_p of a particle is the cell's chi alpha2 rho1 per grain volume.
+    const double a2 = st.before.solid.alpha(ci, cj), rho0 = st.before.gas.rho(ci, cj) / (1.0 - a2);
+    const double slip = std::hypot(st.before.gas.u(ci, cj) - uc, st.before.gas.v(ci, cj) - vc);
+    const GasAtParticle gas{Vector2d::Zero(), Vector2d::Zero(), Vector2d::Zero(), rho0, a2};
+    const double vp = grain_volume(c, 1e-3), m = 1e-3 + added_mass(c, gas, 1e-3);
+    const double f_lump = m / (m + dt * vp * drag_rate<DragLaw::seed>(c, a2, rho0, slip));
+    std::printf("dt %.0e s: relaxation factor %.6e, lone lump %.6e\n", dt, f, f_lump);
+    EXPECT_NEAR(f, f_lump, 1e-13);
+    EXPECT_GT(f, 0.0);
+    EXPECT_LE(f, 1.0);
+    double ke = 0.0, dev0 = 0.0;
+    for (std::size_t k = 0; k < st.p.size(); ++k) {
+      // Each deviation shrinks by f about the cell's new mean.
+      EXPECT_NEAR(st.p.u[k] - (uc + du), f * (u0[k] - uc), 1e-13) << k;
+      EXPECT_NEAR(st.p.v[k] - (vc + dv), f * (v0[k] - vc), 1e-13) << k;
+      ke += 0.5 * st.p.mass[k] * (st.p.u[k] * st.p.u[k] + st.p.v[k] * st.p.v[k]);
+      dev0 += 0.5 * st.p.mass[k] * ((u0[k] - uc) * (u0[k] - uc) + (v0[k] - vc) * (v0[k] - vc));
+    }
+    // Kinetic energy: the cell's mean motion, what is left of the deviations, and the heat.
+    const double M = st.dep.mass(ci, cj);
+    const double mean = 0.5 * M * ((uc + du) * (uc + du) + (vc + dv) * (vc + dv));
+    const double heat = st.src(ci, cj) * st.g.cell_volume();
+    EXPECT_NEAR(ke + heat, mean + dev0, 1e-12 * (mean + dev0));
+    EXPECT_NEAR(heat, (1.0 - f * f) * dev0, 1e-12 * dev0);
   }
 }
 

@@ -20,6 +20,7 @@
 #include "sim/particles/forces.hpp"
 #include "sim/particles/packing.hpp"
 #include "sim/run.hpp"
+#include "tests/particle_lump.hpp"
 #include "tests/verification/continuum_scenes.hpp"
 #include "tests/verification/shared_runs.hpp"
 
@@ -76,7 +77,7 @@ double terminal_velocity(const Scene& s) {
   double lo = 0.0, hi = 100.0;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
-    const double f = drag_rate<DragLaw::seed>(c, 0.0, ideal_gas_density(s, s.initial.gas.p_pa, 293.0), mid) * mid;
+    const double f = testing::drag_rate<DragLaw::seed>(c, 0.0, ideal_gas_density(s, s.initial.gas.p_pa, 293.0), mid) * mid;
     (f < c.rho_grain * s.physics.gravity_m_s2 ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
