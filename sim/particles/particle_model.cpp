@@ -21,13 +21,16 @@ CollisionOptions model_collision_options(const LayerSpec& layer) {
 
 }  // namespace
 
+ParticleParm particle_parm(const Scene& scene) {
+  return {particle_force_constants(scene), scene.physics.drag, scene.time.courant};
+}
+
 ParticleSolver::ParticleSolver(const Grid& g, const Scene& scene)
     : grid_(g),
-      scene_(scene),
+      parm_(particle_parm(scene)),
       p_(initial_particles(scene, g)),
       collisions_(particle_box(scene), model_collision_options(scene.layer)),
       dep_(g),
-      forces_(particle_force_constants(scene)),
       cells_(g),
       sxx_sum_(g.make_field()),
       syy_sum_(g.make_field()),
@@ -53,16 +56,16 @@ TwoFluidState ParticleSolver::initial_state(const Scene& scene) {
 
 void ParticleSolver::deposit(SolidState& s) {
   pinblast::deposit(grid_, collisions_.box(), p_, dep_);
-  cell_solid(grid_, dep_, scene_.layer.grain_density_kg_m3, s.alpha, s.u, s.v);
+  cell_solid(grid_, dep_, parm_.forces.rho_grain, s.alpha, s.u, s.v);
 }
 
 void ParticleSolver::move(double dt, const TwoFluidState& before, const Field& u2, const Field& v2,
                           Field& src, SolidState& after) {
   const Grid& g = grid_;
-  if (scene_.physics.drag == DragLaw::ergun) {
-    cell_velocity_update<DragLaw::ergun>(g, forces_, dt, before, u2, v2, dep_, cells_, src);
+  if (parm_.drag == DragLaw::ergun) {
+    cell_velocity_update<DragLaw::ergun>(g, parm_.forces, dt, before, u2, v2, dep_, cells_, src);
   } else {
-    cell_velocity_update<DragLaw::seed>(g, forces_, dt, before, u2, v2, dep_, cells_, src);
+    cell_velocity_update<DragLaw::seed>(g, parm_.forces, dt, before, u2, v2, dep_, cells_, src);
   }
   const std::size_t n = p_.size();
   for (std::size_t k = 0; k < n; ++k) {
@@ -112,7 +115,7 @@ double ParticleSolver::stable_dt() const {
   if (!(vmax > 0.0)) return dt;
   // A particle moves at most a Courant fraction of a cell per step: the collision stage then
   // never lets one pass through another.
-  return std::min(dt, scene_.time.courant * std::min(grid_.dx, grid_.dy) / vmax);
+  return std::min(dt, parm_.courant * std::min(grid_.dx, grid_.dy) / vmax);
 }
 
 double ParticleSolver::mass_beyond_plane() const {

@@ -9,16 +9,16 @@
 //                      on the gas, -alpha2 grad P on the grains: Archimedes), drag (1.6)-(1.10) and
 //                      added mass implicit in one 2x2 solve per cell, gravity on the grains. The
 //                      solid part of the cell gains dV2 over the step.
-//   particle velocity  each particle's mass lies in up to 4 cells (its box); each part receives its
-//                      cell's dV2, and its deviation from the cell's mean velocity relaxes under
-//                      the same implicit drag, by f = (rho2 + m) / (rho2 + m + dt K) (rho2 = alpha2
-//                      rho2^0, m the added mass). The particle's new velocity is the mean over its
-//                      parts. The cell's momentum changes by exactly M_cell dV2, the reaction the
-//                      gas received, so gas and particles exchange momentum to round-off; the
-//                      kinetic energy the deviations lose heats the gas.
+//   particle velocity  (forces.hpp) each particle's mass lies in up to 4 cells (its box); each
+//                      part receives its cell's dV2, and its deviation from the cell's mean
+//                      velocity relaxes under the same implicit drag, by f = (rho2 + m) / (rho2 +
+//                      m + dt K) (rho2 = alpha2 rho2^0, m the added mass). The particle's new
+//                      velocity is the mean over its parts. The cell's momentum changes by exactly
+//                      M_cell dV2, the reaction the gas received, so gas and particles exchange
+//                      momentum to round-off; the kinetic energy the deviations lose heats the gas.
 //   move               x += V dt
 //   collisions         pairs and walls (CollisionStage); particles that left the box are removed
-//   deposit            the new alpha2, solid cell velocity and kinetic energy
+//   deposit            (remap.hpp) the new alpha2, solid cell velocity and kinetic energy
 //   gas                (TwoFluidSolver) energy stage with the pore work P dAlpha2 of the new
 //                      deposit, Lagrangian stage, final stage with alpha1 = 1 - alpha2.
 // Not modelled (the seed's section 2 leaves them out): heat exchange (the grains stay at the
@@ -36,6 +36,16 @@
 #include "sim/particles/remap.hpp"
 
 namespace pinblast {
+
+// The constants the particle model's step reads, resolved from the scene once; the problem's
+// set-up (domain, layer, boundaries, initial state) is read only by the constructor.
+struct ParticleParm {
+  ParticleForceConstants forces;
+  DragLaw drag;
+  double courant;  // a particle moves at most this fraction of a cell per step
+};
+
+ParticleParm particle_parm(const Scene& scene);
 
 struct ParticleTotals {
   double mass_gas_injected = 0.0;  // kg (from the mixture gas)
@@ -84,11 +94,10 @@ class ParticleSolver final : private SolidMover {
   double mass_beyond_plane() const;
 
   Grid grid_;
-  const Scene& scene_;
+  ParticleParm parm_;
   Particles p_;
   CollisionStage collisions_;
   ParticleDeposit dep_;
-  ParticleForceConstants forces_;
   CellVelocityUpdate cells_;  // per cell: the solid's dV2 and the deviations' relaxation factor
   ContactStress contacts_;    // the step's contacts, per particle
   Field sxx_sum_, syy_sum_, sxy_sum_;  // contacts' impulse-branch products since the last frame
