@@ -1,6 +1,7 @@
 // The typed, validated description of one run: what a campaign runner, the CLI and the tests hand
 // to a solver. Plain data with defaults; no parsing here (YAML lives in interfaces/scene).
-// Units are SI and stated in the member names.
+// Units are SI and stated in the member names. Every struct compares member by member (a defaulted
+// operator==), so a new member takes part in every comparison without being listed anywhere.
 #pragma once
 
 #include <array>
@@ -21,11 +22,15 @@ struct Domain {
   double length_m = 1.0;      // x extent
   double height_m = 0.5;      // y extent (y up)
   double thickness_m = 0.02;  // z extent of the tray: turns per-area results into masses
+
+  bool operator==(const Domain&) const = default;
 };
 
 struct GridSpec {
   int nx = 80;
   int ny = 50;
+
+  bool operator==(const GridSpec&) const = default;
 };
 
 struct TimeSpec {
@@ -33,6 +38,8 @@ struct TimeSpec {
   double courant = 0.4;  // Ku in dt = Ku min(dx, dy) / max(a + |V|)
   double output_every_s = 0.005;
   long max_steps = 0;  // 0: no limit
+
+  bool operator==(const TimeSpec&) const = default;
 };
 
 struct GasProperties {
@@ -40,6 +47,8 @@ struct GasProperties {
   double R_j_per_kg_k = 287.0;
   double mu_pa_s = 1.7e-5;
   double conductivity_w_per_m_k = 0.0257;  // lambda_1 of (1.18), (1.21): air at 293 K
+
+  bool operator==(const GasProperties&) const = default;
 };
 
 struct BoundarySpec {
@@ -50,6 +59,8 @@ struct BoundarySpec {
   std::optional<double> inflow_superficial_m_s;
   double inflow_T_k = 293.0;
   double inflow_ramp_s = 0.0;  // the inflow rises linearly from 0 to U over R (0: at once)
+
+  bool operator==(const BoundarySpec&) const = default;
 };
 
 struct Boundaries {
@@ -57,6 +68,8 @@ struct Boundaries {
   BoundarySpec right{BoundaryKind::outflow, std::nullopt, 293.0};
   BoundarySpec bottom{BoundaryKind::wall, std::nullopt, 293.0};
   BoundarySpec top{BoundaryKind::outflow, std::nullopt, 293.0};
+
+  bool operator==(const Boundaries&) const = default;
 };
 
 // A gas state is (T_k or rho_kg_m3) + p_pa, with a velocity. Exactly one of T_k and rho_kg_m3 is
@@ -67,23 +80,31 @@ struct GasStateSpec {
   double p_pa = 1.0e5;
   double u_m_s = 0.0;
   double v_m_s = 0.0;
+
+  bool operator==(const GasStateSpec&) const = default;
 };
 
 // An axis-aligned box [x0, y0, x1, y1] painted over the background; cells whose centre lies inside
 // (x0 <= x < x1, y0 <= y < y1) take its state. Later regions paint over earlier ones.
 struct SolidStateSpec {
   double alpha_solid = 0.7;  // volume fraction of grains of the layer's material
+
+  bool operator==(const SolidStateSpec&) const = default;
 };
 
 struct Region {
   std::array<double, 4> box_m{0.0, 0.0, 0.0, 0.0};
   std::optional<GasStateSpec> gas;
   std::optional<SolidStateSpec> solid;
+
+  bool operator==(const Region&) const = default;
 };
 
 struct Initial {
   GasStateSpec gas{293.0, std::nullopt, 1.0e5, 0.0, 0.0};
   std::vector<Region> regions;
+
+  bool operator==(const Initial&) const = default;
 };
 
 // How the Lagrangian stage takes a face's transported value from its donor cell.
@@ -107,6 +128,8 @@ struct Numerics {
   // Rhie and Chow, README): 1 the full correction, 0 none.
   double stress_correction_solid = 1.0;
   int threads = 1;  // OpenMP threads for the cell loops
+
+  bool operator==(const Numerics&) const = default;
 };
 
 // The poured layer of granular material on the tray bottom and the properties of its material
@@ -127,6 +150,8 @@ struct LayerSpec {
   double temperature_k = 293.0;
   double friction_angle_deg = 30.0;  // internal friction of the dry sand: caps shear stress
   double restitution = 0.6;          // particle model: normal restitution, quartz sand
+
+  bool operator==(const LayerSpec&) const = default;
 };
 
 enum class FiringOrder { forward, reverse };
@@ -140,6 +165,8 @@ struct SourcesSpec {
   double first_fire_s = 0.0;
   FiringOrder order = FiringOrder::forward;  // forward: increasing x
   double T_k = 293.0;                        // charge temperature
+
+  bool operator==(const SourcesSpec&) const = default;
 };
 
 enum class DragLaw {
@@ -155,18 +182,24 @@ struct PhysicsSpec {
   DragLaw drag = DragLaw::seed;
   double gravity_m_s2 = 9.81;
   double added_mass_coefficient = 0.5;  // chi_m
+
+  bool operator==(const PhysicsSpec&) const = default;
 };
 
 struct Probe {
   std::string name;
   double x_m = 0.0;
   double y_m = 0.0;
+
+  bool operator==(const Probe&) const = default;
 };
 
 struct OutputSpec {
   bool fields = true;  // write VTK snapshots at every output time
   double probe_every_s = 2.0e-5;
   std::vector<Probe> probes;  // DIR/probes.csv: the cell that holds each point
+
+  bool operator==(const OutputSpec&) const = default;
 };
 
 struct Scene {
@@ -182,6 +215,8 @@ struct Scene {
   LayerSpec layer;
   SourcesSpec sources;
   PhysicsSpec physics;
+
+  bool operator==(const Scene&) const = default;
 };
 
 }  // namespace pinblast

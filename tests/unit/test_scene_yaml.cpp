@@ -3,9 +3,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
+#include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -27,102 +26,48 @@ std::string error_of(const std::string& text, const std::vector<std::string>& ov
   return kParsed;
 }
 
-// Bits, not ==, so that -0.0 against 0.0 or a last-digit difference counts as a difference.
-std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
-
-void expect_same(const std::optional<double>& a, const std::optional<double>& b) {
-  ASSERT_EQ(a.has_value(), b.has_value());
-  if (a) {
-    EXPECT_EQ(bits(*a), bits(*b));
-  }
-}
-
-void expect_same(const GasStateSpec& a, const GasStateSpec& b) {
-  expect_same(a.T_k, b.T_k);
-  expect_same(a.rho_kg_m3, b.rho_kg_m3);
-  EXPECT_EQ(bits(a.p_pa), bits(b.p_pa));
-  EXPECT_EQ(bits(a.u_m_s), bits(b.u_m_s));
-  EXPECT_EQ(bits(a.v_m_s), bits(b.v_m_s));
-}
-
-void expect_same(const BoundarySpec& a, const BoundarySpec& b) {
-  EXPECT_EQ(a.kind, b.kind);
-  expect_same(a.inflow_superficial_m_s, b.inflow_superficial_m_s);
-  EXPECT_EQ(bits(a.inflow_T_k), bits(b.inflow_T_k));
-  EXPECT_EQ(bits(a.inflow_ramp_s), bits(b.inflow_ramp_s));
-}
-
+// Whole scenes: the defaulted operator== compares every member, so none can be left out of the
+// comparison. It takes -0.0 for 0.0, so the emitted text (every key, shortest exact digits, sign
+// included) must match too: together a bitwise comparison of everything a scene file can say.
 void expect_same(const Scene& a, const Scene& b) {
-  EXPECT_EQ(a.model, b.model);
-  EXPECT_EQ(bits(a.domain.length_m), bits(b.domain.length_m));
-  EXPECT_EQ(bits(a.domain.height_m), bits(b.domain.height_m));
-  EXPECT_EQ(bits(a.domain.thickness_m), bits(b.domain.thickness_m));
-  EXPECT_EQ(a.grid.nx, b.grid.nx);
-  EXPECT_EQ(a.grid.ny, b.grid.ny);
-  EXPECT_EQ(bits(a.time.end_s), bits(b.time.end_s));
-  EXPECT_EQ(bits(a.time.courant), bits(b.time.courant));
-  EXPECT_EQ(bits(a.time.output_every_s), bits(b.time.output_every_s));
-  EXPECT_EQ(a.time.max_steps, b.time.max_steps);
-  EXPECT_EQ(bits(a.gas.gamma), bits(b.gas.gamma));
-  EXPECT_EQ(bits(a.gas.R_j_per_kg_k), bits(b.gas.R_j_per_kg_k));
-  EXPECT_EQ(bits(a.gas.mu_pa_s), bits(b.gas.mu_pa_s));
-  EXPECT_EQ(bits(a.gas.conductivity_w_per_m_k), bits(b.gas.conductivity_w_per_m_k));
-  expect_same(a.boundaries.left, b.boundaries.left);
-  expect_same(a.boundaries.right, b.boundaries.right);
-  expect_same(a.boundaries.bottom, b.boundaries.bottom);
-  expect_same(a.boundaries.top, b.boundaries.top);
-  expect_same(a.initial.gas, b.initial.gas);
-  ASSERT_EQ(a.initial.regions.size(), b.initial.regions.size());
-  for (std::size_t k = 0; k < a.initial.regions.size(); ++k) {
-    for (int c = 0; c < 4; ++c)
-      EXPECT_EQ(bits(a.initial.regions[k].box_m[c]), bits(b.initial.regions[k].box_m[c]));
-    ASSERT_EQ(a.initial.regions[k].gas.has_value(), b.initial.regions[k].gas.has_value());
-    if (a.initial.regions[k].gas) {
-      expect_same(*a.initial.regions[k].gas, *b.initial.regions[k].gas);
-    }
-    ASSERT_EQ(a.initial.regions[k].solid.has_value(), b.initial.regions[k].solid.has_value());
-    if (a.initial.regions[k].solid) {
-      EXPECT_EQ(bits(a.initial.regions[k].solid->alpha_solid),
-                bits(b.initial.regions[k].solid->alpha_solid));
-    }
-  }
-  const LayerSpec &la = a.layer, &lb = b.layer;
-  for (const double LayerSpec::*m :
-       {&LayerSpec::height_m, &LayerSpec::porosity, &LayerSpec::grain_diameter_m,
-        &LayerSpec::grain_density_kg_m3, &LayerSpec::young_modulus_pa, &LayerSpec::poisson_ratio,
-        &LayerSpec::grain_young_modulus_pa, &LayerSpec::grain_poisson_ratio,
-        &LayerSpec::thermal_expansion_per_k, &LayerSpec::specific_heat_j_per_kg_k,
-        &LayerSpec::conductivity_w_per_m_k, &LayerSpec::nusselt_solid, &LayerSpec::temperature_k,
-        &LayerSpec::friction_angle_deg, &LayerSpec::restitution})
-    EXPECT_EQ(bits(la.*m), bits(lb.*m));
-  ASSERT_EQ(a.sources.x_m.size(), b.sources.x_m.size());
-  for (std::size_t k = 0; k < a.sources.x_m.size(); ++k)
-    EXPECT_EQ(bits(a.sources.x_m[k]), bits(b.sources.x_m[k]));
-  EXPECT_EQ(bits(a.sources.pressure_pa), bits(b.sources.pressure_pa));
-  EXPECT_EQ(bits(a.sources.energy_j), bits(b.sources.energy_j));
-  EXPECT_EQ(bits(a.sources.delay_s), bits(b.sources.delay_s));
-  EXPECT_EQ(bits(a.sources.first_fire_s), bits(b.sources.first_fire_s));
-  EXPECT_EQ(a.sources.order, b.sources.order);
-  EXPECT_EQ(bits(a.sources.T_k), bits(b.sources.T_k));
-  EXPECT_EQ(a.physics.added_mass, b.physics.added_mass);
-  EXPECT_EQ(a.physics.heat_exchange, b.physics.heat_exchange);
-  EXPECT_EQ(a.physics.effective_stress, b.physics.effective_stress);
-  EXPECT_EQ(a.physics.drag, b.physics.drag);
-  EXPECT_EQ(bits(a.physics.gravity_m_s2), bits(b.physics.gravity_m_s2));
-  EXPECT_EQ(bits(a.physics.added_mass_coefficient), bits(b.physics.added_mass_coefficient));
-  EXPECT_EQ(a.numerics.face_interpolation, b.numerics.face_interpolation);
-  EXPECT_EQ(bits(a.numerics.viscosity_quadratic), bits(b.numerics.viscosity_quadratic));
-  EXPECT_EQ(bits(a.numerics.viscosity_linear), bits(b.numerics.viscosity_linear));
-  EXPECT_EQ(a.numerics.threads, b.numerics.threads);
-  EXPECT_EQ(a.output.fields, b.output.fields);
-  EXPECT_EQ(bits(a.output.probe_every_s), bits(b.output.probe_every_s));
-  ASSERT_EQ(a.output.probes.size(), b.output.probes.size());
-  for (std::size_t k = 0; k < a.output.probes.size(); ++k) {
-    EXPECT_EQ(a.output.probes[k].name, b.output.probes[k].name);
-    EXPECT_EQ(bits(a.output.probes[k].x_m), bits(b.output.probes[k].x_m));
-    EXPECT_EQ(bits(a.output.probes[k].y_m), bits(b.output.probes[k].y_m));
-  }
+  EXPECT_TRUE(a == b) << "the scenes differ; first:\n"
+                      << emit_scene(a) << "second:\n"
+                      << emit_scene(b);
+  EXPECT_EQ(emit_scene(a), emit_scene(b)) << "equal members, different signs of zero";
 }
+
+// The number of members of an aggregate: the most initialisers T{...} accepts.
+struct AnyValue {
+  template <class T>
+  operator T() const;  // never defined: only asked about in unevaluated contexts
+};
+template <class T, class... Given>
+consteval std::size_t member_count() {
+  if constexpr (requires { T{Given{}..., AnyValue{}}; })
+    return member_count<T, Given..., AnyValue>();
+  else
+    return sizeof...(Given);
+}
+
+// A new member fails here first: give it a non-default value in kFull and full_scene() (every key
+// read) and in emitted_scene_round_trips_exactly, then count it.
+static_assert(member_count<Scene>() == 12);
+static_assert(member_count<Domain>() == 3);
+static_assert(member_count<GridSpec>() == 2);
+static_assert(member_count<TimeSpec>() == 4);
+static_assert(member_count<GasProperties>() == 4);
+static_assert(member_count<Boundaries>() == 4);
+static_assert(member_count<BoundarySpec>() == 4);
+static_assert(member_count<Initial>() == 2);
+static_assert(member_count<GasStateSpec>() == 5);
+static_assert(member_count<Region>() == 3);
+static_assert(member_count<SolidStateSpec>() == 1);
+static_assert(member_count<Numerics>() == 6);
+static_assert(member_count<OutputSpec>() == 3);
+static_assert(member_count<Probe>() == 3);
+static_assert(member_count<LayerSpec>() == 15);
+static_assert(member_count<SourcesSpec>() == 7);
+static_assert(member_count<PhysicsSpec>() == 6);
 
 // A scene in which every key differs from its default.
 constexpr const char* kFull = R"(model: particles
@@ -139,7 +84,9 @@ initial:
       gas: {T_k: 600, p_pa: 5.0e5}
       solid: {alpha_solid: 0.5}
     - {box_m: [0.0, 0.0, 2.5, 0.17], solid: {alpha_solid: 0.65}}
-numerics: {face_interpolation: donor, viscosity_quadratic: 1.5, viscosity_linear: 0.2, threads: 4}
+numerics:
+  {face_interpolation: donor, viscosity_quadratic: 1.5, viscosity_linear: 0.2, viscosity_solid: 0.3,
+   stress_correction_solid: 0.5, threads: 4}
 layer:
   height_m: 0.17
   porosity: 0.35
@@ -193,95 +140,78 @@ TEST(SceneYaml, defaults_fill_missing_keys) {
   EXPECT_TRUE(s.output.probes.empty());
 }
 
+// kFull as a struct, written out member by member.
+Scene full_scene() {
+  Scene s;
+  s.model = Model::particles;
+  s.domain = {.length_m = 2.5, .height_m = 0.75, .thickness_m = 0.03};
+  s.grid = {.nx = 120, .ny = 40};
+  s.time = {.end_s = 0.5, .courant = 0.3, .output_every_s = 0.01, .max_steps = 1000};
+  s.gas = {.gamma = 1.3, .R_j_per_kg_k = 296.8, .mu_pa_s = 1.8e-5, .conductivity_w_per_m_k = 0.03};
+  s.boundaries.left = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
+  s.boundaries.right = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
+  // A distributor is a wall for the solid.
+  s.boundaries.bottom = {BoundaryKind::wall, 0.1, 310.0, 0.05};
+  s.boundaries.top = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
+  // rho_kg_m3 replaces the default T_k.
+  s.initial.gas = {std::nullopt, 1.2, 2.0e5, 3.0, -4.0};
+  s.initial.regions = {
+      {{0.0, 0.0, 0.5, 0.5}, GasStateSpec{std::nullopt, 1.0, 1.0, 0.5, 0.25}, std::nullopt},
+      {{0.1, 0.2, 0.3, 0.4},
+       GasStateSpec{600.0, std::nullopt, 5.0e5, 0.0, 0.0},
+       SolidStateSpec{0.5}},
+      {{0.0, 0.0, 2.5, 0.17}, std::nullopt, SolidStateSpec{0.65}}};
+  s.numerics = {.face_interpolation = FaceInterpolation::donor,
+                .viscosity_quadratic = 1.5,
+                .viscosity_linear = 0.2,
+                .viscosity_solid = 0.3,
+                .stress_correction_solid = 0.5,
+                .threads = 4};
+  s.layer = {.height_m = 0.17,
+             .porosity = 0.35,
+             .grain_diameter_m = 5.0e-4,
+             .grain_density_kg_m3 = 2500.0,
+             .young_modulus_pa = 2.0e7,
+             .poisson_ratio = 0.25,
+             .grain_young_modulus_pa = 7.0e10,
+             .grain_poisson_ratio = 0.2,
+             .thermal_expansion_per_k = 1.0e-5,
+             .specific_heat_j_per_kg_k = 830.0,
+             .conductivity_w_per_m_k = 2.5,
+             .nusselt_solid = 12.0,
+             .temperature_k = 300.0,
+             .friction_angle_deg = 33.0,
+             .restitution = 0.8};
+  s.sources = {.x_m = {0.425, 0.575},
+               .pressure_pa = 6.0e5,
+               .energy_j = 50.0,
+               .delay_s = 0.02,
+               .first_fire_s = 0.01,
+               .order = FiringOrder::reverse,
+               .T_k = 400.0};
+  s.physics = {.added_mass = false,
+               .heat_exchange = false,
+               .effective_stress = false,
+               .drag = DragLaw::ergun,
+               .gravity_m_s2 = 0.0,
+               .added_mass_coefficient = 0.25};
+  // The second probe sits on the domain's corner: allowed.
+  s.output = {.fields = false,
+              .probe_every_s = 1.0e-4,
+              .probes = {{"upstream", 1.24, 0.001}, {"Top-2_b", 2.5, 0.75}}};
+  return s;
+}
+
 TEST(SceneYaml, every_documented_key_is_read) {
-  const Scene s = parse_scene(kFull, "x.yaml");
-  EXPECT_EQ(s.model, Model::particles);
-  EXPECT_EQ(s.domain.length_m, 2.5);
-  EXPECT_EQ(s.domain.height_m, 0.75);
-  EXPECT_EQ(s.domain.thickness_m, 0.03);
-  EXPECT_EQ(s.grid.nx, 120);
-  EXPECT_EQ(s.grid.ny, 40);
-  EXPECT_EQ(s.time.end_s, 0.5);
-  EXPECT_EQ(s.time.courant, 0.3);
-  EXPECT_EQ(s.time.output_every_s, 0.01);
-  EXPECT_EQ(s.time.max_steps, 1000);
-  EXPECT_EQ(s.gas.gamma, 1.3);
-  EXPECT_EQ(s.gas.R_j_per_kg_k, 296.8);
-  EXPECT_EQ(s.gas.mu_pa_s, 1.8e-5);
-  EXPECT_EQ(s.gas.conductivity_w_per_m_k, 0.03);
-  EXPECT_EQ(s.boundaries.left.kind, BoundaryKind::wall);
-  EXPECT_EQ(s.boundaries.right.kind, BoundaryKind::wall);
-  EXPECT_FALSE(s.boundaries.left.inflow_superficial_m_s.has_value());
-  EXPECT_EQ(s.boundaries.bottom.kind, BoundaryKind::wall) << "a distributor: a wall for the solid";
-  EXPECT_EQ(s.boundaries.bottom.inflow_superficial_m_s, 0.1);
-  EXPECT_EQ(s.boundaries.bottom.inflow_T_k, 310.0);
-  EXPECT_EQ(s.boundaries.bottom.inflow_ramp_s, 0.05);
-  EXPECT_EQ(s.boundaries.top.kind, BoundaryKind::wall);
-  EXPECT_EQ(s.initial.gas.rho_kg_m3, 1.2);
-  EXPECT_FALSE(s.initial.gas.T_k.has_value()) << "rho_kg_m3 must replace the default T_k";
-  EXPECT_EQ(s.initial.gas.p_pa, 2.0e5);
-  EXPECT_EQ(s.initial.gas.u_m_s, 3.0);
-  EXPECT_EQ(s.initial.gas.v_m_s, -4.0);
-  ASSERT_EQ(s.initial.regions.size(), 3u);
-  EXPECT_EQ(s.initial.regions[0].box_m, (std::array<double, 4>{0.0, 0.0, 0.5, 0.5}));
-  EXPECT_FALSE(s.initial.regions[0].solid.has_value());
-  ASSERT_TRUE(s.initial.regions[0].gas.has_value());
-  EXPECT_EQ(s.initial.regions[0].gas->rho_kg_m3, 1.0);
-  EXPECT_EQ(s.initial.regions[0].gas->u_m_s, 0.5);
-  EXPECT_EQ(s.initial.regions[0].gas->v_m_s, 0.25);
-  EXPECT_EQ(s.initial.regions[0].gas->p_pa, 1.0);
-  EXPECT_EQ(s.initial.regions[1].box_m, (std::array<double, 4>{0.1, 0.2, 0.3, 0.4}));
-  ASSERT_TRUE(s.initial.regions[1].gas.has_value());
-  EXPECT_EQ(s.initial.regions[1].gas->T_k, 600.0);
-  EXPECT_FALSE(s.initial.regions[1].gas->rho_kg_m3.has_value());
-  EXPECT_EQ(s.initial.regions[1].gas->u_m_s, 0.0);
-  ASSERT_TRUE(s.initial.regions[1].solid.has_value());
-  EXPECT_EQ(s.initial.regions[1].solid->alpha_solid, 0.5);
-  EXPECT_EQ(s.initial.regions[2].box_m, (std::array<double, 4>{0.0, 0.0, 2.5, 0.17}));
-  EXPECT_FALSE(s.initial.regions[2].gas.has_value());
-  ASSERT_TRUE(s.initial.regions[2].solid.has_value());
-  EXPECT_EQ(s.initial.regions[2].solid->alpha_solid, 0.65);
-  EXPECT_EQ(s.numerics.face_interpolation, FaceInterpolation::donor);
-  EXPECT_EQ(s.numerics.viscosity_quadratic, 1.5);
-  EXPECT_EQ(s.numerics.viscosity_linear, 0.2);
-  EXPECT_EQ(s.numerics.threads, 4);
-  EXPECT_EQ(s.layer.height_m, 0.17);
-  EXPECT_EQ(s.layer.porosity, 0.35);
-  EXPECT_EQ(s.layer.grain_diameter_m, 5.0e-4);
-  EXPECT_EQ(s.layer.grain_density_kg_m3, 2500.0);
-  EXPECT_EQ(s.layer.young_modulus_pa, 2.0e7);
-  EXPECT_EQ(s.layer.poisson_ratio, 0.25);
-  EXPECT_EQ(s.layer.grain_young_modulus_pa, 7.0e10);
-  EXPECT_EQ(s.layer.grain_poisson_ratio, 0.2);
-  EXPECT_EQ(s.layer.thermal_expansion_per_k, 1.0e-5);
-  EXPECT_EQ(s.layer.specific_heat_j_per_kg_k, 830.0);
-  EXPECT_EQ(s.layer.conductivity_w_per_m_k, 2.5);
-  EXPECT_EQ(s.layer.nusselt_solid, 12.0);
-  EXPECT_EQ(s.layer.temperature_k, 300.0);
-  EXPECT_EQ(s.layer.friction_angle_deg, 33.0);
-  EXPECT_EQ(s.layer.restitution, 0.8);
-  EXPECT_EQ(s.sources.x_m, (std::vector<double>{0.425, 0.575}));
-  EXPECT_EQ(s.sources.pressure_pa, 6.0e5);
-  EXPECT_EQ(s.sources.energy_j, 50.0);
-  EXPECT_EQ(s.sources.delay_s, 0.02);
-  EXPECT_EQ(s.sources.first_fire_s, 0.01);
-  EXPECT_EQ(s.sources.order, FiringOrder::reverse);
-  EXPECT_EQ(s.sources.T_k, 400.0);
-  EXPECT_FALSE(s.physics.added_mass);
-  EXPECT_FALSE(s.physics.heat_exchange);
-  EXPECT_FALSE(s.physics.effective_stress);
-  EXPECT_EQ(s.physics.drag, DragLaw::ergun);
-  EXPECT_EQ(s.physics.gravity_m_s2, 0.0);
-  EXPECT_EQ(s.physics.added_mass_coefficient, 0.25);
-  EXPECT_FALSE(s.output.fields);
-  EXPECT_EQ(s.output.probe_every_s, 1.0e-4);
-  ASSERT_EQ(s.output.probes.size(), 2u);
-  EXPECT_EQ(s.output.probes[0].name, "upstream");
-  EXPECT_EQ(s.output.probes[0].x_m, 1.24);
-  EXPECT_EQ(s.output.probes[0].y_m, 0.001);
-  EXPECT_EQ(s.output.probes[1].name, "Top-2_b");
-  EXPECT_EQ(s.output.probes[1].x_m, 2.5);  // on the domain's edge: allowed
-  EXPECT_EQ(s.output.probes[1].y_m, 0.75);
+  const Scene expected = full_scene();
+  expect_same(parse_scene(kFull, "x.yaml"), expected);
+  // kFull must give every section something other than its default, or a key could go unread.
+  const Scene d;
+  EXPECT_FALSE(expected.domain == d.domain || expected.grid == d.grid || expected.time == d.time ||
+               expected.gas == d.gas || expected.boundaries == d.boundaries ||
+               expected.initial == d.initial || expected.numerics == d.numerics ||
+               expected.output == d.output || expected.layer == d.layer ||
+               expected.sources == d.sources || expected.physics == d.physics);
 }
 
 TEST(SceneYaml, every_model_name_is_accepted) {
@@ -888,6 +818,8 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
   s.numerics.face_interpolation = FaceInterpolation::donor;
   s.numerics.viscosity_quadratic = std::nextafter(10.0, 0.0);
   s.numerics.viscosity_linear = 1e-17;
+  s.numerics.viscosity_solid = 1.0 / 7.0;
+  s.numerics.stress_correction_solid = 0.0;
   s.numerics.threads = 3;
   s.output.fields = false;
   s.output.probe_every_s = 1e-7 / 3.0;
@@ -928,6 +860,8 @@ TEST(SceneYaml, emitted_scene_names_every_key) {
                           "face_interpolation: minmod",
                           "viscosity_quadratic: 0",
                           "viscosity_linear: 0",
+                          "viscosity_solid: 0.1",
+                          "stress_correction_solid: 1",
                           "threads: 1",
                           "fields: true",
                           "conductivity_w_per_m_k: 0.0257",
