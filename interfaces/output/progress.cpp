@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace pinblast {
 
@@ -18,11 +19,17 @@ constexpr long kMaxStride = 64;
 }  // namespace
 
 ProgressReporter::ProgressReporter(double end_time, std::FILE* stream, Clock::duration quiet_for)
+    : ProgressReporter(end_time, stream, quiet_for, Clock::now,
+                       stream != nullptr && ::isatty(::fileno(stream)) == 1) {}
+
+ProgressReporter::ProgressReporter(double end_time, std::FILE* stream, Clock::duration quiet_for,
+                                   Now now, bool terminal)
     : end_time_(end_time),
       stream_(stream),
-      enabled_(stream != nullptr && ::isatty(::fileno(stream)) == 1),
+      enabled_(stream != nullptr && terminal),
       quiet_for_(quiet_for),
-      start_(Clock::now()) {}
+      now_(std::move(now)),
+      start_(now_()) {}
 
 ProgressReporter::~ProgressReporter() { finish(); }
 
@@ -30,10 +37,11 @@ void ProgressReporter::on_step(double t, long /*step*/, double /*dt*/) {
   if (!enabled_) return;
   ++steps_;
   if (--countdown_ > 0) return;
-  const Clock::time_point now = Clock::now();
+  const Clock::time_point now = now_();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0.0 ? static_cast<double>(steps_) / elapsed : 0.0;
-  countdown_ = rate > 0.0 ? std::clamp(static_cast<long>(std::min(rate * kCheckInterval_s, 1e6)), 1L, kMaxStride)
+  countdown_ = rate > 0.0 ? std::clamp(static_cast<long>(std::min(rate * kCheckInterval_s, 1e6)),
+                                       1L, kMaxStride)
                           : kMaxStride;
   if (now - start_ <= quiet_for_) return;
   if (shown_ && now - last_report_ < kReportInterval) return;
@@ -59,7 +67,8 @@ void ProgressReporter::report(double t, Clock::time_point now) {
   }
 
   char line[128];
-  const int n = std::snprintf(line, sizeof line, "%5.1f %%  %.0f steps/s  ETA %s", 100.0 * fraction, rate, eta);
+  const int n = std::snprintf(line, sizeof line, "%5.1f %%  %.0f steps/s  ETA %s", 100.0 * fraction,
+                              rate, eta);
   const int len = std::clamp(n, 0, static_cast<int>(sizeof line) - 1);
   std::fprintf(stream_, "\r%s%*s", line, std::max(0, width_ - len), "");
   std::fflush(stream_);

@@ -1,7 +1,5 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <poll.h>
-#include <pty.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -16,10 +14,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "interfaces/output/progress.hpp"
 #include "interfaces/output/writers.hpp"
 
 namespace fs = std::filesystem;
@@ -471,89 +467,4 @@ TEST(OutputWriters, pvd_lists_every_snapshot_with_its_time) {
   EXPECT_EQ(names_in(dir.path() / "fields"),
             (std::set<std::string>{"000000.vtr", "000001.vtr", "000002.vtr", "run.pvd"}));
   EXPECT_EQ(names_in(dir.path()), (std::set<std::string>{"fields", "series.csv", "final.csv"}));
-}
-
-namespace {
-
-// Everything the far side of a pseudo-terminal has been sent, waiting briefly for it to arrive.
-std::string drain(int fd) {
-  std::string out;
-  char buf[1024];
-  pollfd p{fd, POLLIN, 0};
-  while (::poll(&p, 1, 200) > 0 && (p.revents & POLLIN) != 0) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n <= 0) break;
-    out.append(buf, static_cast<std::size_t>(n));
-  }
-  return out;
-}
-
-void run_steps(ProgressReporter& progress, int steps, double end_time) {
-  for (int k = 1; k <= steps; ++k) {
-    progress.on_step(end_time * k / (2.0 * steps), k, 1e-3);
-    if (k % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-}
-
-}  // namespace
-
-TEST(Progress, progress_is_quiet_off_a_terminal_and_early_in_a_run) {
-  std::FILE* file = std::tmpfile();
-  ASSERT_NE(file, nullptr);
-  {
-    ProgressReporter progress(1.0, file, std::chrono::seconds(0));
-    run_steps(progress, 1000, 1.0);
-    progress.finish();
-  }
-  EXPECT_EQ(std::ftell(file), 0L);
-  std::fclose(file);
-
-  int master = -1;
-  int slave = -1;
-  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0)
-    GTEST_SKIP() << "no pseudo-terminal";
-  std::FILE* tty = ::fdopen(slave, "w");
-  ASSERT_NE(tty, nullptr);
-  {
-    ProgressReporter progress(1.0, tty, std::chrono::hours(1));
-    run_steps(progress, 1000, 1.0);
-  }
-  std::fflush(tty);
-  EXPECT_EQ(drain(master), "");
-  std::fclose(tty);
-  ::close(master);
-}
-
-TEST(Progress, progress_rewrites_one_line_on_a_terminal) {
-  int master = -1;
-  int slave = -1;
-  if (::openpty(&master, &slave, nullptr, nullptr, nullptr) != 0)
-    GTEST_SKIP() << "no pseudo-terminal";
-  std::FILE* tty = ::fdopen(slave, "w");
-  ASSERT_NE(tty, nullptr);
-
-  ProgressReporter progress(2.0, tty, std::chrono::seconds(0));
-  std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  run_steps(progress, 1000, 2.0);
-  const std::string shown = drain(master);
-  progress.finish();
-  const std::string cleared = drain(master);
-  progress.on_step(1.9, 2000, 1e-3);  // nothing after finish()
-
-  ASSERT_FALSE(shown.empty());
-  EXPECT_EQ(shown[0], '\r');
-  EXPECT_EQ(shown.find('\n'), std::string::npos) << "the report must stay on one line";
-  EXPECT_NE(shown.find('%'), std::string::npos) << shown;
-  EXPECT_NE(shown.find("steps/s"), std::string::npos) << shown;
-  EXPECT_NE(shown.find("ETA"), std::string::npos) << shown;
-  // finish() blanks the line and leaves the cursor at its start for whatever is printed next.
-  ASSERT_GE(cleared.size(), 2U);
-  EXPECT_EQ(cleared.front(), '\r');
-  EXPECT_EQ(cleared.back(), '\r');
-  EXPECT_EQ(cleared.find_first_not_of(" \r"), std::string::npos) << cleared;
-  std::fflush(tty);
-  EXPECT_EQ(drain(master), "");
-
-  std::fclose(tty);
-  ::close(master);
 }
