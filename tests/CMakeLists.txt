@@ -29,6 +29,7 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(verification)
+add_subdirectory(regression)
 if(PINBLAST_BENCHMARKS)
   add_subdirectory(bench)
 endif()
