@@ -164,6 +164,10 @@ void expect_stored_answer(const std::string& name, const std::vector<std::string
               worst_key.c_str());
 }
 
+// The tray scenes: half the cells each way, the first 10 ms (the first charge fires at 0).
+const std::vector<std::string> kTray = {"grid.nx=40", "grid.ny=25", "time.end_s=0.01",
+                                        "time.output_every_s=0.01"};
+
 }  // namespace
 
 TEST(ShippedScenes, sod_final_state_matches_stored_answer) {
@@ -176,18 +180,15 @@ TEST(ShippedScenes, blast2d_final_state_matches_stored_answer) {
 }
 
 TEST(ShippedScenes, paper_fig2_final_state_matches_stored_answer) {
-  expect_stored_answer("paper-fig2",
-                       {"grid.nx=40", "grid.ny=25", "time.end_s=0.01", "time.output_every_s=0.01"});
+  expect_stored_answer("paper-fig2", kTray);
 }
 
 TEST(ShippedScenes, paper_fig5_final_state_matches_stored_answer) {
-  expect_stored_answer("paper-fig5",
-                       {"grid.nx=40", "grid.ny=25", "time.end_s=0.01", "time.output_every_s=0.01"});
+  expect_stored_answer("paper-fig5", kTray);
 }
 
 TEST(ShippedScenes, paper_fig5_particles_final_state_matches_stored_answer) {
-  expect_stored_answer("paper-fig5-particles",
-                       {"grid.nx=40", "grid.ny=25", "time.end_s=0.01", "time.output_every_s=0.01"});
+  expect_stored_answer("paper-fig5-particles", kTray);
 }
 
 TEST(ShippedScenes, every_shipped_scene_has_a_stored_answer) {
