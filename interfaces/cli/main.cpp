@@ -100,11 +100,6 @@ int cmd_run(const std::vector<std::string>& args) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
   }
-  if (scene.model == Model::reduced) {
-    std::cerr << scene_path
-              << ": model: not available in this build (allowed: gas, continuum, particles)\n";
-    return kExitBadInput;
-  }
   if (out_dir.empty()) out_dir = (fs::path("out") / fs::path(scene_path).stem()).string();
 
   try {
@@ -123,6 +118,11 @@ int cmd_run(const std::vector<std::string>& args) {
                    f.t, f.step, f.i, f.j, f.field.c_str(), f.value, sum.t, out_dir.c_str());
       return kExitNumerical;
     }
+    if (sum.t < scene.time.end_s)
+      std::fprintf(
+          stderr,
+          "pinblast: time.max_steps = %ld reached at t = %.9g s, before time.end_s = %.9g s\n",
+          scene.time.max_steps, sum.t, scene.time.end_s);
     std::fprintf(stderr, "pinblast: %ld steps to t = %.6g s in %.3f s (%.3g cell-updates/s) -> %s\n",
                  sum.steps, sum.t, sum.wall_s,
                  sum.wall_s > 0 ? static_cast<double>(sum.steps) * sum.cells / sum.wall_s : 0.0,

@@ -16,8 +16,10 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -41,8 +43,9 @@ std::string one_line(std::string s) {
 }  // namespace
 
 SceneError::SceneError(std::string file, int line, int column, std::string key, std::string message)
-    : std::runtime_error(one_line(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                                  ": " + key + ": " + message)),
+    : std::runtime_error(one_line(
+          file + (line > 0 ? ":" + std::to_string(line) + ":" + std::to_string(column) : "") +
+          ": " + key + ": " + message)),
       file_(std::move(file)),
       line_(line),
       column_(column),
@@ -52,11 +55,12 @@ namespace {
 
 // --- the document tree -------------------------------------------------------------------------
 
-// Values given on the command line have no file position worth pointing at.
-constexpr std::string_view kSetFile = "--set";
+// A value given on the command line is placed by the override itself, "--set grid.nx=0": it has
+// no line or column.
+std::string set_name(std::string_view arg);
 
 struct Pos {
-  std::string_view file;  // outlives the tree: the caller's name or kSetFile
+  std::string_view file;  // outlives the tree: the caller's name or a set_name()
   int line = 0;           // 1-based; 0 when unknown
   int column = 0;
 };
@@ -307,10 +311,9 @@ constexpr std::string_view kDistributorText =
 template <class E>
 using Names = std::pair<std::string_view, E>;
 
-constexpr Names<Model> kModels[] = {{"gas", Model::gas},
-                                    {"continuum", Model::continuum},
-                                    {"particles", Model::particles},
-                                    {"reduced", Model::reduced}};
+// The models run_scene runs: the one list of them (Model::reduced joins when it exists).
+constexpr Names<Model> kModels[] = {
+    {"gas", Model::gas}, {"continuum", Model::continuum}, {"particles", Model::particles}};
 constexpr Names<BoundaryKind> kBoundaryKinds[] = {{"wall", BoundaryKind::wall},
                                                   {"outflow", BoundaryKind::outflow}};
 constexpr Names<FaceInterpolation> kFaceInterpolations[] = {{"donor", FaceInterpolation::donor},
@@ -527,6 +530,16 @@ void describe(V& v, Scene& s) {
       return "a probe outside the domain: " + outside(up, "[0, domain.height_m]", p.y_m);
     });
   }
+  // Checked last, so that a value wrong for every model is reported as such first.
+  // The gas model has no granular material: a layer, sources or probes would go unseen.
+  const bool gas = s.model == Model::gas;
+  const auto ignored = [](std::string_view what) {
+    return "the gas model has no " + std::string(what) +
+           "; it would be ignored (set model: continuum or particles, or remove it)";
+  };
+  v.require("layer.height_m", !gas || s.layer.height_m == 0, [&] { return ignored("layer"); });
+  v.require("sources.x_m", !gas || s.sources.x_m.empty(), [&] { return ignored("sources"); });
+  v.require("output.probes", !gas || s.output.probes.empty(), [&] { return ignored("probes"); });
 }
 
 // --- visitors ----------------------------------------------------------------------------------
@@ -920,18 +933,20 @@ struct Segment {
 };
 
 template <class T, class... Args>
-void check_path(T& obj, std::span<const Segment> rest, const std::string& path, Args... args);
+void check_path(const Pos& set_at, T& obj, std::span<const Segment> rest, const std::string& path,
+                Args... args);
 
 // Walks a --set path through the schema, so a typo is reported against the keys that exist rather
 // than silently creating a key that the reader would then reject at no useful position.
 struct PathCheck : Visitor {
+  Pos set_at;                     // the override, for messages
   std::span<const Segment> rest;  // rest[0] names a key of this mapping
   const std::string& path;
   std::vector<std::string_view> seen;
   bool found = false;
 
-  PathCheck(std::span<const Segment> remaining, const std::string& mapping_path)
-      : rest(remaining), path(mapping_path) {}
+  PathCheck(const Pos& set, std::span<const Segment> remaining, const std::string& mapping_path)
+      : set_at(set), rest(remaining), path(mapping_path) {}
 
   bool matches(const char* name) {
     seen.emplace_back(name);
@@ -953,13 +968,13 @@ struct PathCheck : Visitor {
       if (one_index) return;  // past the end: apply() says how long the list is
     if constexpr (std::is_same_v<Rule, Side>) {
       if (!rule.distributor)
-        fail({kSetFile}, here,
+        fail(set_at, here,
              "is wall or outflow; only the bottom takes " + std::string(kDistributorText));
-      if (after[0].is_index()) fail({kSetFile}, here, "is a value or a mapping, not a list");
-      check_path(member, after, here, kDistributor);
+      if (after[0].is_index()) fail(set_at, here, "is a value or a mapping, not a list");
+      check_path(set_at, member, after, here, kDistributor);
       return;
     }
-    fail({kSetFile}, here, "is a single value; nothing can be set inside it");
+    fail(set_at, here, "is a single value; nothing can be set inside it");
   }
 
   template <class T, class... Args>
@@ -969,29 +984,31 @@ struct PathCheck : Visitor {
     std::string here = at_key(path, name);
     if constexpr (is_vector<T>) {
       if (after.empty()) return;
-      if (!after[0].is_index()) fail({kSetFile}, here, "is a list; pick an item with [k]");
+      if (!after[0].is_index()) fail(set_at, here, "is a list; pick an item with [k]");
       here = at_item(here, after[0].index);
       after = after.subspan(1);
     }
     if (after.empty()) return;
-    if (after[0].is_index()) fail({kSetFile}, here, "is a mapping, not a list");
+    if (after[0].is_index()) fail(set_at, here, "is a mapping, not a list");
     if constexpr (is_optional<T> || is_vector<T>) {
       typename T::value_type scratch{};
-      check_path(scratch, after, here, args...);
+      check_path(set_at, scratch, after, here, args...);
     } else {
-      check_path(member, after, here, args...);
+      check_path(set_at, member, after, here, args...);
     }
   }
 };
 
 template <class T, class... Args>
-void check_path(T& obj, std::span<const Segment> rest, const std::string& path, Args... args) {
-  PathCheck c(rest, path);
+void check_path(const Pos& set_at, T& obj, std::span<const Segment> rest, const std::string& path,
+                Args... args) {
+  PathCheck c(set_at, rest, path);
   describe(c, obj, args...);
-  if (!c.found) fail({kSetFile}, at_key(path, rest[0].key), unknown_key(rest[0].key, c.seen));
+  if (!c.found) fail(set_at, at_key(path, rest[0].key), unknown_key(rest[0].key, c.seen));
 }
 
 struct Override {
+  Pos at;  // the override itself: set_name(arg)
   std::string path_text;
   std::vector<Segment> path;
   Tree value;
@@ -1003,12 +1020,12 @@ std::string trimmed(std::string_view s) {
   return std::string(s.substr(first, s.find_last_not_of(" \t") - first + 1));
 }
 
-std::vector<Segment> parse_path(const std::string& text) {
+std::vector<Segment> parse_path(const std::string& text, const Pos& set_at) {
   const auto is_name_char = [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   };
   const auto bad = [&] {
-    fail({kSetFile}, text.empty() ? "(override)" : text,
+    fail(set_at, text.empty() ? "(override)" : text,
          "not a key path (expected e.g. grid.nx or initial.regions[0].box_m)");
   };
   std::vector<Segment> segments;
@@ -1033,26 +1050,31 @@ std::vector<Segment> parse_path(const std::string& text) {
   }
 }
 
-Override parse_override(const std::string& arg) {
+std::string set_name(std::string_view arg) { return "--set " + trimmed(arg); }
+
+// `name` is set_name(arg), kept alive by the caller.
+Override parse_override(const std::string& arg, std::string_view name) {
+  const Pos set_at{name};
   const auto eq = arg.find('=');
   if (eq == std::string::npos)
-    fail({kSetFile}, trimmed(arg).empty() ? "(override)" : trimmed(arg),
+    fail(set_at, trimmed(arg).empty() ? "(override)" : trimmed(arg),
          "an override must be key.path=value (got no '=')");
   Override o;
+  o.at = set_at;
   o.path_text = trimmed(std::string_view(arg).substr(0, eq));
-  o.path = parse_path(o.path_text);
+  o.path = parse_path(o.path_text, set_at);
   try {
-    o.value = TreeBuilder{kSetFile, false}.build(YAML::Load(arg.substr(eq + 1)), o.path_text,
-                                                 static_cast<int>(o.path.size()));
+    o.value = TreeBuilder{name, false}.build(YAML::Load(arg.substr(eq + 1)), o.path_text,
+                                             static_cast<int>(o.path.size()));
   } catch (const YAML::Exception& e) {
-    fail({kSetFile}, o.path_text, "the value is not valid YAML: " + e.msg);
+    fail(set_at, o.path_text, "the value is not valid YAML: " + e.msg);
   }
   return o;
 }
 
 // Splices the value into the tree, creating the mappings and list items the file left out.
 void apply(Tree& root, Override o) {
-  const Pos set_at{kSetFile};
+  const Pos set_at = o.at;
   Tree* node = &root;
   std::string here;
   for (const Segment& s : o.path) {
@@ -1090,10 +1112,14 @@ void apply(Tree& root, Override o) {
 Scene parse_scene(const std::string& yaml_text, const std::string& name,
                   const std::vector<std::string>& overrides) {
   Tree root = parse_tree(yaml_text, name);
+  // Each override's own text names it in messages; the names outlive the tree.
+  std::vector<std::string> set_names;
+  set_names.reserve(overrides.size());
   for (const std::string& arg : overrides) {
-    Override o = parse_override(arg);
+    const std::string& set = set_names.emplace_back(set_name(arg));
+    Override o = parse_override(arg, set);
     Scene schema;
-    check_path(schema, o.path, "");
+    check_path(o.at, schema, o.path, "");
     apply(root, std::move(o));
   }
   Scene scene;
@@ -1101,14 +1127,38 @@ Scene parse_scene(const std::string& yaml_text, const std::string& name,
   return scene;
 }
 
+namespace {
+
+// No document, or one that is null: empty, or only comments.
+bool holds_no_document(const std::string& text) {
+  try {
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    return docs.empty() || (docs.size() == 1 && docs[0].IsNull());
+  } catch (const YAML::Exception&) {
+    return false;  // parse_scene reports it with its position
+  }
+}
+
+}  // namespace
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(path, 0, 0, "(file)", "cannot open file: it is a directory");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path, ec))
-    throw SceneError(path, 0, 0, "(file)", "cannot open file");
+  if (!in)
+    throw SceneError(
+        path, 0, 0, "(file)",
+        std::string("cannot open file: ") + (errno != 0 ? std::strerror(errno) : "reason unknown"));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw SceneError(path, 0, 0, "(file)", "cannot read file");
+  // parse_scene takes empty text for the default scene; a file that says nothing is a mistake.
+  if (holds_no_document(text.str()))
+    throw SceneError(path, 0, 0, "(document)",
+                     "the file is empty or only comments (a scene gives at least its model, e.g. "
+                     "model: gas)");
   return parse_scene(text.str(), path, overrides);
 }
 

@@ -9,8 +9,9 @@
 
 namespace pinblast {
 
-// Bad input. what() is one line: "FILE:LINE:COL: key.path: what is wrong (allowed range)".
-// line/column are 1-based; 0 when unknown (e.g. a missing file).
+// Bad input. what() is one line: "FILE:LINE:COL: key.path: what is wrong (allowed range)", or
+// "FILE: key.path: ..." where there is no position: a missing file, or a value from an override,
+// whose FILE is the override itself ("--set grid.nx=0"). line/column are 1-based; 0 when unknown.
 class SceneError : public std::runtime_error {
  public:
   SceneError(std::string file, int line, int column, std::string key, std::string message);
@@ -35,8 +36,8 @@ Scene parse_scene(const std::string& yaml_text, const std::string& name,
                   const std::vector<std::string>& overrides = {});
 
 // The resolved scene as YAML: every key, defaults filled in. parse_scene(emit_scene(s)) == s for
-// every scene parse_scene can return (so e.g. a boundary's inflow_T_k counts only with a distributor,
-// which only the bottom takes, and whose kind is wall).
+// every scene parse_scene can return (so e.g. a boundary's inflow_T_k counts only with a
+// distributor, which only the bottom takes, and whose kind is wall).
 std::string emit_scene(const Scene& scene);
 
 }  // namespace pinblast

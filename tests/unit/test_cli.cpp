@@ -24,7 +24,8 @@ struct Result {
 // Runs `pinblast ARGS`, capturing stderr; the exit code as the shell sees it.
 Result run_cli(const std::string& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(PINBLAST_CLI) + " " + args + " > /dev/null 2> " + err.string();
+  const std::string cmd =
+      std::string(PINBLAST_CLI) + " " + args + " > /dev/null 2> " + err.string();
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -71,7 +72,8 @@ TEST_F(Cli, run_writes_every_output_and_exits_zero) {
   const fs::path out = dir_ / "out";
   const Result r = run_cli("run " + scene.string() + " --out " + out.string(), dir_);
   EXPECT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"scene.yaml", "series.csv", "final.csv", "fields/run.pvd", "fields/000000.vtr"}) {
+  for (const char* f :
+       {"scene.yaml", "series.csv", "final.csv", "fields/run.pvd", "fields/000000.vtr"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // The resolved scene reruns to the same scene.
@@ -87,6 +89,48 @@ TEST_F(Cli, bad_input_exits_two_with_file_line_and_key) {
   EXPECT_EQ(run_cli("run " + (dir_ / "missing.yaml").string(), dir_).code, 2);
   EXPECT_EQ(run_cli("run " + scene.string() + " --set grid.nx=0", dir_).code, 2);
   EXPECT_EQ(run_cli("frobnicate", dir_).code, 2);
+}
+
+TEST_F(Cli, silent_surprises_are_refused_with_the_reason) {
+  const fs::path missing = dir_ / "missing.yaml";
+  Result r = run_cli("run " + missing.string(), dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, missing.string() + ": (file): cannot open file: No such file or directory\n");
+
+  const fs::path empty = write("empty.yaml", "# nothing yet\n");
+  r = run_cli("run " + empty.string() + " --out " + (dir_ / "out").string(), dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(empty.string() + ": (document): the file is empty"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "an empty scene ran";
+
+  const fs::path sod = write("sod.yaml", kSmallSod);
+  r = run_cli("run " + sod.string() + " --set grid.nx=20 --set time.courant=0", dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("--set time.courant=0: time.courant: must be a number in (0, 10]", 0), 0u)
+      << r.err;
+
+  r = run_cli("run " + sod.string() + " --set layer.height_m=0.005", dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("layer.height_m: the gas model has no layer"), std::string::npos) << r.err;
+
+  r = run_cli("run " + sod.string() + " --set model=reduced", dir_);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("model: must be one of gas, continuum, particles (got reduced)"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST_F(Cli, max_steps_before_end_is_reported) {
+  const fs::path sod = write("sod.yaml", kSmallSod);
+  const fs::path out = dir_ / "out";
+  Result r = run_cli("run " + sod.string() + " --set time.max_steps=5 --out " + out.string(), dir_);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("pinblast: time.max_steps = 5 reached at t = "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("before time.end_s = 0.05 s"), std::string::npos) << r.err;
+  r = run_cli("run " + sod.string() + " --out " + out.string(), dir_);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("time.max_steps ="), std::string::npos) << r.err;
 }
 
 TEST_F(Cli, numerical_failure_exits_three_and_keeps_the_last_good_state) {

@@ -218,7 +218,9 @@ TEST(SceneYaml, every_model_name_is_accepted) {
   EXPECT_EQ(parse_scene("model: gas\n", "x.yaml").model, Model::gas);
   EXPECT_EQ(parse_scene("model: continuum\n", "x.yaml").model, Model::continuum);
   EXPECT_EQ(parse_scene("model: particles\n", "x.yaml").model, Model::particles);
-  EXPECT_EQ(parse_scene("model: reduced\n", "x.yaml").model, Model::reduced);
+  // The one list of models: the loader accepts only what run_scene runs.
+  EXPECT_EQ(error_of("model: reduced\n"),
+            "x.yaml:1:8: model: must be one of gas, continuum, particles (got reduced)");
 }
 
 TEST(SceneYaml, unknown_key_names_nearest_valid_key) {
@@ -303,7 +305,7 @@ TEST(SceneYaml, non_number_is_rejected) {
   EXPECT_EQ(error_of("boundaries: {left: open}\n"),
             "x.yaml:1:20: boundaries.left: must be one of wall, outflow (got open)");
   EXPECT_EQ(error_of("model: plasma\n"),
-            "x.yaml:1:8: model: must be one of gas, continuum, particles, reduced (got plasma)");
+            "x.yaml:1:8: model: must be one of gas, continuum, particles (got plasma)");
 }
 
 TEST(SceneYaml, every_number_must_be_finite) {
@@ -445,7 +447,9 @@ TEST(SceneYaml, each_range_is_enforced_at_its_bounds) {
        "physics.added_mass_coefficient: must be a number in [0, 1] (got 1.5)"},
       {"output: {probe_every_s: 0}", "output.probe_every_s: must be a finite number > 0 (got 0)"},
       {"output: {probes: []}", ""},
-      {"output: {probes: [{name: a, x_m: 0, y_m: 0}, {name: b, x_m: 1, y_m: 0.5}]}", ""},
+      {"model: continuum\noutput: {probes: [{name: a, x_m: 0, y_m: 0}, {name: b, x_m: 1, y_m: "
+       "0.5}]}",
+       ""},
       {"output: {probes: [{name: a, x_m: 0}]}", "output.probes[0].y_m: required key is missing"},
       {"output: {probes: [{x_m: 0, y_m: 0}]}", "output.probes[0].name: required key is missing"},
   };
@@ -519,13 +523,16 @@ TEST(SceneYaml, distributor_only_at_the_bottom) {
 
   // Overrides: the same rule, and a distributor can be made, changed or removed.
   EXPECT_EQ(error_of("", {"boundaries.left.T_k=300"}),
-            "--set:0:0: boundaries.left: is wall or outflow; " + only_bottom);
+            "--set boundaries.left.T_k=300: boundaries.left: is wall or outflow; " + only_bottom);
   EXPECT_EQ(error_of("", {"boundaries.right={inflow_superficial_m_s: 0.1}"}),
-            "--set:0:0: boundaries.right: " + kinds + " (got a mapping); " + only_bottom);
+            "--set boundaries.right={inflow_superficial_m_s: 0.1}: boundaries.right: " + kinds +
+                " (got a mapping); " + only_bottom);
   EXPECT_EQ(error_of("", {"boundaries.bottom.T_k=300"}),
-            "--set:0:0: boundaries.bottom.inflow_superficial_m_s: required key is missing");
+            "--set boundaries.bottom.T_k=300: boundaries.bottom.inflow_superficial_m_s: required "
+            "key is missing");
   EXPECT_EQ(error_of("", {"boundaries.bottom.inflow_superficial=1"}),
-            "--set:0:0: boundaries.bottom.inflow_superficial: unknown key; did you mean "
+            "--set boundaries.bottom.inflow_superficial=1: boundaries.bottom.inflow_superficial: "
+            "unknown key; did you mean "
             "'inflow_superficial_m_s'?");
   EXPECT_EQ(parse_scene("", "x.yaml", {"boundaries.bottom.inflow_superficial_m_s=0.2"})
                 .boundaries.bottom.inflow_superficial_m_s,
@@ -545,7 +552,7 @@ TEST(SceneYaml, layer_taller_than_domain_is_rejected) {
   EXPECT_EQ(error_of("layer: {height_m: 0.6}\n"),
             "x.yaml:1:19: layer.height_m: must be a number in [0, 0.5) = [0, domain.height_m) "
             "(got 0.6)");
-  EXPECT_EQ(error_of("layer: {height_m: 0.49}\n"), kParsed);
+  EXPECT_EQ(error_of("model: continuum\nlayer: {height_m: 0.49}\n"), kParsed);
   EXPECT_EQ(error_of("layer: {height_m: 0}\n"), kParsed);
 }
 
@@ -567,7 +574,8 @@ TEST(SceneYaml, source_outside_tray_is_rejected) {
             "x.yaml:2:17: sources.x_m[0]: " + tray + " (got 0)");
   EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources: {x_m: [-0.1]}\n"),
             "x.yaml:2:17: sources.x_m[0]: " + tray + " (got -0.1)");
-  EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources: {x_m: [1e-9, 0.999]}\n"), kParsed);
+  EXPECT_EQ(error_of("model: particles\nlayer: {height_m: 0.1}\nsources: {x_m: [1e-9, 0.999]}\n"),
+            kParsed);
 }
 
 TEST(SceneYaml, sources_need_a_layer) {
@@ -612,13 +620,15 @@ TEST(SceneYaml, probe_name_must_be_a_plain_name) {
             "x.yaml:1:26: output.probes[0].name: " + rule + " (got a/b)");
   EXPECT_EQ(error_of("output: {probes: [{name: [a], x_m: 0, y_m: 0}]}\n"),
             "x.yaml:1:26: output.probes[0].name: " + rule + " (got a list of 1 items)");
-  EXPECT_EQ(parse_scene("output: {probes: [{name: \"42\", x_m: 0, y_m: 0}]}\n", "x.yaml")
+  EXPECT_EQ(parse_scene("output: {probes: [{name: \"42\", x_m: 0, y_m: 0}]}\nmodel: continuum\n",
+                        "x.yaml")
                 .output.probes[0]
                 .name,
             "42");
 }
 
-constexpr const char* kProbes = R"(output:
+constexpr const char* kProbes = R"(model: continuum
+output:
   probes:
     - {name: upstream, x_m: 0.1, y_m: 0.1}
     - {name: downstream, x_m: 0.2, y_m: 0.1}
@@ -626,13 +636,14 @@ constexpr const char* kProbes = R"(output:
 
 TEST(SceneYaml, duplicate_probe_name_is_rejected) {
   EXPECT_EQ(error_of(std::string(kProbes) + "    - {name: upstream, x_m: 0.3, y_m: 0.1}\n"),
-            "x.yaml:5:14: output.probes[2].name: duplicate name (first given at "
-            "output.probes[0].name, line 3, column 14)");
+            "x.yaml:6:14: output.probes[2].name: duplicate name (first given at "
+            "output.probes[0].name, line 4, column 14)");
   EXPECT_EQ(error_of(kProbes, {"output.probes[2]={name: downstream, x_m: 0.5, y_m: 0.1}"}),
-            "--set:0:0: output.probes[2].name: duplicate name (first given at "
-            "output.probes[1].name, line 4, column 14)");
+            "--set output.probes[2]={name: downstream, x_m: 0.5, y_m: 0.1}: output.probes[2].name: "
+            "duplicate name (first given at "
+            "output.probes[1].name, line 5, column 14)");
   EXPECT_EQ(error_of(kProbes, {"output.probes[0].name=downstream"}),
-            "x.yaml:4:14: output.probes[1].name: duplicate name (first given at "
+            "x.yaml:5:14: output.probes[1].name: duplicate name (first given at "
             "output.probes[0].name)");
   EXPECT_EQ(error_of(kProbes, {"output.probes[0].name=Upstream"}), kParsed);  // case matters
 }
@@ -644,6 +655,7 @@ sources: {x_m: [0.425, 0.575]}
 output:
   probes:
     - {name: upstream, x_m: 1.24, y_m: 0.001}
+model: continuum
 )";
 
 TEST(SceneYaml, override_reruns_cross_checks) {
@@ -667,16 +679,20 @@ TEST(SceneYaml, override_reruns_cross_checks) {
   EXPECT_EQ(error_of(kPlaced, {"layer.height_m=0", "sources.x_m=[]"}), kParsed);
   // The value given on the command line is the one out of place.
   EXPECT_EQ(error_of(kPlaced, {"layer.height_m=0.6"}),
-            "--set:0:0: layer.height_m: must be a number in [0, 0.5) = [0, domain.height_m) "
+            "--set layer.height_m=0.6: layer.height_m: must be a number in [0, 0.5) = [0, "
+            "domain.height_m) "
             "(got 0.6)");
   EXPECT_EQ(error_of(kPlaced, {"sources.x_m[2]=1.5"}),
-            "--set:0:0: sources.x_m[2]: a source outside the tray: must be a number in (0, 1.5) "
+            "--set sources.x_m[2]=1.5: sources.x_m[2]: a source outside the tray: must be a number "
+            "in (0, 1.5) "
             "= (0, domain.length_m) (got 1.5)");
-  EXPECT_EQ(error_of(kPlaced, {"sources.x_m[5]=1"}),
-            "--set:0:0: sources.x_m[5]: no such item (the list has 2; [2] appends one)");
+  EXPECT_EQ(
+      error_of(kPlaced, {"sources.x_m[5]=1"}),
+      "--set sources.x_m[5]=1: sources.x_m[5]: no such item (the list has 2; [2] appends one)");
   EXPECT_EQ(error_of(kPlaced, {"output.probes[0].y_m=0.5"}), kParsed);  // on the top edge
   EXPECT_EQ(error_of(kPlaced, {"output.probes[0].y_m=0.51"}),
-            "--set:0:0: output.probes[0].y_m: a probe outside the domain: must be a number in "
+            "--set output.probes[0].y_m=0.51: output.probes[0].y_m: a probe outside the domain: "
+            "must be a number in "
             "[0, 0.5] = [0, domain.height_m] (got 0.51)");
   const Scene s = parse_scene(kPlaced, "x.yaml", {"sources.x_m[1]=0.6", "sources.x_m[2]=0.7"});
   EXPECT_EQ(s.sources.x_m, (std::vector<double>{0.425, 0.6, 0.7}));
@@ -724,43 +740,49 @@ TEST(SceneYaml, override_applies_with_same_validation) {
   EXPECT_EQ(t.initial.regions[0].gas->rho_kg_m3, 2.0);
 
   EXPECT_EQ(error_of(kFull, {"grid.nx=0"}),
-            "--set:0:0: grid.nx: must be an integer in [1, 100000] (got 0)");
+            "--set grid.nx=0: grid.nx: must be an integer in [1, 100000] (got 0)");
   EXPECT_EQ(error_of(kFull, {"grid.nx=fast"}),
-            "--set:0:0: grid.nx: must be an integer in [1, 100000] (got fast)");
+            "--set grid.nx=fast: grid.nx: must be an integer in [1, 100000] (got fast)");
   EXPECT_EQ(
       error_of(kFull, {"grid.nx=100000", "grid.ny=100000"}),
       "x.yaml:3:7: grid: too many cells: nx * ny = 10000000000 (allowed: nx * ny <= 50000000)");
   EXPECT_EQ(error_of(kFull, {"initial.gas.T_k=300"}),
-            "--set:0:0: initial.gas: give T_k or rho_kg_m3, not both");
+            "--set initial.gas.T_k=300: initial.gas: give T_k or rho_kg_m3, not both");
   EXPECT_EQ(error_of(kFull, {"grid={nx: 4, nq: 5}"}),
-            "--set:0:0: grid.nq: unknown key; did you mean 'nx'?");
+            "--set grid={nx: 4, nq: 5}: grid.nq: unknown key; did you mean 'nx'?");
 }
 
 TEST(SceneYaml, override_of_unknown_key_is_rejected) {
-  EXPECT_EQ(error_of("", {"grid.nxx=4"}), "--set:0:0: grid.nxx: unknown key; did you mean 'nx'?");
-  EXPECT_EQ(error_of("", {"gird.nx=4"}), "--set:0:0: gird: unknown key; did you mean 'grid'?");
+  EXPECT_EQ(error_of("", {"grid.nxx=4"}),
+            "--set grid.nxx=4: grid.nxx: unknown key; did you mean 'nx'?");
+  EXPECT_EQ(error_of("", {"gird.nx=4"}),
+            "--set gird.nx=4: gird: unknown key; did you mean 'grid'?");
   EXPECT_EQ(error_of("", {"initial.regions[0].gass.p_pa=4"}),
-            "--set:0:0: initial.regions[0].gass: unknown key; did you mean 'gas'?");
+            "--set initial.regions[0].gass.p_pa=4: initial.regions[0].gass: unknown key; did you "
+            "mean 'gas'?");
   EXPECT_EQ(error_of("", {"grid.nx"}),
-            "--set:0:0: grid.nx: an override must be key.path=value (got no '=')");
+            "--set grid.nx: grid.nx: an override must be key.path=value (got no '=')");
   EXPECT_EQ(error_of("", {"grid..nx=4"}),
-            "--set:0:0: grid..nx: not a key path (expected e.g. grid.nx or "
+            "--set grid..nx=4: grid..nx: not a key path (expected e.g. grid.nx or "
             "initial.regions[0].box_m)");
   EXPECT_EQ(error_of("", {"grid.nx.value=4"}),
-            "--set:0:0: grid.nx: is a single value; nothing can be set inside it");
-  EXPECT_EQ(error_of("", {"sources.x_m.first=4"}),
-            "--set:0:0: sources.x_m: is a single value; nothing can be set inside it");
-  EXPECT_EQ(error_of("", {"layer.heigth_m=0.1"}),
-            "--set:0:0: layer.heigth_m: unknown key; did you mean 'height_m'?");
-  EXPECT_EQ(error_of("", {"output.probes[0].nmae=a"}),
-            "--set:0:0: output.probes[0].nmae: unknown key; did you mean 'name'?");
-  EXPECT_EQ(error_of("", {"initial.regions.gas=4"}),
-            "--set:0:0: initial.regions: is a list; pick an item with [k]");
-  EXPECT_EQ(error_of("", {"initial.regions[1].box_m=[0, 0, 1, 1]"}),
-            "--set:0:0: initial.regions[1]: no such item (the list has 0; [0] appends one)");
+            "--set grid.nx.value=4: grid.nx: is a single value; nothing can be set inside it");
   EXPECT_EQ(
-      error_of("", {"grid.nx=[1"}).rfind("--set:0:0: grid.nx: the value is not valid YAML: ", 0),
-      0u);
+      error_of("", {"sources.x_m.first=4"}),
+      "--set sources.x_m.first=4: sources.x_m: is a single value; nothing can be set inside it");
+  EXPECT_EQ(error_of("", {"layer.heigth_m=0.1"}),
+            "--set layer.heigth_m=0.1: layer.heigth_m: unknown key; did you mean 'height_m'?");
+  EXPECT_EQ(
+      error_of("", {"output.probes[0].nmae=a"}),
+      "--set output.probes[0].nmae=a: output.probes[0].nmae: unknown key; did you mean 'name'?");
+  EXPECT_EQ(error_of("", {"initial.regions.gas=4"}),
+            "--set initial.regions.gas=4: initial.regions: is a list; pick an item with [k]");
+  EXPECT_EQ(error_of("", {"initial.regions[1].box_m=[0, 0, 1, 1]"}),
+            "--set initial.regions[1].box_m=[0, 0, 1, 1]: initial.regions[1]: no such item (the "
+            "list has 0; [0] appends one)");
+  EXPECT_EQ(error_of("", {"grid.nx=[1"})
+                .rfind("--set grid.nx=[1: grid.nx: the value is not valid YAML: ", 0),
+            0u);
 }
 
 TEST(SceneYaml, emitted_scene_round_trips_exactly) {
@@ -925,7 +947,8 @@ TEST(SceneYaml, missing_file_is_an_error) {
     load_scene(path);
     FAIL() << "a missing file was accepted";
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ":0:0: (file): cannot open file");
+    EXPECT_EQ(std::string(e.what()),
+              path + ": (file): cannot open file: No such file or directory");
     EXPECT_EQ(e.line(), 0);
     EXPECT_EQ(e.column(), 0);
   }
@@ -949,9 +972,54 @@ TEST(SceneYaml, load_scene_reads_file_and_applies_overrides) {
     load_scene(dir.string());
     ADD_FAILURE() << "a directory was read as a scene";
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), dir.string() + ":0:0: (file): cannot open file");
+    EXPECT_EQ(std::string(e.what()),
+              dir.string() + ": (file): cannot open file: it is a directory");
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(SceneYaml, empty_file_is_refused) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("pinblast-scene-empty-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "empty.yaml").string();
+  for (const char* text : {"", "\n\n", "# a scene to come\n", "---\n"}) {
+    std::ofstream(path) << text;
+    try {
+      load_scene(path, {"grid.nx=10"});
+      ADD_FAILURE() << "an empty file ran the default scene: '" << text << "'";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                path +
+                    ": (document): the file is empty or only comments (a scene gives at least "
+                    "its model, e.g. model: gas)");
+    }
+  }
+  std::ofstream(path) << "model: gas\n";
+  EXPECT_EQ(load_scene(path).model, Model::gas);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SceneYaml, gas_model_refuses_what_it_would_ignore) {
+  const std::string why = "; it would be ignored (set model: continuum or particles, or remove it)";
+  EXPECT_EQ(error_of("layer: {height_m: 0.1}\n"),
+            "x.yaml:1:19: layer.height_m: the gas model has no layer" + why);
+  EXPECT_EQ(error_of("model: gas\noutput: {probes: [{name: a, x_m: 0.5, y_m: 0.1}]}\n"),
+            "x.yaml:2:18: output.probes: the gas model has no probes" + why);
+  const char* tray = "model: continuum\nlayer: {height_m: 0.1}\nsources: {x_m: [0.5]}\n";
+  EXPECT_EQ(error_of(tray), kParsed);
+  EXPECT_EQ(error_of(tray, {"model=gas"}),
+            "x.yaml:2:19: layer.height_m: the gas model has no layer" + why);
+  EXPECT_EQ(error_of(tray, {"model=gas", "layer.height_m=0"}),
+            "x.yaml:3:16: sources.x_m: sources sit at the bottom of the layer: layer.height_m must "
+            "be > 0 (got 0)");
+}
+
+TEST(SceneYaml, override_error_names_its_override) {
+  EXPECT_EQ(error_of("", {"grid.nx=10", "grid.ny=0", "time.end_s=1"}),
+            "--set grid.ny=0: grid.ny: must be an integer in [1, 100000] (got 0)");
+  EXPECT_EQ(error_of("", {"grid.nx=10", " grid.nz = 3 "}),
+            "--set grid.nz = 3: grid.nz: unknown key; did you mean 'nx'?");
 }
 
 TEST(SceneYaml, syntax_error_has_position) {
