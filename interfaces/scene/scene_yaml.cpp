@@ -11,6 +11,7 @@
 
 #include "interfaces/scene/scene_yaml.hpp"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -481,6 +483,40 @@ void describe(V& v, OutputSpec& o) {
   v.field("probe_every_s", o.probe_every_s, kPositive);
   v.section("probes", o.probes);
   v.unique("probes", o.probes, "name", &Probe::name);
+  v.field("max_mb", o.max_mb, kPositive);
+}
+
+// What a run costs, estimated before it starts so that a slip of the fingers is refused at once.
+// Measured on the shipped scenes: peak resident memory over the cell count between 100^2 and 400^2
+// cells (gas 240, continuum 730, particles with a third of the height poured 850 bytes a cell), and
+// the bytes written per frame (a series row about 200; an ASCII VTK snapshot up to 200 a cell, the
+// continuum's; a probe row 200), each rounded up. particles.csv, unknown before the packing, is
+// left out.
+double bytes_per_cell(Model model) {
+  switch (model) {
+    case Model::gas:
+      return 300.0;
+    case Model::continuum:
+      return 1000.0;
+    default:
+      return 1200.0;
+  }
+}
+constexpr double kSeriesRowBytes = 250.0;
+constexpr double kSnapshotBytesPerCell = 250.0;
+constexpr double kProbeRowBytes = 250.0;
+
+// The machine's physical memory; 0 when it cannot tell.
+double machine_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+std::string short_number(double x) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.3g", x);
+  return buf.data();
 }
 
 // A bound that another key sets: "must be a number in [0, 0.5) = [0, domain.height_m) (got 0.6)".
@@ -540,6 +576,29 @@ void describe(V& v, Scene& s) {
   v.require("layer.height_m", !gas || s.layer.height_m == 0, [&] { return ignored("layer"); });
   v.require("sources.x_m", !gas || s.sources.x_m.empty(), [&] { return ignored("sources"); });
   v.require("output.probes", !gas || s.output.probes.empty(), [&] { return ignored("probes"); });
+
+  const double cells = static_cast<double>(s.grid.nx) * s.grid.ny;
+  const double need = bytes_per_cell(s.model) * cells, have = machine_memory_bytes();
+  v.require("grid", have <= 0 || need <= have, [&] {
+    return "the run needs about " + short_number(need / 1e9) + " GB of memory (" +
+           short_number(cells) + " cells, about " + short_number(bytes_per_cell(s.model)) +
+           " bytes each), more than this machine's " + short_number(have / 1e9) + " GB";
+  });
+  const TimeSpec& t = s.time;
+  const double frames = std::floor(t.end_s / t.output_every_s) + 2;
+  const double frame_bytes =
+      kSeriesRowBytes + (s.output.fields ? kSnapshotBytesPerCell * cells : 0);
+  const double probe_rows = std::floor(t.end_s / s.output.probe_every_s) + 1;
+  const double written_mb =
+      (frames * frame_bytes +
+       probe_rows * kProbeRowBytes * static_cast<double>(s.output.probes.size())) /
+      1e6;
+  v.require("time.output_every_s", written_mb <= s.output.max_mb, [&] {
+    return "the run would write about " + short_number(written_mb) + " MB (" +
+           short_number(frames) + " frames to time.end_s = " + number_text(t.end_s) +
+           " s), more than output.max_mb = " + number_text(s.output.max_mb) +
+           " (raise it to allow this)";
+  });
 }
 
 // --- visitors ----------------------------------------------------------------------------------

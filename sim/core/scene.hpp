@@ -198,6 +198,7 @@ struct OutputSpec {
   bool fields = true;  // write VTK snapshots at every output time
   double probe_every_s = 2.0e-5;
   std::vector<Probe> probes;  // DIR/probes.csv: the cell that holds each point
+  double max_mb = 2000.0;     // a run that would write more is refused at load (README)
 
   bool operator==(const OutputSpec&) const = default;
 };

@@ -63,7 +63,7 @@ static_assert(member_count<GasStateSpec>() == 5);
 static_assert(member_count<Region>() == 3);
 static_assert(member_count<SolidStateSpec>() == 1);
 static_assert(member_count<Numerics>() == 6);
-static_assert(member_count<OutputSpec>() == 3);
+static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
 static_assert(member_count<LayerSpec>() == 15);
 static_assert(member_count<SourcesSpec>() == 7);
@@ -119,6 +119,7 @@ output:
   probes:
     - {name: upstream, x_m: 1.24, y_m: 0.001}
     - {name: Top-2_b, x_m: 2.5, y_m: 0.75}
+  max_mb: 5000
 )";
 
 TEST(SceneYaml, defaults_fill_missing_keys) {
@@ -198,7 +199,8 @@ Scene full_scene() {
   // The second probe sits on the domain's corner: allowed.
   s.output = {.fields = false,
               .probe_every_s = 1.0e-4,
-              .probes = {{"upstream", 1.24, 0.001}, {"Top-2_b", 2.5, 0.75}}};
+              .probes = {{"upstream", 1.24, 0.001}, {"Top-2_b", 2.5, 0.75}},
+              .max_mb = 5000.0};
   return s;
 }
 
@@ -282,7 +284,9 @@ TEST(SceneYaml, huge_grid_is_rejected_before_allocation) {
   EXPECT_EQ(error_of("grid: {nx: 100000, ny: 100000}\n"),
             "x.yaml:1:7: grid: too many cells: nx * ny = 10000000000 (allowed: nx * ny <= "
             "50000000)");
-  EXPECT_EQ(parse_scene("grid: {nx: 100000, ny: 500}\n", "x.yaml").grid.ny, 500);  // at the limit
+  // At the limit: not too many cells (the memory estimate, 15 GB, may still refuse it).
+  const std::string at_limit = error_of("grid: {nx: 100000, ny: 500}\noutput: {fields: false}\n");
+  EXPECT_EQ(at_limit.find("too many cells"), std::string::npos) << at_limit;
   EXPECT_EQ(error_of("grid: {nx: 100001}\n"),
             "x.yaml:1:12: grid.nx: must be an integer in [1, 100000] (got 100001)");
   EXPECT_EQ(error_of("grid: {nx: 99999999999999999999}\n"),
@@ -331,7 +335,7 @@ TEST(SceneYaml, each_range_is_enforced_at_its_bounds) {
        "domain.length_m: must be a number in (0, 1000] (got 1000.001)"},
       {"domain: {height_m: 0}", "domain.height_m: must be a number in (0, 1000] (got 0)"},
       {"domain: {thickness_m: -0.01}", "domain.thickness_m: must be a number in (0, 1000]"},
-      {"time: {end_s: 10000}", ""},
+      {"time: {end_s: 10000, output_every_s: 100}", ""},
       {"time: {end_s: 0}", "time.end_s: must be a number in (0, 10000] (got 0)"},
       {"time: {courant: 10}", ""},
       {"time: {courant: 2.5}", ""},  // past stability on purpose: the solver must fail cleanly
@@ -846,6 +850,7 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
   s.output.fields = false;
   s.output.probe_every_s = 1e-7 / 3.0;
   s.output.probes = {{"upstream", 1.0 / 3.0, 0.0}, {"7", 0.1, 0.1 + 0.2}, {"-", 0.0, 0.0}};
+  s.output.max_mb = 1e308;  // the frames every 1e-300 s are allowed
 
   const std::string text = emit_scene(s);
   const Scene back = parse_scene(text, "emitted");
@@ -918,7 +923,8 @@ TEST(SceneYaml, emitted_scene_names_every_key) {
                           "gravity_m_s2: 9.81",
                           "added_mass_coefficient: 0.5",
                           "probe_every_s: 2e-05",
-                          "probes:"})
+                          "probes:",
+                          "max_mb: 2000"})
     EXPECT_NE(text.find(key), std::string::npos) << "no '" << key << "' in\n" << text;
   EXPECT_EQ(text.find("rho_kg_m3"), std::string::npos) << "an unset state variable was emitted";
   EXPECT_EQ(text.find("inflow"), std::string::npos) << "a plain bottom emitted as a distributor";
@@ -1013,6 +1019,42 @@ TEST(SceneYaml, gas_model_refuses_what_it_would_ignore) {
   EXPECT_EQ(error_of(tray, {"model=gas", "layer.height_m=0"}),
             "x.yaml:3:16: sources.x_m: sources sit at the bottom of the layer: layer.height_m must "
             "be > 0 (got 0)");
+}
+
+TEST(SceneYaml, output_volume_is_refused_before_the_run) {
+  // 80 x 50 cells to 0.15 s every 1e-9 s: 1.5e8 frames.
+  const std::string fig2 = "model: continuum\ntime: {end_s: 0.15, output_every_s: 1.0e-9}\n";
+  const std::string error = error_of(fig2);
+  std::printf("[scene] %s\n", error.c_str());
+  EXPECT_EQ(
+      error,
+      "x.yaml:2:37: time.output_every_s: the run would write about 1.5e+08 MB (1.5e+08 frames "
+      "to time.end_s = 0.15 s), more than output.max_mb = 2000 (raise it to allow this)");
+  EXPECT_EQ(error_of(fig2, {"output.max_mb=2e8"}), kParsed);
+  // 32 frames (t = 0 and the end besides 30 between) of 4000 cells: about 32 MB against 20 allowed;
+  // without snapshots well under.
+  const std::string small = "model: continuum\ntime: {end_s: 0.15, output_every_s: 0.005}\n";
+  EXPECT_EQ(error_of(small, {"output.max_mb=20"}),
+            "x.yaml:2:37: time.output_every_s: the run would write about 32 MB (32 frames to "
+            "time.end_s = 0.15 s), more than output.max_mb = 20 (raise it to allow this)");
+  EXPECT_EQ(error_of(small, {"output.max_mb=20", "output.fields=false"}), kParsed);
+}
+
+TEST(SceneYaml, grid_larger_than_memory_is_refused_before_allocation) {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const double have_gb = static_cast<double>(pages) * static_cast<double>(page) / 1e9;
+  // 5e7 cells of the continuum, about 1000 bytes each: 50 GB.
+  const std::string error = error_of("model: continuum\ngrid: {nx: 10000, ny: 5000}\n",
+                                     {"output.fields=false", "time.output_every_s=0.2"});
+  std::printf("[scene] this machine has %.3g GB: %s\n", have_gb, error.c_str());
+  if (have_gb < 50.0)
+    EXPECT_EQ(
+        error.rfind("x.yaml:2:7: grid: the run needs about 50 GB of memory (5e+07 cells, about "
+                    "1e+03 bytes each), more than this machine's ",
+                    0),
+        0u);
+  else
+    EXPECT_EQ(error, kParsed);
 }
 
 TEST(SceneYaml, override_error_names_its_override) {
