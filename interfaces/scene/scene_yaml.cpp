@@ -11,13 +11,17 @@
 
 #include "interfaces/scene/scene_yaml.hpp"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -41,8 +45,9 @@ std::string one_line(std::string s) {
 }  // namespace
 
 SceneError::SceneError(std::string file, int line, int column, std::string key, std::string message)
-    : std::runtime_error(one_line(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                                  ": " + key + ": " + message)),
+    : std::runtime_error(one_line(
+          file + (line > 0 ? ":" + std::to_string(line) + ":" + std::to_string(column) : "") +
+          ": " + key + ": " + message)),
       file_(std::move(file)),
       line_(line),
       column_(column),
@@ -52,11 +57,12 @@ namespace {
 
 // --- the document tree -------------------------------------------------------------------------
 
-// Values given on the command line have no file position worth pointing at.
-constexpr std::string_view kSetFile = "--set";
+// A value given on the command line is placed by the override itself, "--set grid.nx=0": it has
+// no line or column.
+std::string set_name(std::string_view arg);
 
 struct Pos {
-  std::string_view file;  // outlives the tree: the caller's name or kSetFile
+  std::string_view file;  // outlives the tree: the caller's name or a set_name()
   int line = 0;           // 1-based; 0 when unknown
   int column = 0;
 };
@@ -307,10 +313,9 @@ constexpr std::string_view kDistributorText =
 template <class E>
 using Names = std::pair<std::string_view, E>;
 
-constexpr Names<Model> kModels[] = {{"gas", Model::gas},
-                                    {"continuum", Model::continuum},
-                                    {"particles", Model::particles},
-                                    {"reduced", Model::reduced}};
+// The models run_scene runs: the one list of them (Model::reduced joins when it exists).
+constexpr Names<Model> kModels[] = {
+    {"gas", Model::gas}, {"continuum", Model::continuum}, {"particles", Model::particles}};
 constexpr Names<BoundaryKind> kBoundaryKinds[] = {{"wall", BoundaryKind::wall},
                                                   {"outflow", BoundaryKind::outflow}};
 constexpr Names<FaceInterpolation> kFaceInterpolations[] = {{"donor", FaceInterpolation::donor},
@@ -478,6 +483,40 @@ void describe(V& v, OutputSpec& o) {
   v.field("probe_every_s", o.probe_every_s, kPositive);
   v.section("probes", o.probes);
   v.unique("probes", o.probes, "name", &Probe::name);
+  v.field("max_mb", o.max_mb, kPositive);
+}
+
+// What a run costs, estimated before it starts so that a slip of the fingers is refused at once.
+// Measured on the shipped scenes: peak resident memory over the cell count between 100^2 and 400^2
+// cells (gas 240, continuum 730, particles with a third of the height poured 850 bytes a cell), and
+// the bytes written per frame (a series row about 200; an ASCII VTK snapshot up to 200 a cell, the
+// continuum's; a probe row 200), each rounded up. particles.csv, unknown before the packing, is
+// left out.
+double bytes_per_cell(Model model) {
+  switch (model) {
+    case Model::gas:
+      return 300.0;
+    case Model::continuum:
+      return 1000.0;
+    default:
+      return 1200.0;
+  }
+}
+constexpr double kSeriesRowBytes = 250.0;
+constexpr double kSnapshotBytesPerCell = 250.0;
+constexpr double kProbeRowBytes = 250.0;
+
+// The machine's physical memory; 0 when it cannot tell.
+double machine_memory_bytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+std::string short_number(double x) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.3g", x);
+  return buf.data();
 }
 
 // A bound that another key sets: "must be a number in [0, 0.5) = [0, domain.height_m) (got 0.6)".
@@ -527,6 +566,39 @@ void describe(V& v, Scene& s) {
       return "a probe outside the domain: " + outside(up, "[0, domain.height_m]", p.y_m);
     });
   }
+  // Checked last, so that a value wrong for every model is reported as such first.
+  // The gas model has no granular material: a layer, sources or probes would go unseen.
+  const bool gas = s.model == Model::gas;
+  const auto ignored = [](std::string_view what) {
+    return "the gas model has no " + std::string(what) +
+           "; it would be ignored (set model: continuum or particles, or remove it)";
+  };
+  v.require("layer.height_m", !gas || s.layer.height_m == 0, [&] { return ignored("layer"); });
+  v.require("sources.x_m", !gas || s.sources.x_m.empty(), [&] { return ignored("sources"); });
+  v.require("output.probes", !gas || s.output.probes.empty(), [&] { return ignored("probes"); });
+
+  const double cells = static_cast<double>(s.grid.nx) * s.grid.ny;
+  const double need = bytes_per_cell(s.model) * cells, have = machine_memory_bytes();
+  v.require("grid", have <= 0 || need <= have, [&] {
+    return "the run needs about " + short_number(need / 1e9) + " GB of memory (" +
+           short_number(cells) + " cells, about " + short_number(bytes_per_cell(s.model)) +
+           " bytes each), more than this machine's " + short_number(have / 1e9) + " GB";
+  });
+  const TimeSpec& t = s.time;
+  const double frames = std::floor(t.end_s / t.output_every_s) + 2;
+  const double frame_bytes =
+      kSeriesRowBytes + (s.output.fields ? kSnapshotBytesPerCell * cells : 0);
+  const double probe_rows = std::floor(t.end_s / s.output.probe_every_s) + 1;
+  const double written_mb =
+      (frames * frame_bytes +
+       probe_rows * kProbeRowBytes * static_cast<double>(s.output.probes.size())) /
+      1e6;
+  v.require("time.output_every_s", written_mb <= s.output.max_mb, [&] {
+    return "the run would write about " + short_number(written_mb) + " MB (" +
+           short_number(frames) + " frames to time.end_s = " + number_text(t.end_s) +
+           " s), more than output.max_mb = " + number_text(s.output.max_mb) +
+           " (raise it to allow this)";
+  });
 }
 
 // --- visitors ----------------------------------------------------------------------------------
@@ -920,18 +992,20 @@ struct Segment {
 };
 
 template <class T, class... Args>
-void check_path(T& obj, std::span<const Segment> rest, const std::string& path, Args... args);
+void check_path(const Pos& set_at, T& obj, std::span<const Segment> rest, const std::string& path,
+                Args... args);
 
 // Walks a --set path through the schema, so a typo is reported against the keys that exist rather
 // than silently creating a key that the reader would then reject at no useful position.
 struct PathCheck : Visitor {
+  Pos set_at;                     // the override, for messages
   std::span<const Segment> rest;  // rest[0] names a key of this mapping
   const std::string& path;
   std::vector<std::string_view> seen;
   bool found = false;
 
-  PathCheck(std::span<const Segment> remaining, const std::string& mapping_path)
-      : rest(remaining), path(mapping_path) {}
+  PathCheck(const Pos& set, std::span<const Segment> remaining, const std::string& mapping_path)
+      : set_at(set), rest(remaining), path(mapping_path) {}
 
   bool matches(const char* name) {
     seen.emplace_back(name);
@@ -953,13 +1027,13 @@ struct PathCheck : Visitor {
       if (one_index) return;  // past the end: apply() says how long the list is
     if constexpr (std::is_same_v<Rule, Side>) {
       if (!rule.distributor)
-        fail({kSetFile}, here,
+        fail(set_at, here,
              "is wall or outflow; only the bottom takes " + std::string(kDistributorText));
-      if (after[0].is_index()) fail({kSetFile}, here, "is a value or a mapping, not a list");
-      check_path(member, after, here, kDistributor);
+      if (after[0].is_index()) fail(set_at, here, "is a value or a mapping, not a list");
+      check_path(set_at, member, after, here, kDistributor);
       return;
     }
-    fail({kSetFile}, here, "is a single value; nothing can be set inside it");
+    fail(set_at, here, "is a single value; nothing can be set inside it");
   }
 
   template <class T, class... Args>
@@ -969,29 +1043,31 @@ struct PathCheck : Visitor {
     std::string here = at_key(path, name);
     if constexpr (is_vector<T>) {
       if (after.empty()) return;
-      if (!after[0].is_index()) fail({kSetFile}, here, "is a list; pick an item with [k]");
+      if (!after[0].is_index()) fail(set_at, here, "is a list; pick an item with [k]");
       here = at_item(here, after[0].index);
       after = after.subspan(1);
     }
     if (after.empty()) return;
-    if (after[0].is_index()) fail({kSetFile}, here, "is a mapping, not a list");
+    if (after[0].is_index()) fail(set_at, here, "is a mapping, not a list");
     if constexpr (is_optional<T> || is_vector<T>) {
       typename T::value_type scratch{};
-      check_path(scratch, after, here, args...);
+      check_path(set_at, scratch, after, here, args...);
     } else {
-      check_path(member, after, here, args...);
+      check_path(set_at, member, after, here, args...);
     }
   }
 };
 
 template <class T, class... Args>
-void check_path(T& obj, std::span<const Segment> rest, const std::string& path, Args... args) {
-  PathCheck c(rest, path);
+void check_path(const Pos& set_at, T& obj, std::span<const Segment> rest, const std::string& path,
+                Args... args) {
+  PathCheck c(set_at, rest, path);
   describe(c, obj, args...);
-  if (!c.found) fail({kSetFile}, at_key(path, rest[0].key), unknown_key(rest[0].key, c.seen));
+  if (!c.found) fail(set_at, at_key(path, rest[0].key), unknown_key(rest[0].key, c.seen));
 }
 
 struct Override {
+  Pos at;  // the override itself: set_name(arg)
   std::string path_text;
   std::vector<Segment> path;
   Tree value;
@@ -1003,12 +1079,12 @@ std::string trimmed(std::string_view s) {
   return std::string(s.substr(first, s.find_last_not_of(" \t") - first + 1));
 }
 
-std::vector<Segment> parse_path(const std::string& text) {
+std::vector<Segment> parse_path(const std::string& text, const Pos& set_at) {
   const auto is_name_char = [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   };
   const auto bad = [&] {
-    fail({kSetFile}, text.empty() ? "(override)" : text,
+    fail(set_at, text.empty() ? "(override)" : text,
          "not a key path (expected e.g. grid.nx or initial.regions[0].box_m)");
   };
   std::vector<Segment> segments;
@@ -1033,26 +1109,31 @@ std::vector<Segment> parse_path(const std::string& text) {
   }
 }
 
-Override parse_override(const std::string& arg) {
+std::string set_name(std::string_view arg) { return "--set " + trimmed(arg); }
+
+// `name` is set_name(arg), kept alive by the caller.
+Override parse_override(const std::string& arg, std::string_view name) {
+  const Pos set_at{name};
   const auto eq = arg.find('=');
   if (eq == std::string::npos)
-    fail({kSetFile}, trimmed(arg).empty() ? "(override)" : trimmed(arg),
+    fail(set_at, trimmed(arg).empty() ? "(override)" : trimmed(arg),
          "an override must be key.path=value (got no '=')");
   Override o;
+  o.at = set_at;
   o.path_text = trimmed(std::string_view(arg).substr(0, eq));
-  o.path = parse_path(o.path_text);
+  o.path = parse_path(o.path_text, set_at);
   try {
-    o.value = TreeBuilder{kSetFile, false}.build(YAML::Load(arg.substr(eq + 1)), o.path_text,
-                                                 static_cast<int>(o.path.size()));
+    o.value = TreeBuilder{name, false}.build(YAML::Load(arg.substr(eq + 1)), o.path_text,
+                                             static_cast<int>(o.path.size()));
   } catch (const YAML::Exception& e) {
-    fail({kSetFile}, o.path_text, "the value is not valid YAML: " + e.msg);
+    fail(set_at, o.path_text, "the value is not valid YAML: " + e.msg);
   }
   return o;
 }
 
 // Splices the value into the tree, creating the mappings and list items the file left out.
 void apply(Tree& root, Override o) {
-  const Pos set_at{kSetFile};
+  const Pos set_at = o.at;
   Tree* node = &root;
   std::string here;
   for (const Segment& s : o.path) {
@@ -1090,10 +1171,14 @@ void apply(Tree& root, Override o) {
 Scene parse_scene(const std::string& yaml_text, const std::string& name,
                   const std::vector<std::string>& overrides) {
   Tree root = parse_tree(yaml_text, name);
+  // Each override's own text names it in messages; the names outlive the tree.
+  std::vector<std::string> set_names;
+  set_names.reserve(overrides.size());
   for (const std::string& arg : overrides) {
-    Override o = parse_override(arg);
+    const std::string& set = set_names.emplace_back(set_name(arg));
+    Override o = parse_override(arg, set);
     Scene schema;
-    check_path(schema, o.path, "");
+    check_path(o.at, schema, o.path, "");
     apply(root, std::move(o));
   }
   Scene scene;
@@ -1101,14 +1186,38 @@ Scene parse_scene(const std::string& yaml_text, const std::string& name,
   return scene;
 }
 
+namespace {
+
+// No document, or one that is null: empty, or only comments.
+bool holds_no_document(const std::string& text) {
+  try {
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    return docs.empty() || (docs.size() == 1 && docs[0].IsNull());
+  } catch (const YAML::Exception&) {
+    return false;  // parse_scene reports it with its position
+  }
+}
+
+}  // namespace
+
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw SceneError(path, 0, 0, "(file)", "cannot open file: it is a directory");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path, ec))
-    throw SceneError(path, 0, 0, "(file)", "cannot open file");
+  if (!in)
+    throw SceneError(
+        path, 0, 0, "(file)",
+        std::string("cannot open file: ") + (errno != 0 ? std::strerror(errno) : "reason unknown"));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw SceneError(path, 0, 0, "(file)", "cannot read file");
+  // parse_scene takes empty text for the default scene; a file that says nothing is a mistake.
+  if (holds_no_document(text.str()))
+    throw SceneError(path, 0, 0, "(document)",
+                     "the file is empty or only comments (a scene gives at least its model, e.g. "
+                     "model: gas)");
   return parse_scene(text.str(), path, overrides);
 }
 

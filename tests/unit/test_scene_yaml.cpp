@@ -3,9 +3,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
+#include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -27,102 +26,48 @@ std::string error_of(const std::string& text, const std::vector<std::string>& ov
   return kParsed;
 }
 
-// Bits, not ==, so that -0.0 against 0.0 or a last-digit difference counts as a difference.
-std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
-
-void expect_same(const std::optional<double>& a, const std::optional<double>& b) {
-  ASSERT_EQ(a.has_value(), b.has_value());
-  if (a) {
-    EXPECT_EQ(bits(*a), bits(*b));
-  }
-}
-
-void expect_same(const GasStateSpec& a, const GasStateSpec& b) {
-  expect_same(a.T_k, b.T_k);
-  expect_same(a.rho_kg_m3, b.rho_kg_m3);
-  EXPECT_EQ(bits(a.p_pa), bits(b.p_pa));
-  EXPECT_EQ(bits(a.u_m_s), bits(b.u_m_s));
-  EXPECT_EQ(bits(a.v_m_s), bits(b.v_m_s));
-}
-
-void expect_same(const BoundarySpec& a, const BoundarySpec& b) {
-  EXPECT_EQ(a.kind, b.kind);
-  expect_same(a.inflow_superficial_m_s, b.inflow_superficial_m_s);
-  EXPECT_EQ(bits(a.inflow_T_k), bits(b.inflow_T_k));
-  EXPECT_EQ(bits(a.inflow_ramp_s), bits(b.inflow_ramp_s));
-}
-
+// Whole scenes: the defaulted operator== compares every member, so none can be left out of the
+// comparison. It takes -0.0 for 0.0, so the emitted text (every key, shortest exact digits, sign
+// included) must match too: together a bitwise comparison of everything a scene file can say.
 void expect_same(const Scene& a, const Scene& b) {
-  EXPECT_EQ(a.model, b.model);
-  EXPECT_EQ(bits(a.domain.length_m), bits(b.domain.length_m));
-  EXPECT_EQ(bits(a.domain.height_m), bits(b.domain.height_m));
-  EXPECT_EQ(bits(a.domain.thickness_m), bits(b.domain.thickness_m));
-  EXPECT_EQ(a.grid.nx, b.grid.nx);
-  EXPECT_EQ(a.grid.ny, b.grid.ny);
-  EXPECT_EQ(bits(a.time.end_s), bits(b.time.end_s));
-  EXPECT_EQ(bits(a.time.courant), bits(b.time.courant));
-  EXPECT_EQ(bits(a.time.output_every_s), bits(b.time.output_every_s));
-  EXPECT_EQ(a.time.max_steps, b.time.max_steps);
-  EXPECT_EQ(bits(a.gas.gamma), bits(b.gas.gamma));
-  EXPECT_EQ(bits(a.gas.R_j_per_kg_k), bits(b.gas.R_j_per_kg_k));
-  EXPECT_EQ(bits(a.gas.mu_pa_s), bits(b.gas.mu_pa_s));
-  EXPECT_EQ(bits(a.gas.conductivity_w_per_m_k), bits(b.gas.conductivity_w_per_m_k));
-  expect_same(a.boundaries.left, b.boundaries.left);
-  expect_same(a.boundaries.right, b.boundaries.right);
-  expect_same(a.boundaries.bottom, b.boundaries.bottom);
-  expect_same(a.boundaries.top, b.boundaries.top);
-  expect_same(a.initial.gas, b.initial.gas);
-  ASSERT_EQ(a.initial.regions.size(), b.initial.regions.size());
-  for (std::size_t k = 0; k < a.initial.regions.size(); ++k) {
-    for (int c = 0; c < 4; ++c)
-      EXPECT_EQ(bits(a.initial.regions[k].box_m[c]), bits(b.initial.regions[k].box_m[c]));
-    ASSERT_EQ(a.initial.regions[k].gas.has_value(), b.initial.regions[k].gas.has_value());
-    if (a.initial.regions[k].gas) {
-      expect_same(*a.initial.regions[k].gas, *b.initial.regions[k].gas);
-    }
-    ASSERT_EQ(a.initial.regions[k].solid.has_value(), b.initial.regions[k].solid.has_value());
-    if (a.initial.regions[k].solid) {
-      EXPECT_EQ(bits(a.initial.regions[k].solid->alpha_solid),
-                bits(b.initial.regions[k].solid->alpha_solid));
-    }
-  }
-  const LayerSpec &la = a.layer, &lb = b.layer;
-  for (const double LayerSpec::*m :
-       {&LayerSpec::height_m, &LayerSpec::porosity, &LayerSpec::grain_diameter_m,
-        &LayerSpec::grain_density_kg_m3, &LayerSpec::young_modulus_pa, &LayerSpec::poisson_ratio,
-        &LayerSpec::grain_young_modulus_pa, &LayerSpec::grain_poisson_ratio,
-        &LayerSpec::thermal_expansion_per_k, &LayerSpec::specific_heat_j_per_kg_k,
-        &LayerSpec::conductivity_w_per_m_k, &LayerSpec::nusselt_solid, &LayerSpec::temperature_k,
-        &LayerSpec::friction_angle_deg, &LayerSpec::restitution})
-    EXPECT_EQ(bits(la.*m), bits(lb.*m));
-  ASSERT_EQ(a.sources.x_m.size(), b.sources.x_m.size());
-  for (std::size_t k = 0; k < a.sources.x_m.size(); ++k)
-    EXPECT_EQ(bits(a.sources.x_m[k]), bits(b.sources.x_m[k]));
-  EXPECT_EQ(bits(a.sources.pressure_pa), bits(b.sources.pressure_pa));
-  EXPECT_EQ(bits(a.sources.energy_j), bits(b.sources.energy_j));
-  EXPECT_EQ(bits(a.sources.delay_s), bits(b.sources.delay_s));
-  EXPECT_EQ(bits(a.sources.first_fire_s), bits(b.sources.first_fire_s));
-  EXPECT_EQ(a.sources.order, b.sources.order);
-  EXPECT_EQ(bits(a.sources.T_k), bits(b.sources.T_k));
-  EXPECT_EQ(a.physics.added_mass, b.physics.added_mass);
-  EXPECT_EQ(a.physics.heat_exchange, b.physics.heat_exchange);
-  EXPECT_EQ(a.physics.effective_stress, b.physics.effective_stress);
-  EXPECT_EQ(a.physics.drag, b.physics.drag);
-  EXPECT_EQ(bits(a.physics.gravity_m_s2), bits(b.physics.gravity_m_s2));
-  EXPECT_EQ(bits(a.physics.added_mass_coefficient), bits(b.physics.added_mass_coefficient));
-  EXPECT_EQ(a.numerics.face_interpolation, b.numerics.face_interpolation);
-  EXPECT_EQ(bits(a.numerics.viscosity_quadratic), bits(b.numerics.viscosity_quadratic));
-  EXPECT_EQ(bits(a.numerics.viscosity_linear), bits(b.numerics.viscosity_linear));
-  EXPECT_EQ(a.numerics.threads, b.numerics.threads);
-  EXPECT_EQ(a.output.fields, b.output.fields);
-  EXPECT_EQ(bits(a.output.probe_every_s), bits(b.output.probe_every_s));
-  ASSERT_EQ(a.output.probes.size(), b.output.probes.size());
-  for (std::size_t k = 0; k < a.output.probes.size(); ++k) {
-    EXPECT_EQ(a.output.probes[k].name, b.output.probes[k].name);
-    EXPECT_EQ(bits(a.output.probes[k].x_m), bits(b.output.probes[k].x_m));
-    EXPECT_EQ(bits(a.output.probes[k].y_m), bits(b.output.probes[k].y_m));
-  }
+  EXPECT_TRUE(a == b) << "the scenes differ; first:\n"
+                      << emit_scene(a) << "second:\n"
+                      << emit_scene(b);
+  EXPECT_EQ(emit_scene(a), emit_scene(b)) << "equal members, different signs of zero";
 }
+
+// The number of members of an aggregate: the most initialisers T{...} accepts.
+struct AnyValue {
+  template <class T>
+  operator T() const;  // never defined: only asked about in unevaluated contexts
+};
+template <class T, class... Given>
+consteval std::size_t member_count() {
+  if constexpr (requires { T{Given{}..., AnyValue{}}; })
+    return member_count<T, Given..., AnyValue>();
+  else
+    return sizeof...(Given);
+}
+
+// A new member fails here first: give it a non-default value in kFull and full_scene() (every key
+// read) and in emitted_scene_round_trips_exactly, then count it.
+static_assert(member_count<Scene>() == 12);
+static_assert(member_count<Domain>() == 3);
+static_assert(member_count<GridSpec>() == 2);
+static_assert(member_count<TimeSpec>() == 4);
+static_assert(member_count<GasProperties>() == 4);
+static_assert(member_count<Boundaries>() == 4);
+static_assert(member_count<BoundarySpec>() == 4);
+static_assert(member_count<Initial>() == 2);
+static_assert(member_count<GasStateSpec>() == 5);
+static_assert(member_count<Region>() == 3);
+static_assert(member_count<SolidStateSpec>() == 1);
+static_assert(member_count<Numerics>() == 6);
+static_assert(member_count<OutputSpec>() == 4);
+static_assert(member_count<Probe>() == 3);
+static_assert(member_count<LayerSpec>() == 15);
+static_assert(member_count<SourcesSpec>() == 7);
+static_assert(member_count<PhysicsSpec>() == 6);
 
 // A scene in which every key differs from its default.
 constexpr const char* kFull = R"(model: particles
@@ -139,7 +84,9 @@ initial:
       gas: {T_k: 600, p_pa: 5.0e5}
       solid: {alpha_solid: 0.5}
     - {box_m: [0.0, 0.0, 2.5, 0.17], solid: {alpha_solid: 0.65}}
-numerics: {face_interpolation: donor, viscosity_quadratic: 1.5, viscosity_linear: 0.2, threads: 4}
+numerics:
+  {face_interpolation: donor, viscosity_quadratic: 1.5, viscosity_linear: 0.2, viscosity_solid: 0.3,
+   stress_correction_solid: 0.5, threads: 4}
 layer:
   height_m: 0.17
   porosity: 0.35
@@ -172,6 +119,7 @@ output:
   probes:
     - {name: upstream, x_m: 1.24, y_m: 0.001}
     - {name: Top-2_b, x_m: 2.5, y_m: 0.75}
+  max_mb: 5000
 )";
 
 TEST(SceneYaml, defaults_fill_missing_keys) {
@@ -193,102 +141,88 @@ TEST(SceneYaml, defaults_fill_missing_keys) {
   EXPECT_TRUE(s.output.probes.empty());
 }
 
+// kFull as a struct, written out member by member.
+Scene full_scene() {
+  Scene s;
+  s.model = Model::particles;
+  s.domain = {.length_m = 2.5, .height_m = 0.75, .thickness_m = 0.03};
+  s.grid = {.nx = 120, .ny = 40};
+  s.time = {.end_s = 0.5, .courant = 0.3, .output_every_s = 0.01, .max_steps = 1000};
+  s.gas = {.gamma = 1.3, .R_j_per_kg_k = 296.8, .mu_pa_s = 1.8e-5, .conductivity_w_per_m_k = 0.03};
+  s.boundaries.left = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
+  s.boundaries.right = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
+  // A distributor is a wall for the solid.
+  s.boundaries.bottom = {BoundaryKind::wall, 0.1, 310.0, 0.05};
+  s.boundaries.top = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
+  // rho_kg_m3 replaces the default T_k.
+  s.initial.gas = {std::nullopt, 1.2, 2.0e5, 3.0, -4.0};
+  s.initial.regions = {
+      {{0.0, 0.0, 0.5, 0.5}, GasStateSpec{std::nullopt, 1.0, 1.0, 0.5, 0.25}, std::nullopt},
+      {{0.1, 0.2, 0.3, 0.4},
+       GasStateSpec{600.0, std::nullopt, 5.0e5, 0.0, 0.0},
+       SolidStateSpec{0.5}},
+      {{0.0, 0.0, 2.5, 0.17}, std::nullopt, SolidStateSpec{0.65}}};
+  s.numerics = {.face_interpolation = FaceInterpolation::donor,
+                .viscosity_quadratic = 1.5,
+                .viscosity_linear = 0.2,
+                .viscosity_solid = 0.3,
+                .stress_correction_solid = 0.5,
+                .threads = 4};
+  s.layer = {.height_m = 0.17,
+             .porosity = 0.35,
+             .grain_diameter_m = 5.0e-4,
+             .grain_density_kg_m3 = 2500.0,
+             .young_modulus_pa = 2.0e7,
+             .poisson_ratio = 0.25,
+             .grain_young_modulus_pa = 7.0e10,
+             .grain_poisson_ratio = 0.2,
+             .thermal_expansion_per_k = 1.0e-5,
+             .specific_heat_j_per_kg_k = 830.0,
+             .conductivity_w_per_m_k = 2.5,
+             .nusselt_solid = 12.0,
+             .temperature_k = 300.0,
+             .friction_angle_deg = 33.0,
+             .restitution = 0.8};
+  s.sources = {.x_m = {0.425, 0.575},
+               .pressure_pa = 6.0e5,
+               .energy_j = 50.0,
+               .delay_s = 0.02,
+               .first_fire_s = 0.01,
+               .order = FiringOrder::reverse,
+               .T_k = 400.0};
+  s.physics = {.added_mass = false,
+               .heat_exchange = false,
+               .effective_stress = false,
+               .drag = DragLaw::ergun,
+               .gravity_m_s2 = 0.0,
+               .added_mass_coefficient = 0.25};
+  // The second probe sits on the domain's corner: allowed.
+  s.output = {.fields = false,
+              .probe_every_s = 1.0e-4,
+              .probes = {{"upstream", 1.24, 0.001}, {"Top-2_b", 2.5, 0.75}},
+              .max_mb = 5000.0};
+  return s;
+}
+
 TEST(SceneYaml, every_documented_key_is_read) {
-  const Scene s = parse_scene(kFull, "x.yaml");
-  EXPECT_EQ(s.model, Model::particles);
-  EXPECT_EQ(s.domain.length_m, 2.5);
-  EXPECT_EQ(s.domain.height_m, 0.75);
-  EXPECT_EQ(s.domain.thickness_m, 0.03);
-  EXPECT_EQ(s.grid.nx, 120);
-  EXPECT_EQ(s.grid.ny, 40);
-  EXPECT_EQ(s.time.end_s, 0.5);
-  EXPECT_EQ(s.time.courant, 0.3);
-  EXPECT_EQ(s.time.output_every_s, 0.01);
-  EXPECT_EQ(s.time.max_steps, 1000);
-  EXPECT_EQ(s.gas.gamma, 1.3);
-  EXPECT_EQ(s.gas.R_j_per_kg_k, 296.8);
-  EXPECT_EQ(s.gas.mu_pa_s, 1.8e-5);
-  EXPECT_EQ(s.gas.conductivity_w_per_m_k, 0.03);
-  EXPECT_EQ(s.boundaries.left.kind, BoundaryKind::wall);
-  EXPECT_EQ(s.boundaries.right.kind, BoundaryKind::wall);
-  EXPECT_FALSE(s.boundaries.left.inflow_superficial_m_s.has_value());
-  EXPECT_EQ(s.boundaries.bottom.kind, BoundaryKind::wall) << "a distributor: a wall for the solid";
-  EXPECT_EQ(s.boundaries.bottom.inflow_superficial_m_s, 0.1);
-  EXPECT_EQ(s.boundaries.bottom.inflow_T_k, 310.0);
-  EXPECT_EQ(s.boundaries.bottom.inflow_ramp_s, 0.05);
-  EXPECT_EQ(s.boundaries.top.kind, BoundaryKind::wall);
-  EXPECT_EQ(s.initial.gas.rho_kg_m3, 1.2);
-  EXPECT_FALSE(s.initial.gas.T_k.has_value()) << "rho_kg_m3 must replace the default T_k";
-  EXPECT_EQ(s.initial.gas.p_pa, 2.0e5);
-  EXPECT_EQ(s.initial.gas.u_m_s, 3.0);
-  EXPECT_EQ(s.initial.gas.v_m_s, -4.0);
-  ASSERT_EQ(s.initial.regions.size(), 3u);
-  EXPECT_EQ(s.initial.regions[0].box_m, (std::array<double, 4>{0.0, 0.0, 0.5, 0.5}));
-  EXPECT_FALSE(s.initial.regions[0].solid.has_value());
-  ASSERT_TRUE(s.initial.regions[0].gas.has_value());
-  EXPECT_EQ(s.initial.regions[0].gas->rho_kg_m3, 1.0);
-  EXPECT_EQ(s.initial.regions[0].gas->u_m_s, 0.5);
-  EXPECT_EQ(s.initial.regions[0].gas->v_m_s, 0.25);
-  EXPECT_EQ(s.initial.regions[0].gas->p_pa, 1.0);
-  EXPECT_EQ(s.initial.regions[1].box_m, (std::array<double, 4>{0.1, 0.2, 0.3, 0.4}));
-  ASSERT_TRUE(s.initial.regions[1].gas.has_value());
-  EXPECT_EQ(s.initial.regions[1].gas->T_k, 600.0);
-  EXPECT_FALSE(s.initial.regions[1].gas->rho_kg_m3.has_value());
-  EXPECT_EQ(s.initial.regions[1].gas->u_m_s, 0.0);
-  ASSERT_TRUE(s.initial.regions[1].solid.has_value());
-  EXPECT_EQ(s.initial.regions[1].solid->alpha_solid, 0.5);
-  EXPECT_EQ(s.initial.regions[2].box_m, (std::array<double, 4>{0.0, 0.0, 2.5, 0.17}));
-  EXPECT_FALSE(s.initial.regions[2].gas.has_value());
-  ASSERT_TRUE(s.initial.regions[2].solid.has_value());
-  EXPECT_EQ(s.initial.regions[2].solid->alpha_solid, 0.65);
-  EXPECT_EQ(s.numerics.face_interpolation, FaceInterpolation::donor);
-  EXPECT_EQ(s.numerics.viscosity_quadratic, 1.5);
-  EXPECT_EQ(s.numerics.viscosity_linear, 0.2);
-  EXPECT_EQ(s.numerics.threads, 4);
-  EXPECT_EQ(s.layer.height_m, 0.17);
-  EXPECT_EQ(s.layer.porosity, 0.35);
-  EXPECT_EQ(s.layer.grain_diameter_m, 5.0e-4);
-  EXPECT_EQ(s.layer.grain_density_kg_m3, 2500.0);
-  EXPECT_EQ(s.layer.young_modulus_pa, 2.0e7);
-  EXPECT_EQ(s.layer.poisson_ratio, 0.25);
-  EXPECT_EQ(s.layer.grain_young_modulus_pa, 7.0e10);
-  EXPECT_EQ(s.layer.grain_poisson_ratio, 0.2);
-  EXPECT_EQ(s.layer.thermal_expansion_per_k, 1.0e-5);
-  EXPECT_EQ(s.layer.specific_heat_j_per_kg_k, 830.0);
-  EXPECT_EQ(s.layer.conductivity_w_per_m_k, 2.5);
-  EXPECT_EQ(s.layer.nusselt_solid, 12.0);
-  EXPECT_EQ(s.layer.temperature_k, 300.0);
-  EXPECT_EQ(s.layer.friction_angle_deg, 33.0);
-  EXPECT_EQ(s.layer.restitution, 0.8);
-  EXPECT_EQ(s.sources.x_m, (std::vector<double>{0.425, 0.575}));
-  EXPECT_EQ(s.sources.pressure_pa, 6.0e5);
-  EXPECT_EQ(s.sources.energy_j, 50.0);
-  EXPECT_EQ(s.sources.delay_s, 0.02);
-  EXPECT_EQ(s.sources.first_fire_s, 0.01);
-  EXPECT_EQ(s.sources.order, FiringOrder::reverse);
-  EXPECT_EQ(s.sources.T_k, 400.0);
-  EXPECT_FALSE(s.physics.added_mass);
-  EXPECT_FALSE(s.physics.heat_exchange);
-  EXPECT_FALSE(s.physics.effective_stress);
-  EXPECT_EQ(s.physics.drag, DragLaw::ergun);
-  EXPECT_EQ(s.physics.gravity_m_s2, 0.0);
-  EXPECT_EQ(s.physics.added_mass_coefficient, 0.25);
-  EXPECT_FALSE(s.output.fields);
-  EXPECT_EQ(s.output.probe_every_s, 1.0e-4);
-  ASSERT_EQ(s.output.probes.size(), 2u);
-  EXPECT_EQ(s.output.probes[0].name, "upstream");
-  EXPECT_EQ(s.output.probes[0].x_m, 1.24);
-  EXPECT_EQ(s.output.probes[0].y_m, 0.001);
-  EXPECT_EQ(s.output.probes[1].name, "Top-2_b");
-  EXPECT_EQ(s.output.probes[1].x_m, 2.5);  // on the domain's edge: allowed
-  EXPECT_EQ(s.output.probes[1].y_m, 0.75);
+  const Scene expected = full_scene();
+  expect_same(parse_scene(kFull, "x.yaml"), expected);
+  // kFull must give every section something other than its default, or a key could go unread.
+  const Scene d;
+  EXPECT_FALSE(expected.domain == d.domain || expected.grid == d.grid || expected.time == d.time ||
+               expected.gas == d.gas || expected.boundaries == d.boundaries ||
+               expected.initial == d.initial || expected.numerics == d.numerics ||
+               expected.output == d.output || expected.layer == d.layer ||
+               expected.sources == d.sources || expected.physics == d.physics);
 }
 
 TEST(SceneYaml, every_model_name_is_accepted) {
   EXPECT_EQ(parse_scene("model: gas\n", "x.yaml").model, Model::gas);
   EXPECT_EQ(parse_scene("model: continuum\n", "x.yaml").model, Model::continuum);
   EXPECT_EQ(parse_scene("model: particles\n", "x.yaml").model, Model::particles);
-  EXPECT_EQ(parse_scene("model: reduced\n", "x.yaml").model, Model::reduced);
+  // The one list of models: the loader accepts only what run_scene runs.
+  EXPECT_EQ(error_of("model: reduced\n"),
+            "x.yaml:1:8: model: must be one of gas, continuum, particles (got reduced)");
 }
 
 TEST(SceneYaml, unknown_key_names_nearest_valid_key) {
@@ -350,7 +284,9 @@ TEST(SceneYaml, huge_grid_is_rejected_before_allocation) {
   EXPECT_EQ(error_of("grid: {nx: 100000, ny: 100000}\n"),
             "x.yaml:1:7: grid: too many cells: nx * ny = 10000000000 (allowed: nx * ny <= "
             "50000000)");
-  EXPECT_EQ(parse_scene("grid: {nx: 100000, ny: 500}\n", "x.yaml").grid.ny, 500);  // at the limit
+  // At the limit: not too many cells (the memory estimate, 15 GB, may still refuse it).
+  const std::string at_limit = error_of("grid: {nx: 100000, ny: 500}\noutput: {fields: false}\n");
+  EXPECT_EQ(at_limit.find("too many cells"), std::string::npos) << at_limit;
   EXPECT_EQ(error_of("grid: {nx: 100001}\n"),
             "x.yaml:1:12: grid.nx: must be an integer in [1, 100000] (got 100001)");
   EXPECT_EQ(error_of("grid: {nx: 99999999999999999999}\n"),
@@ -373,7 +309,7 @@ TEST(SceneYaml, non_number_is_rejected) {
   EXPECT_EQ(error_of("boundaries: {left: open}\n"),
             "x.yaml:1:20: boundaries.left: must be one of wall, outflow (got open)");
   EXPECT_EQ(error_of("model: plasma\n"),
-            "x.yaml:1:8: model: must be one of gas, continuum, particles, reduced (got plasma)");
+            "x.yaml:1:8: model: must be one of gas, continuum, particles (got plasma)");
 }
 
 TEST(SceneYaml, every_number_must_be_finite) {
@@ -399,7 +335,7 @@ TEST(SceneYaml, each_range_is_enforced_at_its_bounds) {
        "domain.length_m: must be a number in (0, 1000] (got 1000.001)"},
       {"domain: {height_m: 0}", "domain.height_m: must be a number in (0, 1000] (got 0)"},
       {"domain: {thickness_m: -0.01}", "domain.thickness_m: must be a number in (0, 1000]"},
-      {"time: {end_s: 10000}", ""},
+      {"time: {end_s: 10000, output_every_s: 100}", ""},
       {"time: {end_s: 0}", "time.end_s: must be a number in (0, 10000] (got 0)"},
       {"time: {courant: 10}", ""},
       {"time: {courant: 2.5}", ""},  // past stability on purpose: the solver must fail cleanly
@@ -515,7 +451,9 @@ TEST(SceneYaml, each_range_is_enforced_at_its_bounds) {
        "physics.added_mass_coefficient: must be a number in [0, 1] (got 1.5)"},
       {"output: {probe_every_s: 0}", "output.probe_every_s: must be a finite number > 0 (got 0)"},
       {"output: {probes: []}", ""},
-      {"output: {probes: [{name: a, x_m: 0, y_m: 0}, {name: b, x_m: 1, y_m: 0.5}]}", ""},
+      {"model: continuum\noutput: {probes: [{name: a, x_m: 0, y_m: 0}, {name: b, x_m: 1, y_m: "
+       "0.5}]}",
+       ""},
       {"output: {probes: [{name: a, x_m: 0}]}", "output.probes[0].y_m: required key is missing"},
       {"output: {probes: [{x_m: 0, y_m: 0}]}", "output.probes[0].name: required key is missing"},
   };
@@ -589,13 +527,16 @@ TEST(SceneYaml, distributor_only_at_the_bottom) {
 
   // Overrides: the same rule, and a distributor can be made, changed or removed.
   EXPECT_EQ(error_of("", {"boundaries.left.T_k=300"}),
-            "--set:0:0: boundaries.left: is wall or outflow; " + only_bottom);
+            "--set boundaries.left.T_k=300: boundaries.left: is wall or outflow; " + only_bottom);
   EXPECT_EQ(error_of("", {"boundaries.right={inflow_superficial_m_s: 0.1}"}),
-            "--set:0:0: boundaries.right: " + kinds + " (got a mapping); " + only_bottom);
+            "--set boundaries.right={inflow_superficial_m_s: 0.1}: boundaries.right: " + kinds +
+                " (got a mapping); " + only_bottom);
   EXPECT_EQ(error_of("", {"boundaries.bottom.T_k=300"}),
-            "--set:0:0: boundaries.bottom.inflow_superficial_m_s: required key is missing");
+            "--set boundaries.bottom.T_k=300: boundaries.bottom.inflow_superficial_m_s: required "
+            "key is missing");
   EXPECT_EQ(error_of("", {"boundaries.bottom.inflow_superficial=1"}),
-            "--set:0:0: boundaries.bottom.inflow_superficial: unknown key; did you mean "
+            "--set boundaries.bottom.inflow_superficial=1: boundaries.bottom.inflow_superficial: "
+            "unknown key; did you mean "
             "'inflow_superficial_m_s'?");
   EXPECT_EQ(parse_scene("", "x.yaml", {"boundaries.bottom.inflow_superficial_m_s=0.2"})
                 .boundaries.bottom.inflow_superficial_m_s,
@@ -615,7 +556,7 @@ TEST(SceneYaml, layer_taller_than_domain_is_rejected) {
   EXPECT_EQ(error_of("layer: {height_m: 0.6}\n"),
             "x.yaml:1:19: layer.height_m: must be a number in [0, 0.5) = [0, domain.height_m) "
             "(got 0.6)");
-  EXPECT_EQ(error_of("layer: {height_m: 0.49}\n"), kParsed);
+  EXPECT_EQ(error_of("model: continuum\nlayer: {height_m: 0.49}\n"), kParsed);
   EXPECT_EQ(error_of("layer: {height_m: 0}\n"), kParsed);
 }
 
@@ -637,7 +578,8 @@ TEST(SceneYaml, source_outside_tray_is_rejected) {
             "x.yaml:2:17: sources.x_m[0]: " + tray + " (got 0)");
   EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources: {x_m: [-0.1]}\n"),
             "x.yaml:2:17: sources.x_m[0]: " + tray + " (got -0.1)");
-  EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources: {x_m: [1e-9, 0.999]}\n"), kParsed);
+  EXPECT_EQ(error_of("model: particles\nlayer: {height_m: 0.1}\nsources: {x_m: [1e-9, 0.999]}\n"),
+            kParsed);
 }
 
 TEST(SceneYaml, sources_need_a_layer) {
@@ -682,13 +624,15 @@ TEST(SceneYaml, probe_name_must_be_a_plain_name) {
             "x.yaml:1:26: output.probes[0].name: " + rule + " (got a/b)");
   EXPECT_EQ(error_of("output: {probes: [{name: [a], x_m: 0, y_m: 0}]}\n"),
             "x.yaml:1:26: output.probes[0].name: " + rule + " (got a list of 1 items)");
-  EXPECT_EQ(parse_scene("output: {probes: [{name: \"42\", x_m: 0, y_m: 0}]}\n", "x.yaml")
+  EXPECT_EQ(parse_scene("output: {probes: [{name: \"42\", x_m: 0, y_m: 0}]}\nmodel: continuum\n",
+                        "x.yaml")
                 .output.probes[0]
                 .name,
             "42");
 }
 
-constexpr const char* kProbes = R"(output:
+constexpr const char* kProbes = R"(model: continuum
+output:
   probes:
     - {name: upstream, x_m: 0.1, y_m: 0.1}
     - {name: downstream, x_m: 0.2, y_m: 0.1}
@@ -696,13 +640,14 @@ constexpr const char* kProbes = R"(output:
 
 TEST(SceneYaml, duplicate_probe_name_is_rejected) {
   EXPECT_EQ(error_of(std::string(kProbes) + "    - {name: upstream, x_m: 0.3, y_m: 0.1}\n"),
-            "x.yaml:5:14: output.probes[2].name: duplicate name (first given at "
-            "output.probes[0].name, line 3, column 14)");
+            "x.yaml:6:14: output.probes[2].name: duplicate name (first given at "
+            "output.probes[0].name, line 4, column 14)");
   EXPECT_EQ(error_of(kProbes, {"output.probes[2]={name: downstream, x_m: 0.5, y_m: 0.1}"}),
-            "--set:0:0: output.probes[2].name: duplicate name (first given at "
-            "output.probes[1].name, line 4, column 14)");
+            "--set output.probes[2]={name: downstream, x_m: 0.5, y_m: 0.1}: output.probes[2].name: "
+            "duplicate name (first given at "
+            "output.probes[1].name, line 5, column 14)");
   EXPECT_EQ(error_of(kProbes, {"output.probes[0].name=downstream"}),
-            "x.yaml:4:14: output.probes[1].name: duplicate name (first given at "
+            "x.yaml:5:14: output.probes[1].name: duplicate name (first given at "
             "output.probes[0].name)");
   EXPECT_EQ(error_of(kProbes, {"output.probes[0].name=Upstream"}), kParsed);  // case matters
 }
@@ -714,6 +659,7 @@ sources: {x_m: [0.425, 0.575]}
 output:
   probes:
     - {name: upstream, x_m: 1.24, y_m: 0.001}
+model: continuum
 )";
 
 TEST(SceneYaml, override_reruns_cross_checks) {
@@ -737,16 +683,20 @@ TEST(SceneYaml, override_reruns_cross_checks) {
   EXPECT_EQ(error_of(kPlaced, {"layer.height_m=0", "sources.x_m=[]"}), kParsed);
   // The value given on the command line is the one out of place.
   EXPECT_EQ(error_of(kPlaced, {"layer.height_m=0.6"}),
-            "--set:0:0: layer.height_m: must be a number in [0, 0.5) = [0, domain.height_m) "
+            "--set layer.height_m=0.6: layer.height_m: must be a number in [0, 0.5) = [0, "
+            "domain.height_m) "
             "(got 0.6)");
   EXPECT_EQ(error_of(kPlaced, {"sources.x_m[2]=1.5"}),
-            "--set:0:0: sources.x_m[2]: a source outside the tray: must be a number in (0, 1.5) "
+            "--set sources.x_m[2]=1.5: sources.x_m[2]: a source outside the tray: must be a number "
+            "in (0, 1.5) "
             "= (0, domain.length_m) (got 1.5)");
-  EXPECT_EQ(error_of(kPlaced, {"sources.x_m[5]=1"}),
-            "--set:0:0: sources.x_m[5]: no such item (the list has 2; [2] appends one)");
+  EXPECT_EQ(
+      error_of(kPlaced, {"sources.x_m[5]=1"}),
+      "--set sources.x_m[5]=1: sources.x_m[5]: no such item (the list has 2; [2] appends one)");
   EXPECT_EQ(error_of(kPlaced, {"output.probes[0].y_m=0.5"}), kParsed);  // on the top edge
   EXPECT_EQ(error_of(kPlaced, {"output.probes[0].y_m=0.51"}),
-            "--set:0:0: output.probes[0].y_m: a probe outside the domain: must be a number in "
+            "--set output.probes[0].y_m=0.51: output.probes[0].y_m: a probe outside the domain: "
+            "must be a number in "
             "[0, 0.5] = [0, domain.height_m] (got 0.51)");
   const Scene s = parse_scene(kPlaced, "x.yaml", {"sources.x_m[1]=0.6", "sources.x_m[2]=0.7"});
   EXPECT_EQ(s.sources.x_m, (std::vector<double>{0.425, 0.6, 0.7}));
@@ -794,43 +744,49 @@ TEST(SceneYaml, override_applies_with_same_validation) {
   EXPECT_EQ(t.initial.regions[0].gas->rho_kg_m3, 2.0);
 
   EXPECT_EQ(error_of(kFull, {"grid.nx=0"}),
-            "--set:0:0: grid.nx: must be an integer in [1, 100000] (got 0)");
+            "--set grid.nx=0: grid.nx: must be an integer in [1, 100000] (got 0)");
   EXPECT_EQ(error_of(kFull, {"grid.nx=fast"}),
-            "--set:0:0: grid.nx: must be an integer in [1, 100000] (got fast)");
+            "--set grid.nx=fast: grid.nx: must be an integer in [1, 100000] (got fast)");
   EXPECT_EQ(
       error_of(kFull, {"grid.nx=100000", "grid.ny=100000"}),
       "x.yaml:3:7: grid: too many cells: nx * ny = 10000000000 (allowed: nx * ny <= 50000000)");
   EXPECT_EQ(error_of(kFull, {"initial.gas.T_k=300"}),
-            "--set:0:0: initial.gas: give T_k or rho_kg_m3, not both");
+            "--set initial.gas.T_k=300: initial.gas: give T_k or rho_kg_m3, not both");
   EXPECT_EQ(error_of(kFull, {"grid={nx: 4, nq: 5}"}),
-            "--set:0:0: grid.nq: unknown key; did you mean 'nx'?");
+            "--set grid={nx: 4, nq: 5}: grid.nq: unknown key; did you mean 'nx'?");
 }
 
 TEST(SceneYaml, override_of_unknown_key_is_rejected) {
-  EXPECT_EQ(error_of("", {"grid.nxx=4"}), "--set:0:0: grid.nxx: unknown key; did you mean 'nx'?");
-  EXPECT_EQ(error_of("", {"gird.nx=4"}), "--set:0:0: gird: unknown key; did you mean 'grid'?");
+  EXPECT_EQ(error_of("", {"grid.nxx=4"}),
+            "--set grid.nxx=4: grid.nxx: unknown key; did you mean 'nx'?");
+  EXPECT_EQ(error_of("", {"gird.nx=4"}),
+            "--set gird.nx=4: gird: unknown key; did you mean 'grid'?");
   EXPECT_EQ(error_of("", {"initial.regions[0].gass.p_pa=4"}),
-            "--set:0:0: initial.regions[0].gass: unknown key; did you mean 'gas'?");
+            "--set initial.regions[0].gass.p_pa=4: initial.regions[0].gass: unknown key; did you "
+            "mean 'gas'?");
   EXPECT_EQ(error_of("", {"grid.nx"}),
-            "--set:0:0: grid.nx: an override must be key.path=value (got no '=')");
+            "--set grid.nx: grid.nx: an override must be key.path=value (got no '=')");
   EXPECT_EQ(error_of("", {"grid..nx=4"}),
-            "--set:0:0: grid..nx: not a key path (expected e.g. grid.nx or "
+            "--set grid..nx=4: grid..nx: not a key path (expected e.g. grid.nx or "
             "initial.regions[0].box_m)");
   EXPECT_EQ(error_of("", {"grid.nx.value=4"}),
-            "--set:0:0: grid.nx: is a single value; nothing can be set inside it");
-  EXPECT_EQ(error_of("", {"sources.x_m.first=4"}),
-            "--set:0:0: sources.x_m: is a single value; nothing can be set inside it");
-  EXPECT_EQ(error_of("", {"layer.heigth_m=0.1"}),
-            "--set:0:0: layer.heigth_m: unknown key; did you mean 'height_m'?");
-  EXPECT_EQ(error_of("", {"output.probes[0].nmae=a"}),
-            "--set:0:0: output.probes[0].nmae: unknown key; did you mean 'name'?");
-  EXPECT_EQ(error_of("", {"initial.regions.gas=4"}),
-            "--set:0:0: initial.regions: is a list; pick an item with [k]");
-  EXPECT_EQ(error_of("", {"initial.regions[1].box_m=[0, 0, 1, 1]"}),
-            "--set:0:0: initial.regions[1]: no such item (the list has 0; [0] appends one)");
+            "--set grid.nx.value=4: grid.nx: is a single value; nothing can be set inside it");
   EXPECT_EQ(
-      error_of("", {"grid.nx=[1"}).rfind("--set:0:0: grid.nx: the value is not valid YAML: ", 0),
-      0u);
+      error_of("", {"sources.x_m.first=4"}),
+      "--set sources.x_m.first=4: sources.x_m: is a single value; nothing can be set inside it");
+  EXPECT_EQ(error_of("", {"layer.heigth_m=0.1"}),
+            "--set layer.heigth_m=0.1: layer.heigth_m: unknown key; did you mean 'height_m'?");
+  EXPECT_EQ(
+      error_of("", {"output.probes[0].nmae=a"}),
+      "--set output.probes[0].nmae=a: output.probes[0].nmae: unknown key; did you mean 'name'?");
+  EXPECT_EQ(error_of("", {"initial.regions.gas=4"}),
+            "--set initial.regions.gas=4: initial.regions: is a list; pick an item with [k]");
+  EXPECT_EQ(error_of("", {"initial.regions[1].box_m=[0, 0, 1, 1]"}),
+            "--set initial.regions[1].box_m=[0, 0, 1, 1]: initial.regions[1]: no such item (the "
+            "list has 0; [0] appends one)");
+  EXPECT_EQ(error_of("", {"grid.nx=[1"})
+                .rfind("--set grid.nx=[1: grid.nx: the value is not valid YAML: ", 0),
+            0u);
 }
 
 TEST(SceneYaml, emitted_scene_round_trips_exactly) {
@@ -888,10 +844,13 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
   s.numerics.face_interpolation = FaceInterpolation::donor;
   s.numerics.viscosity_quadratic = std::nextafter(10.0, 0.0);
   s.numerics.viscosity_linear = 1e-17;
+  s.numerics.viscosity_solid = 1.0 / 7.0;
+  s.numerics.stress_correction_solid = 0.0;
   s.numerics.threads = 3;
   s.output.fields = false;
   s.output.probe_every_s = 1e-7 / 3.0;
   s.output.probes = {{"upstream", 1.0 / 3.0, 0.0}, {"7", 0.1, 0.1 + 0.2}, {"-", 0.0, 0.0}};
+  s.output.max_mb = 1e308;  // the frames every 1e-300 s are allowed
 
   const std::string text = emit_scene(s);
   const Scene back = parse_scene(text, "emitted");
@@ -928,6 +887,8 @@ TEST(SceneYaml, emitted_scene_names_every_key) {
                           "face_interpolation: minmod",
                           "viscosity_quadratic: 0",
                           "viscosity_linear: 0",
+                          "viscosity_solid: 0.1",
+                          "stress_correction_solid: 1",
                           "threads: 1",
                           "fields: true",
                           "conductivity_w_per_m_k: 0.0257",
@@ -962,7 +923,8 @@ TEST(SceneYaml, emitted_scene_names_every_key) {
                           "gravity_m_s2: 9.81",
                           "added_mass_coefficient: 0.5",
                           "probe_every_s: 2e-05",
-                          "probes:"})
+                          "probes:",
+                          "max_mb: 2000"})
     EXPECT_NE(text.find(key), std::string::npos) << "no '" << key << "' in\n" << text;
   EXPECT_EQ(text.find("rho_kg_m3"), std::string::npos) << "an unset state variable was emitted";
   EXPECT_EQ(text.find("inflow"), std::string::npos) << "a plain bottom emitted as a distributor";
@@ -991,7 +953,8 @@ TEST(SceneYaml, missing_file_is_an_error) {
     load_scene(path);
     FAIL() << "a missing file was accepted";
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ":0:0: (file): cannot open file");
+    EXPECT_EQ(std::string(e.what()),
+              path + ": (file): cannot open file: No such file or directory");
     EXPECT_EQ(e.line(), 0);
     EXPECT_EQ(e.column(), 0);
   }
@@ -1015,9 +978,90 @@ TEST(SceneYaml, load_scene_reads_file_and_applies_overrides) {
     load_scene(dir.string());
     ADD_FAILURE() << "a directory was read as a scene";
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), dir.string() + ":0:0: (file): cannot open file");
+    EXPECT_EQ(std::string(e.what()),
+              dir.string() + ": (file): cannot open file: it is a directory");
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(SceneYaml, empty_file_is_refused) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("pinblast-scene-empty-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "empty.yaml").string();
+  for (const char* text : {"", "\n\n", "# a scene to come\n", "---\n"}) {
+    std::ofstream(path) << text;
+    try {
+      load_scene(path, {"grid.nx=10"});
+      ADD_FAILURE() << "an empty file ran the default scene: '" << text << "'";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                path +
+                    ": (document): the file is empty or only comments (a scene gives at least "
+                    "its model, e.g. model: gas)");
+    }
+  }
+  std::ofstream(path) << "model: gas\n";
+  EXPECT_EQ(load_scene(path).model, Model::gas);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SceneYaml, gas_model_refuses_what_it_would_ignore) {
+  const std::string why = "; it would be ignored (set model: continuum or particles, or remove it)";
+  EXPECT_EQ(error_of("layer: {height_m: 0.1}\n"),
+            "x.yaml:1:19: layer.height_m: the gas model has no layer" + why);
+  EXPECT_EQ(error_of("model: gas\noutput: {probes: [{name: a, x_m: 0.5, y_m: 0.1}]}\n"),
+            "x.yaml:2:18: output.probes: the gas model has no probes" + why);
+  const char* tray = "model: continuum\nlayer: {height_m: 0.1}\nsources: {x_m: [0.5]}\n";
+  EXPECT_EQ(error_of(tray), kParsed);
+  EXPECT_EQ(error_of(tray, {"model=gas"}),
+            "x.yaml:2:19: layer.height_m: the gas model has no layer" + why);
+  EXPECT_EQ(error_of(tray, {"model=gas", "layer.height_m=0"}),
+            "x.yaml:3:16: sources.x_m: sources sit at the bottom of the layer: layer.height_m must "
+            "be > 0 (got 0)");
+}
+
+TEST(SceneYaml, output_volume_is_refused_before_the_run) {
+  // 80 x 50 cells to 0.15 s every 1e-9 s: 1.5e8 frames.
+  const std::string fig2 = "model: continuum\ntime: {end_s: 0.15, output_every_s: 1.0e-9}\n";
+  const std::string error = error_of(fig2);
+  std::printf("[scene] %s\n", error.c_str());
+  EXPECT_EQ(
+      error,
+      "x.yaml:2:37: time.output_every_s: the run would write about 1.5e+08 MB (1.5e+08 frames "
+      "to time.end_s = 0.15 s), more than output.max_mb = 2000 (raise it to allow this)");
+  EXPECT_EQ(error_of(fig2, {"output.max_mb=2e8"}), kParsed);
+  // 32 frames (t = 0 and the end besides 30 between) of 4000 cells: about 32 MB against 20 allowed;
+  // without snapshots well under.
+  const std::string small = "model: continuum\ntime: {end_s: 0.15, output_every_s: 0.005}\n";
+  EXPECT_EQ(error_of(small, {"output.max_mb=20"}),
+            "x.yaml:2:37: time.output_every_s: the run would write about 32 MB (32 frames to "
+            "time.end_s = 0.15 s), more than output.max_mb = 20 (raise it to allow this)");
+  EXPECT_EQ(error_of(small, {"output.max_mb=20", "output.fields=false"}), kParsed);
+}
+
+TEST(SceneYaml, grid_larger_than_memory_is_refused_before_allocation) {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const double have_gb = static_cast<double>(pages) * static_cast<double>(page) / 1e9;
+  // 5e7 cells of the continuum, about 1000 bytes each: 50 GB.
+  const std::string error = error_of("model: continuum\ngrid: {nx: 10000, ny: 5000}\n",
+                                     {"output.fields=false", "time.output_every_s=0.2"});
+  std::printf("[scene] this machine has %.3g GB: %s\n", have_gb, error.c_str());
+  if (have_gb < 50.0)
+    EXPECT_EQ(
+        error.rfind("x.yaml:2:7: grid: the run needs about 50 GB of memory (5e+07 cells, about "
+                    "1e+03 bytes each), more than this machine's ",
+                    0),
+        0u);
+  else
+    EXPECT_EQ(error, kParsed);
+}
+
+TEST(SceneYaml, override_error_names_its_override) {
+  EXPECT_EQ(error_of("", {"grid.nx=10", "grid.ny=0", "time.end_s=1"}),
+            "--set grid.ny=0: grid.ny: must be an integer in [1, 100000] (got 0)");
+  EXPECT_EQ(error_of("", {"grid.nx=10", " grid.nz = 3 "}),
+            "--set grid.nz = 3: grid.nz: unknown key; did you mean 'nx'?");
 }
 
 TEST(SceneYaml, syntax_error_has_position) {
