@@ -72,13 +72,13 @@ class GasModel {
     const GasState& s = solver_.state();
     T_ = s.p / (s.rho * scene_.gas.R_j_per_kg_k);
     Frame f{t, step, dt, last, &grid_, {}, {}, std::nullopt};
-    f.scalars = {{"t", t},
+    f.scalars = {{"t_s", t},
                  {"step", static_cast<double>(step)},
-                 {"dt", dt},
-                 {"mass_gas", solver_.mass()},
-                 {"energy_gas", solver_.energy()}};
-    f.fields = {{"alpha_gas", &alpha_}, {"rho_gas", &s.rho}, {"u_gas", &s.u},
-                {"v_gas", &s.v},        {"p_gas", &s.p},     {"T_gas", &T_}};
+                 {"dt_s", dt},
+                 {"mass_gas_kg", solver_.mass()},
+                 {"energy_gas_j", solver_.energy()}};
+    f.fields = {{"alpha_gas", &alpha_}, {"rho_gas_kg_m3", &s.rho}, {"u_gas_m_s", &s.u},
+                {"v_gas_m_s", &s.v},    {"p_gas_pa", &s.p},        {"T_gas_k", &T_}};
     return f;
   }
 
@@ -181,28 +181,26 @@ class MixtureModel {
     const double bottom = bottom_stress(solver_, sxx_, syy_, sxy_, t);
     const auto tot = solver_.totals();
     const double per_m = 1.0 / grid_.thickness;
-    const bool pair = fire_.size() >= 2;
     Frame f{t, step, dt, last, &grid_, {}, {}, std::nullopt};
-    f.scalars = {{"t", t},
+    f.scalars = {{"t_s", t},
                  {"step", static_cast<double>(step)},
-                 {"dt", dt},
-                 {"mass_gas", solver_.mass_gas()},
-                 {"energy_gas", solver_.energy_gas()},
-                 {"mass_gas_injected", tot.mass_gas_injected},
-                 {"mass_solid", solver_.mass_solid()},
-                 {"mass_solid_out", tot.mass_solid_out},
-                 {"x_cm_solid", solver_.x_cm_solid()},
+                 {"dt_s", dt},
+                 {"mass_gas_kg", solver_.mass_gas()},
+                 {"energy_gas_j", solver_.energy_gas()},
+                 {"mass_gas_injected_kg", tot.mass_gas_injected},
+                 {"mass_solid_kg", solver_.mass_solid()},
+                 {"mass_solid_out_kg", tot.mass_solid_out},
+                 {"x_cm_solid_m", solver_.x_cm_solid()},
                  {"transported_mass_kg_per_m", tot.transported * per_m},
-                 {"transport_rate_kg_per_s_per_m",
-                  pair && scene_.sources.delay_s > 0.0
-                      ? tot.transported * per_m / scene_.sources.delay_s
-                      : 0.0},
+                 {"transport_rate_kg_per_s_per_m", transport_rate(t, tot.transported * per_m)},
                  {"bottom_stress_pa", bottom}};
-    f.fields = {{"alpha_gas", &alpha_gas_}, {"rho_gas", &rho_gas_},      {"u_gas", &s.gas.u},
-                {"v_gas", &s.gas.v},        {"p_gas", &s.gas.p},         {"T_gas", &T_gas_},
-                {"alpha_solid", &s.solid.alpha}, {"rho_solid", &rho_solid_}, {"u_solid", &s.solid.u},
-                {"v_solid", &s.solid.v},    {"sigma_xx", &sxx_},         {"sigma_yy", &syy_},
-                {"sigma_xy", &sxy_},        {"T_solid", &s.solid.T}};
+    f.fields = {{"alpha_gas", &alpha_gas_},      {"rho_gas_kg_m3", &rho_gas_},
+                {"u_gas_m_s", &s.gas.u},         {"v_gas_m_s", &s.gas.v},
+                {"p_gas_pa", &s.gas.p},          {"T_gas_k", &T_gas_},
+                {"alpha_solid", &s.solid.alpha}, {"rho_solid_kg_m3", &rho_solid_},
+                {"u_solid_m_s", &s.solid.u},     {"v_solid_m_s", &s.solid.v},
+                {"sigma_xx_pa", &sxx_},          {"sigma_yy_pa", &syy_},
+                {"sigma_xy_pa", &sxy_},          {"T_solid_k", &s.solid.T}};
     if constexpr (std::is_same_v<Solver, ParticleSolver>) {
       const Particles& p = solver_.particles();
       f.particles = ParticleColumns{p.id, p.x, p.y, p.u, p.v, p.mass, p.radius};
@@ -211,6 +209,16 @@ class MixtureModel {
   }
 
  private:
+  // Transported mass / delay: the mass a pulse pair moves per delay. It means that only once the
+  // second source has fired (before, it is the first blast's push divided by a delay that has not
+  // happened); empty until then, and without a pair.
+  std::optional<double> transport_rate(double t, double transported_kg_per_m) const {
+    if (fire_.size() < 2 || !(scene_.sources.delay_s > 0.0) || !(t > fire_[1].t)) {
+      return std::nullopt;
+    }
+    return transported_kg_per_m / scene_.sources.delay_s;
+  }
+
   struct Firing {
     double t, x;
   };

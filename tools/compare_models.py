@@ -12,7 +12,7 @@ Definitions (the same for both models, from the cell fields each writes):
   cavity width   at 5 ms: in the rows below the layer's surface, the longest run of cells loosened
                  by more than 10 % (solid fraction below 0.9 of the poured one) that contains the
                  first source's column (the camouflet cavity forming, the seed's Fig. 2c)
-  lost           series.csv mass_solid_out at the end, per cent of the initial mass_solid
+  lost           series.csv mass_solid_out_kg at the end, per cent of the initial mass_solid_kg
   wall           the run's wall time (one process after another on one core)
 """
 import argparse
@@ -56,13 +56,13 @@ def metrics(out, layer_h, x_source, porosity=0.3):
                 while hi + 1 < a.shape[1] and a[j, hi + 1] < half:
                     hi += 1
                 cavity = max(cavity, (hi - lo + 1) * dx)
-    m0 = float(rows[0]["mass_solid"])
+    m0 = float(rows[0]["mass_solid_kg"])
     return {
         "transported": float(last["transported_mass_kg_per_m"]),
         "ejection": top - layer_h,
         "cavity": cavity,
-        "lost": 100.0 * float(last["mass_solid_out"]) / m0,
-        "x_cm": float(last["x_cm_solid"]) - float(rows[0]["x_cm_solid"]),
+        "lost": 100.0 * float(last["mass_solid_out_kg"]) / m0,
+        "x_cm": float(last["x_cm_solid_m"]) - float(rows[0]["x_cm_solid_m"]),
     }
 
 

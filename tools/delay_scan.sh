@@ -31,9 +31,9 @@ for model in continuum particles; do
 import csv, sys
 d, model, delay, end, wall = sys.argv[1:]
 rows = list(csv.DictReader(open(f"{d}/series.csv")))
-at = {round(float(r["t"]), 9): r for r in rows}
+at = {round(float(r["t_s"]), 9): r for r in rows}
 a, b = at.get(round(float(delay), 9)), rows[-1]
-if a is None or abs(float(b["t"]) - float(end)) > 1e-9:
+if a is None or abs(float(b["t_s"]) - float(end)) > 1e-9:
     sys.exit(f"{d}: no frame at the second firing {delay} s or at {end} s (delays are multiples of 2.5 ms)")
 m0, m1 = float(a["transported_mass_kg_per_m"]), float(b["transported_mass_kg_per_m"])
 print(f"{model},{delay},{end},{m0:.4f},{m1:.4f},{m1 - m0:.4f},{wall}")

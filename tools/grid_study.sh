@@ -31,8 +31,8 @@ path, nx, ny, delay, wall = sys.argv[1:]
 rows = list(csv.DictReader(open(path)))
 want = [float(delay) + 0.07, 0.15]
 for t in want:
-    best = min(rows, key=lambda r: abs(float(r["t"]) - t))
-    if abs(float(best["t"]) - t) < 1e-9:
+    best = min(rows, key=lambda r: abs(float(r["t_s"]) - t))
+    if abs(float(best["t_s"]) - t) < 1e-9:
         print(f"{nx},{ny},{delay},{t:g},{best['transported_mass_kg_per_m']},{rows[-1]['step']},{wall}")
 PY
   done

@@ -6,7 +6,7 @@ density (and the solid fields when a run has them), one PNG per snapshot. For a 
 usage: /usr/bin/python3 tools/plot_fields.py OUT_DIR [--times T1,T2,...] [--every N]
 
 Reads OUT_DIR/fields/run.pvd and its ASCII .vtr snapshots with the standard library alone, and
-OUT_DIR/particles.csv (t, id, x, y, u, v, mass, radius) if there is one.
+OUT_DIR/particles.csv (t_s, id, x_m, y_m, u_m_s, v_m_s, mass_kg, radius_m) if there is one.
 Writes OUT_DIR/plots/NNNNNN.png.
 """
 import argparse
@@ -45,18 +45,18 @@ def read_vtr(path):
 
 def panels(fields):
     """(title, array, colour map) of what the snapshot has, in the seed's order."""
-    out = [("gas pressure, Pa", fields["p_gas"], "viridis")]
-    out.append(("gas speed, m/s", np.hypot(fields["u_gas"], fields["v_gas"]), "magma"))
+    out = [("gas pressure, Pa", fields["p_gas_pa"], "viridis")]
+    out.append(("gas speed, m/s", np.hypot(fields["u_gas_m_s"], fields["v_gas_m_s"]), "magma"))
     if "alpha_solid" in fields:
         # Where there are no grains the solid velocity is a placeholder: masked.
-        speed = np.hypot(fields["u_solid"], fields["v_solid"])
+        speed = np.hypot(fields["u_solid_m_s"], fields["v_solid_m_s"])
         out.append(("solid speed, m/s", np.ma.masked_where(fields["alpha_solid"] < 1e-3, speed),
                     "magma"))
-        if "sigma_yy" in fields and np.ptp(fields["sigma_yy"]) > 0:
-            out.append(("effective stress -sigma_yy, Pa", -fields["sigma_yy"], "cividis"))
+        if "sigma_yy_pa" in fields and np.ptp(fields["sigma_yy_pa"]) > 0:
+            out.append(("effective stress -sigma_yy, Pa", -fields["sigma_yy_pa"], "cividis"))
         out.append(("solid bulk density fraction alpha_solid", fields["alpha_solid"], "copper_r"))
     else:
-        out.append(("gas density, kg/m3", fields["rho_gas"], "cividis"))
+        out.append(("gas density, kg/m3", fields["rho_gas_kg_m3"], "cividis"))
     return out
 
 
@@ -65,8 +65,8 @@ def read_particles(path):
     by_t = {}
     with open(path, newline="") as fh:
         for r in csv.DictReader(fh):
-            by_t.setdefault(float(r["t"]), []).append(
-                (float(r["x"]), float(r["y"]), float(r["u"]), float(r["v"]), float(r["radius"])))
+            by_t.setdefault(float(r["t_s"]), []).append(
+                (float(r["x_m"]), float(r["y_m"]), float(r["u_m_s"]), float(r["v_m_s"]), float(r["radius_m"])))
     out = {}
     for t, rows in by_t.items():
         a = np.array(rows)
@@ -78,7 +78,7 @@ def draw_particles(fig, ax, x, y, f, t, parts):
     """The particles at the frame nearest t, coloured by speed, over the gas pressure (Fig. 5c)."""
     from matplotlib.collections import EllipseCollection
 
-    ax.pcolormesh(x, y, f["p_gas"], cmap="Greys", shading="flat", alpha=0.6)
+    ax.pcolormesh(x, y, f["p_gas_pa"], cmap="Greys", shading="flat", alpha=0.6)
     tp = min(parts, key=lambda q: abs(q - t))
     px, py, speed, r = parts[tp]
     col = EllipseCollection(2 * r, 2 * r, np.zeros_like(r), units="xy", offsets=np.column_stack([px, py]),

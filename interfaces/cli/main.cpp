@@ -31,7 +31,8 @@ usage:
 commands:
   run     run a scene file (YAML, SI units) with its model and write DIR:
             scene.yaml   the resolved scene (overrides applied): reruns it exactly
-            series.csv   a row per output time (t, step, dt, mass_gas, energy_gas, ...)
+            series.csv   a row per output time (t_s, step, dt_s, mass_gas_kg, ...; every
+                         column name ends in its unit)
             final.csv    a row per cell of the last state
             fields/      VTK snapshots (*.vtr) and the collection run.pvd for ParaView
 

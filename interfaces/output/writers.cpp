@@ -101,7 +101,7 @@ void require_valid_fields(const Frame& frame) {
 void require_valid_scalars(const Frame& frame) {
   for (const NamedScalar& s : frame.scalars) {
     require_csv_name(s.name);
-    require_finite(s.value, s.name);
+    if (s.value) require_finite(*s.value, s.name);
   }
 }
 
@@ -189,8 +189,10 @@ void write_file_atomic_with(const fs::path& path, const std::function<void(std::
 OutputWriter::OutputWriter(fs::path dir, bool write_fields)
     : dir_(std::move(dir)),
       probes_(dir_ / "probes", dir_ / "probes.csv",
-              "t,probe,p_gas,T_gas,u_gas,v_gas,alpha_solid,u_solid,v_solid\n"),
-      particles_(dir_ / "particles", dir_ / "particles.csv", "t,id,x,y,u,v,mass,radius\n"),
+              "t_s,probe,p_gas_pa,T_gas_k,u_gas_m_s,v_gas_m_s,alpha_solid,u_solid_m_s,"
+              "v_solid_m_s\n"),
+      particles_(dir_ / "particles", dir_ / "particles.csv",
+                 "t_s,id,x_m,y_m,u_m_s,v_m_s,mass_kg,radius_m\n"),
       write_fields_(write_fields) {
   create_folder(dir_ / "fields");
 }
@@ -276,7 +278,7 @@ void OutputWriter::on_frame(const Frame& frame) {
   }
   for (std::size_t k = 0; k < frame.scalars.size(); ++k) {
     if (k > 0) series += ',';
-    append_number(series, frame.scalars[k].value);
+    if (frame.scalars[k].value) append_number(series, *frame.scalars[k].value);
   }
   series += '\n';
   write_file_atomic(dir_ / "series.csv", series);
@@ -329,7 +331,7 @@ void OutputWriter::on_probes(double t, const std::vector<ProbeReading>& readings
 std::string format_cells_csv(const Frame& frame) {
   require_valid_fields(frame);
   const Grid& g = *frame.grid;
-  std::string out = "x,y";
+  std::string out = "x_m,y_m";
   for (const NamedField& f : frame.fields) {
     require_csv_name(f.name);
     out += ',';

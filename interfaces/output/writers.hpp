@@ -70,11 +70,12 @@ class OutputWriter : public RunObserver {
   long frames_ = 0;  // frames written so far; names the next snapshot
 };
 
-// Appends particles.csv rows (t, id, x, y, u, v, mass, radius) for one frame's particles.
+// Appends particles.csv rows (t_s, id, x_m, y_m, u_m_s, v_m_s, mass_kg, radius_m) for one frame's
+// particles.
 // Throws std::logic_error on a non-finite value or columns of unequal length.
 void append_particle_rows(std::string& out, double t, const ParticleColumns& p);
 
-// Formats a cell-field frame as final.csv text (x, y cell centres then every field).
+// Formats a cell-field frame as final.csv text (x_m, y_m cell centres then every field).
 // Throws std::logic_error on a non-finite interior value or a malformed frame.
 std::string format_cells_csv(const Frame& frame);
 

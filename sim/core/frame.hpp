@@ -11,9 +11,10 @@
 
 namespace pinblast {
 
+// A name is its column's name and ends in the unit (`mass_solid_kg`, `t_s`), as scene keys do.
 struct NamedScalar {
   std::string name;
-  double value = 0.0;
+  std::optional<double> value;  // empty: no meaning yet at this frame (an empty CSV cell)
 };
 
 struct NamedField {
@@ -33,8 +34,9 @@ struct Frame {
   double dt = 0.0;
   bool last = false;  // the final state of the run (end time reached, or last good state)
   const Grid* grid = nullptr;
-  std::vector<NamedScalar> scalars;  // always starts t, step, dt, mass_gas, energy_gas
-  std::vector<NamedField> fields;    // always starts alpha_gas, rho_gas, u_gas, v_gas, p_gas, T_gas
+  std::vector<NamedScalar> scalars;  // always starts t_s, step, dt_s, mass_gas_kg, energy_gas_j
+  std::vector<NamedField> fields;  // always starts alpha_gas, rho_gas_kg_m3, u_gas_m_s, v_gas_m_s,
+                                   // p_gas_pa, T_gas_k
   std::optional<ParticleColumns> particles;  // the particle model's particles
 };
 

@@ -132,7 +132,7 @@ output: {fields: false}
   std::ifstream in(out / "particles.csv");
   std::string header;
   std::getline(in, header);
-  EXPECT_EQ(header, "t,id,x,y,u,v,mass,radius");
+  EXPECT_EQ(header, "t_s,id,x_m,y_m,u_m_s,v_m_s,mass_kg,radius_m");
   std::map<std::string, int> per_frame;
   for (std::string line; std::getline(in, line);) ++per_frame[line.substr(0, line.find(','))];
   ASSERT_EQ(per_frame.size(), 3u);  // t = 0, 0.001, 0.002

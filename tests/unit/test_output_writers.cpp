@@ -103,11 +103,11 @@ class FrameSource {
     f.dt = 1e-3;
     f.last = last;
     f.grid = &grid_;
-    f.scalars = {{"t", t},
+    f.scalars = {{"t_s", t},
                  {"step", static_cast<double>(step)},
-                 {"dt", 1e-3},
-                 {"mass_gas", 1.5 + t},
-                 {"energy_gas", 2.5e5 - t}};
+                 {"dt_s", 1e-3},
+                 {"mass_gas_kg", 1.5 + t},
+                 {"energy_gas_j", 2.5e5 - t}};
     for (std::size_t k = 0; k < names_.size(); ++k) f.fields.push_back({names_[k], &data_[k]});
     return f;
   }
@@ -185,13 +185,13 @@ TEST(OutputWriters, series_csv_has_a_row_per_frame_with_header) {
     writer.on_frame(src.frame(times[k], static_cast<long>(10 * k), k + 1 == times.size()));
     const auto lines = split(read_text(dir.path() / "out" / "series.csv"), '\n');
     ASSERT_EQ(lines.size(), k + 2) << "after frame " << k;
-    EXPECT_EQ(lines[0], "t,step,dt,mass_gas,energy_gas");
+    EXPECT_EQ(lines[0], "t_s,step,dt_s,mass_gas_kg,energy_gas_j");
     for (std::size_t r = 0; r <= k; ++r) {
       const Frame expected = src.frame(times[r], static_cast<long>(10 * r));
       const auto cols = split(lines[r + 1], ',');
       ASSERT_EQ(cols.size(), expected.scalars.size());
       for (std::size_t c = 0; c < cols.size(); ++c) {
-        EXPECT_EQ(parse(cols[c]), expected.scalars[c].value) << "row " << r << " column " << c;
+        EXPECT_EQ(parse(cols[c]), *expected.scalars[c].value) << "row " << r << " column " << c;
       }
     }
   }
@@ -200,6 +200,26 @@ TEST(OutputWriters, series_csv_has_a_row_per_frame_with_header) {
             "0.30000000000000004,20,0.001,1.8,249999.7");
   EXPECT_TRUE(fs::is_empty(dir.path() / "out" / "fields"));
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "final.csv"));
+}
+
+// A scalar with no meaning yet (transport_rate_kg_per_s_per_m before the second firing) is an
+// empty cell, not a number that reads as one.
+TEST(OutputWriters, empty_scalar_is_an_empty_cell) {
+  TempDir dir;
+  FrameSource src(2, 2, 1.0, 1.0, {"alpha_gas"});
+  fill_interior(src, 0, [](int, int) { return 1.0; });
+  OutputWriter writer(dir.path(), false);
+  Frame f = src.frame(0.0, 0);
+  f.scalars.push_back({"rate_kg_per_s", std::nullopt});
+  f.scalars.push_back({"after_kg", 2.0});
+  writer.on_frame(f);
+  f.scalars[5].value = 0.25;
+  writer.on_frame(f);
+  const auto lines = split(read_text(dir.path() / "series.csv"), '\n');
+  ASSERT_EQ(lines.size(), 3u);
+  std::printf("series.csv rows: '%s' then '%s'\n", lines[1].c_str(), lines[2].c_str());
+  EXPECT_EQ(lines[1], "0,0,0.001,1.5,250000,,2");
+  EXPECT_EQ(lines[2], "0,0,0.001,1.5,250000,0.25,2");
 }
 
 // particles.csv grows with the run only once: each frame's particles go to a file of their own as
@@ -215,7 +235,7 @@ TEST(OutputWriters, particle_frames_are_written_as_the_run_goes_and_joined_at_th
   const std::vector<double> y = {0.3, 0.4}, u = {0.0, 1.0}, v = {2.0, 3.0}, m = {0.5, 0.5},
                             r = {0.01, 0.01};
   const std::vector<double> times = {0.0, 0.1, 0.2};
-  const std::string header = "t,id,x,y,u,v,mass,radius";
+  const std::string header = "t_s,id,x_m,y_m,u_m_s,v_m_s,mass_kg,radius_m";
   for (std::size_t k = 0; k < times.size(); ++k) {
     Frame f = src.frame(times[k], static_cast<long>(k), k + 1 == times.size());
     x[0] = 0.1 + static_cast<double>(k);  // the first particle moves
@@ -253,7 +273,8 @@ TEST(OutputWriters, probe_readings_are_written_a_frame_at_a_time_and_joined_at_t
   fill_interior(src, 0, [](int, int) { return 1.0; });
   OutputWriter writer(dir.path(), false);
   const std::string gauge = "gauge", other = "other";
-  const std::string header = "t,probe,p_gas,T_gas,u_gas,v_gas,alpha_solid,u_solid,v_solid";
+  const std::string header =
+      "t_s,probe,p_gas_pa,T_gas_k,u_gas_m_s,v_gas_m_s,alpha_solid,u_solid_m_s,v_solid_m_s";
   auto reading = [](const std::string* name, double p) {
     ProbeReading r;
     r.name = name;
@@ -321,7 +342,7 @@ TEST(OutputWriters, final_csv_has_a_row_per_cell_with_cell_centres) {
   const auto lines = split(read_text(dir.path() / "final.csv"), '\n');
   const Grid& g = src.grid();
   ASSERT_EQ(lines.size(), static_cast<std::size_t>(g.cells()) + 1);
-  EXPECT_EQ(lines[0], "x,y,alpha_gas,p_gas");
+  EXPECT_EQ(lines[0], "x_m,y_m,alpha_gas,p_gas");
   std::size_t row = 1;
   for (int j = 1; j <= g.ny; ++j) {
     for (int i = 1; i <= g.nx; ++i, ++row) {
@@ -354,7 +375,7 @@ TEST(OutputWriters, non_finite_value_is_refused) {
   Frame bad_scalar = src.frame(0.0, 0, true);
   bad_scalar.scalars[4].value = kNaN;
   OutputWriter writer(dir.path(), true);
-  expect_refused([&] { writer.on_frame(bad_scalar); }, "energy_gas");
+  expect_refused([&] { writer.on_frame(bad_scalar); }, "energy_gas_j");
   // Refused before anything was written.
   EXPECT_FALSE(fs::exists(dir.path() / "series.csv"));
   EXPECT_TRUE(fs::is_empty(dir.path() / "fields"));

@@ -171,7 +171,9 @@ class FrameCapture : public RunObserver {
   void on_frame(const Frame& f) override {
     if (f.grid != nullptr) grid_ = *f.grid;
     std::map<std::string, double, std::less<>> row;
-    for (const NamedScalar& s : f.scalars) row[s.name] = s.value;
+    for (const NamedScalar& s : f.scalars) {
+      if (s.value) row[s.name] = *s.value;  // an empty one (no meaning yet) is not in the row
+    }
     rows_.push_back(row);
     if (hook) hook(f);
     bool want = keep_last_ && f.last;

@@ -63,7 +63,10 @@ class RunCapture : public RunObserver {
     if (row >= rows_.size())
       throw std::out_of_range("RunCapture: no scalar row " + std::to_string(row));
     for (const NamedScalar& s : rows_[row]) {
-      if (s.name == name) return s.value;
+      if (s.name == name && s.value) return *s.value;
+      if (s.name == name)
+        throw std::out_of_range("RunCapture: row " + std::to_string(row) + " has '" +
+                                std::string(name) + "' empty");
     }
     throw std::out_of_range("RunCapture: row " + std::to_string(row) + " has no scalar '" +
                             std::string(name) + "'");

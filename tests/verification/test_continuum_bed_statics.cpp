@@ -36,8 +36,8 @@ TEST(ContinuumBedStatics, layer_without_sources_stays_at_rest) {
     const Field *a = nullptr, *u = nullptr, *v = nullptr;
     for (const NamedField& nf : f.fields) {
       if (nf.name == "alpha_solid") a = nf.data;
-      if (nf.name == "u_solid") u = nf.data;
-      if (nf.name == "v_solid") v = nf.data;
+      if (nf.name == "u_solid_m_s") u = nf.data;
+      if (nf.name == "v_solid_m_s") v = nf.data;
     }
     ASSERT_TRUE(a && u && v);
     max_speed = std::max(max_speed, max_solid_speed(*a, *u, *v, *f.grid));
@@ -50,7 +50,7 @@ TEST(ContinuumBedStatics, layer_without_sources_stays_at_rest) {
   const double weight = buoyant_weight_pa(scene);
   // The series scalar bottom_stress_pa where the build reports it; otherwise -sigma_yy
   // extrapolated linearly to the wall from the centres of the two bottom rows (row means).
-  const Field& syy = end.field("sigma_yy");
+  const Field& syy = end.field("sigma_yy_pa");
   const double extrapolated = -(1.5 * row_mean(syy, g, 1) - 0.5 * row_mean(syy, g, 2));
   const bool reported = end.has_scalar("bottom_stress_pa");
   const double stress = reported ? end.scalar("bottom_stress_pa") : extrapolated;
@@ -101,9 +101,9 @@ ColumnRun run_column(double U, double end_s, double every_s, double window_s = 0
     const Field *a = nullptr, *p = nullptr, *u = nullptr, *v = nullptr;
     for (const NamedField& nf : f.fields) {
       if (nf.name == "alpha_solid") a = nf.data;
-      if (nf.name == "p_gas") p = nf.data;
-      if (nf.name == "u_solid") u = nf.data;
-      if (nf.name == "v_solid") v = nf.data;
+      if (nf.name == "p_gas_pa") p = nf.data;
+      if (nf.name == "u_solid_m_s") u = nf.data;
+      if (nf.name == "v_solid_m_s") v = nf.data;
     }
     if (!a || !p || !u || !v) throw std::logic_error("column run: a frame lacks a field");
     const Grid& g = *f.grid;
@@ -261,7 +261,7 @@ TEST(ContinuumBedStatics, grains_dropped_on_a_bed_come_to_rest_on_its_surface) {
   const Field& a0 = cap.at(0.0).field("alpha_solid");
   const auto& end_snap = cap.last();
   const Field& a = end_snap.field("alpha_solid");
-  const Field& v = end_snap.field("v_solid");
+  const Field& v = end_snap.field("v_solid_m_s");
   // Solid volume per unit of the column's cross-section: of the cloud at the start; above the
   // layer's surface and beyond the first row above it at the end; the cloud's mass-mean velocity.
   double cloud0 = 0.0, above = 0.0, beyond = 0.0, m = 0.0, mv = 0.0, dalpha = 0.0;

@@ -29,26 +29,27 @@ void expect_closed_box_conserves_mass(double pressure_pa, double energy_j, doubl
                       << (sum.failure ? sum.failure->step : 0);
   const auto& rows = cap.rows();
   ASSERT_GE(rows.size(), 20u);
-  const double m_solid0 = cap.row_scalar(0, "mass_solid");
-  const double m_gas0 = cap.row_scalar(0, "mass_gas") - cap.row_scalar(0, "mass_gas_injected");
+  const double m_solid0 = cap.row_scalar(0, "mass_solid_kg");
+  const double m_gas0 =
+      cap.row_scalar(0, "mass_gas_kg") - cap.row_scalar(0, "mass_gas_injected_kg");
   double dev_solid = 0.0, dev_gas = 0.0, out = 0.0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
-    dev_solid = std::max(dev_solid, std::abs(cap.row_scalar(k, "mass_solid") / m_solid0 - 1.0));
-    const double g = cap.row_scalar(k, "mass_gas") - cap.row_scalar(k, "mass_gas_injected");
+    dev_solid = std::max(dev_solid, std::abs(cap.row_scalar(k, "mass_solid_kg") / m_solid0 - 1.0));
+    const double g = cap.row_scalar(k, "mass_gas_kg") - cap.row_scalar(k, "mass_gas_injected_kg");
     dev_gas = std::max(dev_gas, std::abs(g / m_gas0 - 1.0));
-    out = std::max(out, std::abs(cap.row_scalar(k, "mass_solid_out")));
+    out = std::max(out, std::abs(cap.row_scalar(k, "mass_solid_out_kg")));
   }
   const auto& end = cap.last();
-  const double speed = max_solid_speed(end.field("alpha_solid"), end.field("u_solid"),
-                                       end.field("v_solid"), cap.grid());
+  const double speed = max_solid_speed(end.field("alpha_solid"), end.field("u_solid_m_s"),
+                                       end.field("v_solid_m_s"), cap.grid());
   std::printf(
       "[closed box] one source of %.1e Pa, %.0f J at x = 0.5, t = %.3f s, %ld steps, %.2f s wall, "
       "%zu rows | max |mass_solid / m0 - 1| %.2e (limit 1e-10) | max |(mass_gas - injected) / m0 - "
       "1| %.2e (limit 1e-10) | injected %.4e kg of %.4e kg | mass_solid_out %.1e kg | max solid "
       "speed at end %.2f m/s\n",
       pressure_pa, energy_j, sum.t, sum.steps, sum.wall_s, rows.size(), dev_solid, dev_gas,
-      cap.row_scalar(rows.size() - 1, "mass_gas_injected"), m_gas0, out, speed);
-  EXPECT_GT(cap.row_scalar(0, "mass_gas_injected"), 0.0) << "the source did not fire";
+      cap.row_scalar(rows.size() - 1, "mass_gas_injected_kg"), m_gas0, out, speed);
+  EXPECT_GT(cap.row_scalar(0, "mass_gas_injected_kg"), 0.0) << "the source did not fire";
   EXPECT_GT(speed, 1.0) << "the blast moved nothing: conservation would be trivial";
   EXPECT_LE(dev_solid, 1e-10);
   EXPECT_LE(dev_gas, 1e-10);
@@ -91,8 +92,9 @@ TEST(ContinuumConservationSymmetry, single_central_source_is_mirror_symmetric) {
     const char* field;
     double sign;
   };
-  const Check checks[] = {{"rho_gas", 1.0}, {"p_gas", 1.0},  {"alpha_solid", 1.0}, {"v_gas", 1.0},
-                          {"v_solid", 1.0}, {"u_gas", -1.0}, {"u_solid", -1.0}};
+  const Check checks[] = {{"rho_gas_kg_m3", 1.0}, {"p_gas_pa", 1.0},    {"alpha_solid", 1.0},
+                          {"v_gas_m_s", 1.0},     {"v_solid_m_s", 1.0}, {"u_gas_m_s", -1.0},
+                          {"u_solid_m_s", -1.0}};
   for (const double t : {0.005, 0.02}) {
     const auto& snap = cap.at(t);
     std::string line;
@@ -111,7 +113,7 @@ TEST(ContinuumConservationSymmetry, single_central_source_is_mirror_symmetric) {
         "(limit 1e-9) |%s\n",
         t, sum.steps, sum.wall_s, worst, line.c_str());
     // Not trivially symmetric: the blast has set the grains moving sideways.
-    EXPECT_GT(snap.field("u_solid").abs().maxCoeff(), 0.1) << "t = " << t;
+    EXPECT_GT(snap.field("u_solid_m_s").abs().maxCoeff(), 0.1) << "t = " << t;
   }
 }
 

@@ -82,10 +82,10 @@ TEST(ContinuumPaperTransport, two_sources_move_mass_against_firing_and_reverse_m
   const double f10 = F.at(kReverseEnd).scalar("transported_mass_kg_per_m");
   const double f15 = F.last().scalar("transported_mass_kg_per_m");
   const double r10 = R.last().scalar("transported_mass_kg_per_m");
-  const double x0f = F.row_scalar(0, "x_cm_solid"), x0r = R.row_scalar(0, "x_cm_solid");
-  const double sf10 = F.at(kReverseEnd).scalar("x_cm_solid") - x0f;
-  const double sf15 = F.last().scalar("x_cm_solid") - x0f;
-  const double sr10 = R.last().scalar("x_cm_solid") - x0r;
+  const double x0f = F.row_scalar(0, "x_cm_solid_m"), x0r = R.row_scalar(0, "x_cm_solid_m");
+  const double sf10 = F.at(kReverseEnd).scalar("x_cm_solid_m") - x0f;
+  const double sf15 = F.last().scalar("x_cm_solid_m") - x0f;
+  const double sr10 = R.last().scalar("x_cm_solid_m") - x0r;
   const double mismatch = std::abs(f10 - r10) / std::abs(f10);
   const double shift_mismatch = std::abs(sf10 + sr10) / std::abs(sf10);
   std::printf(
@@ -110,7 +110,7 @@ TEST(ContinuumPaperTransport, two_sources_move_mass_against_firing_and_reverse_m
 TEST(ContinuumPaperTransport, DISABLED_centre_of_mass_moves_against_firing_by_0_1_s) {
   ASSERT_TRUE(ensure({Which::forward})) << "the paper run stopped early";
   const FrameCapture& F = *paper(Which::forward).cap;
-  const double shift = F.at(kReverseEnd).scalar("x_cm_solid") - F.row_scalar(0, "x_cm_solid");
+  const double shift = F.at(kReverseEnd).scalar("x_cm_solid_m") - F.row_scalar(0, "x_cm_solid_m");
   std::printf("[transport] forward: x_cm shift %+.3e m at 0.10 s\n", shift);
   EXPECT_LT(shift, 0.0);
 }
@@ -191,18 +191,18 @@ TEST(ContinuumPaperTransport, packing_increases_near_source_outside_cavity) {
 TEST(ContinuumPaperTransport, solid_lost_through_boundaries_is_a_few_percent) {
   ASSERT_TRUE(ensure({Which::forward})) << "the paper run stopped early";
   const FrameCapture& F = *paper(Which::forward).cap;
-  const double m0 = F.row_scalar(0, "mass_solid");
+  const double m0 = F.row_scalar(0, "mass_solid_kg");
   double worst = 0.0;
   for (std::size_t k = 0; k < F.rows().size(); ++k) {
-    const double m = F.row_scalar(k, "mass_solid") + F.row_scalar(k, "mass_solid_out");
+    const double m = F.row_scalar(k, "mass_solid_kg") + F.row_scalar(k, "mass_solid_out_kg");
     worst = std::max(worst, std::abs(m / m0 - 1.0));
   }
-  const double lost = F.last().scalar("mass_solid_out") / m0;
+  const double lost = F.last().scalar("mass_solid_out_kg") / m0;
   std::printf(
       "[losses] paper scene at t = %.3f s: mass_solid_out / initial mass_solid = %.2f %% (%.4f of "
       "%.4f kg; limits 1 %% .. 6 %%) | max |(mass_solid + mass_solid_out) / m0 - 1| over %zu rows "
       "%.2e (limit 1e-10)\n",
-      paper(Which::forward).sum.t, 100.0 * lost, F.last().scalar("mass_solid_out"), m0,
+      paper(Which::forward).sum.t, 100.0 * lost, F.last().scalar("mass_solid_out_kg"), m0,
       F.rows().size(), worst);
   EXPECT_GE(lost, 0.01);
   EXPECT_LE(lost, 0.06);

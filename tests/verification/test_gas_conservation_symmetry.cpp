@@ -50,10 +50,10 @@ void expect_blast_symmetric(FaceInterpolation interpolation, double viscosity_qu
   std::printf("blast in a closed box, %dx%d, t = %.3g after %ld steps\n", n, n, summary.t,
               summary.steps);
 
-  const Field& rho = capture.field("rho_gas");
-  const Field& p = capture.field("p_gas");
-  const Field& u = capture.field("u_gas");
-  const Field& v = capture.field("v_gas");
+  const Field& rho = capture.field("rho_gas_kg_m3");
+  const Field& p = capture.field("p_gas_pa");
+  const Field& u = capture.field("u_gas_m_s");
+  const Field& v = capture.field("v_gas_m_s");
   auto swap_xy = [](int i, int j) { return std::pair{j, i}; };
   auto mirror_x = [](int i, int j) { return std::pair{n + 1 - i, j}; };
   auto mirror_y = [](int i, int j) { return std::pair{i, n + 1 - j}; };
@@ -133,8 +133,8 @@ void expect_closed_box_conserves(const OptionCase& o) {
   EXPECT_EQ(summary.steps, 1000);
   ASSERT_GE(capture.rows().size(), 2u);
 
-  const double m0 = capture.first_scalar("mass_gas"), m1 = capture.last_scalar("mass_gas");
-  const double e0 = capture.first_scalar("energy_gas"), e1 = capture.last_scalar("energy_gas");
+  const double m0 = capture.first_scalar("mass_gas_kg"), m1 = capture.last_scalar("mass_gas_kg");
+  const double e0 = capture.first_scalar("energy_gas_j"), e1 = capture.last_scalar("energy_gas_j");
   std::printf("%s: %ld steps to t = %.4g: mass %.17g -> %.17g, energy %.17g -> %.17g\n", o.name,
               summary.steps, summary.t, m0, m1, e0, e1);
   // Initial totals from the setup itself (unit thickness: kg and J per m^2 of the box).
@@ -161,7 +161,7 @@ void expect_last_frame_is_good(const RunCapture& capture, const Grid& g) {
     const auto interior = data.block(1, 1, g.nx, g.ny);
     EXPECT_TRUE(interior.allFinite()) << name;
   }
-  for (const char* positive : {"rho_gas", "p_gas", "T_gas"}) {
+  for (const char* positive : {"rho_gas_kg_m3", "p_gas_pa", "T_gas_k"}) {
     EXPECT_GT(capture.field(positive).block(1, 1, g.nx, g.ny).minCoeff(), 0.0) << positive;
   }
 }

@@ -80,9 +80,9 @@ SodResult run_sod(int n, Axis axis, const Numerics& numerics) {
   r.n = n;
   r.t = capture.t();
   r.steps = summary.steps;
-  const Field& rho = capture.field("rho_gas");
-  const Field& u = capture.field(axis == Axis::x ? "u_gas" : "v_gas");
-  const Field& p = capture.field("p_gas");
+  const Field& rho = capture.field("rho_gas_kg_m3");
+  const Field& u = capture.field(axis == Axis::x ? "u_gas_m_s" : "v_gas_m_s");
+  const Field& p = capture.field("p_gas_pa");
   for (int k = 1; k <= n; ++k) {
     const int i = axis == Axis::x ? k : 1;
     const int j = axis == Axis::x ? 1 : k;

@@ -146,7 +146,7 @@ TEST(ParticleModel, layer_at_rest_stays_at_rest_on_its_weight) {
     if (f.last && f.particles) {
       const double vc = f.grid->cell_volume();
       for (const NamedField& nf : f.fields) {
-        if (nf.name == "sigma_yy") virial_stress = nf.data->block(1, 1, f.grid->nx, f.grid->ny).sum() * vc;
+        if (nf.name == "sigma_yy_pa") virial_stress = nf.data->block(1, 1, f.grid->nx, f.grid->ny).sum() * vc;
       }
       virial_weights = 0.0;
       for (std::size_t k = 0; k < f.particles->id.size(); ++k) {
@@ -155,7 +155,7 @@ TEST(ParticleModel, layer_at_rest_stays_at_rest_on_its_weight) {
     }
     if (f.t >= 0.05 - 1e-12) {
       for (const NamedScalar& q : f.scalars) {
-        if (q.name == "bottom_stress_pa") stress_late.push_back(q.value);
+        if (q.name == "bottom_stress_pa") stress_late.push_back(q.value.value());
       }
     }
   };
@@ -204,9 +204,9 @@ TEST(ParticleModel, closed_box_keeps_solid_and_gas_less_injected) {
     w.see(f);
     double mg = 0.0, inj = 0.0, ms = 0.0;
     for (const NamedScalar& q : f.scalars) {
-      if (q.name == "mass_gas") mg = q.value;
-      if (q.name == "mass_gas_injected") inj = q.value;
-      if (q.name == "mass_solid") ms = q.value;
+      if (q.name == "mass_gas_kg") mg = q.value.value();
+      if (q.name == "mass_gas_injected_kg") inj = q.value.value();
+      if (q.name == "mass_solid_kg") ms = q.value.value();
     }
     double deposited = 0.0;
     for (const NamedField& nf : f.fields) {
@@ -282,14 +282,14 @@ TEST(ParticleModel, two_sources_move_mass_against_firing_and_reverse_mirrors) {
   const FrameCapture& R = *paper(Which::reverse).cap;
   const double f = F.last().scalar("transported_mass_kg_per_m");
   const double r = R.last().scalar("transported_mass_kg_per_m");
-  const double sf = F.last().scalar("x_cm_solid") - F.row_scalar(0, "x_cm_solid");
-  const double sr = R.last().scalar("x_cm_solid") - R.row_scalar(0, "x_cm_solid");
+  const double sf = F.last().scalar("x_cm_solid_m") - F.row_scalar(0, "x_cm_solid_m");
+  const double sr = R.last().scalar("x_cm_solid_m") - R.row_scalar(0, "x_cm_solid_m");
   const double mismatch = std::abs(f - r) / std::abs(f);
   std::printf("[transport particles] at %.2f s: forward %.4f kg/m, x_cm shift %+.3e m | reverse %.4f "
               "kg/m, x_cm shift %+.3e m | |F - R| / |F| = %.2e (limit 2e-2), |shift_F + shift_R| / "
               "|shift_F| = %.2e (not asserted) | lost %.4f / %.4f kg\n",
               kForwardEnd, f, sf, r, sr, mismatch, std::abs(sf + sr) / std::abs(sf),
-              F.last().scalar("mass_solid_out"), R.last().scalar("mass_solid_out"));
+              F.last().scalar("mass_solid_out_kg"), R.last().scalar("mass_solid_out_kg"));
   EXPECT_GT(f, 0.0);
   EXPECT_GT(r, 0.0);
   EXPECT_LT(sf, 0.0) << "forward firing should move the sand toward -x";
@@ -304,7 +304,7 @@ TEST(ParticleModel, shorter_delay_transports_less) {
   const double t30 = fwd.scene.sources.delay_s + kAfterSecond;
   double m30 = 0.0;
   for (std::size_t k = 0; k < fwd.cap->rows().size(); ++k) {
-    if (std::abs(fwd.cap->row_scalar(k, "t") - t30) < 1e-9) m30 = fwd.cap->row_scalar(k, "transported_mass_kg_per_m");
+    if (std::abs(fwd.cap->row_scalar(k, "t_s") - t30) < 1e-9) m30 = fwd.cap->row_scalar(k, "transported_mass_kg_per_m");
   }
   const double m20 = d20.cap->last().scalar("transported_mass_kg_per_m");
   std::printf("[delay particles] transported %.3f s after the second firing: delay 0.02 s %.4f kg/m, "
