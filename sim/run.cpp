@@ -81,6 +81,7 @@ class GasModel {
                 {"v_gas_m_s", &s.v},    {"p_gas_pa", &s.p},        {"T_gas_k", &T_}};
     return f;
   }
+  std::optional<LayerSummary> layer_summary() const { return std::nullopt; }
 
  private:
   const Scene& scene_;
@@ -134,6 +135,7 @@ class MixtureModel {
     if (xs.size() >= 2) {
       const int face = static_cast<int>(std::lround(0.5 * (xs[0] + xs[1]) / grid_.dx));
       solver_.set_measuring_plane(std::clamp(face, 0, grid_.nx), xs[1] > xs[0] ? -1.0 : 1.0);
+      plane_x_m_ = std::clamp(face, 0, grid_.nx) * grid_.dx;
     }
     for (const Probe& p : s.output.probes) {
       const int i = std::clamp(static_cast<int>(p.x_m / grid_.dx) + 1, 1, grid_.nx);
@@ -141,6 +143,7 @@ class MixtureModel {
       probe_cells_.push_back({i, j});
       readings_.push_back(ProbeReading{&p.name});
     }
+    mass_solid_initial_ = solver_.mass_solid();
   }
 
   const Grid& grid() const { return grid_; }
@@ -173,6 +176,7 @@ class MixtureModel {
   }
 
   Frame frame(double t, long step, double dt, bool last) {
+    t_last_ = t;
     const TwoFluidState& s = solver_.state();
     alpha_gas_ = 1.0 - s.solid.alpha;
     rho_gas_ = s.gas.rho / alpha_gas_;
@@ -208,6 +212,36 @@ class MixtureModel {
     return f;
   }
 
+  // The layer at the end (call after the last frame): masses, transport, and how fast the solid
+  // still moves over the cells holding grains.
+  std::optional<LayerSummary> layer_summary() const {
+    const TwoFluidState& s = solver_.state();
+    const auto tot = solver_.totals();
+    LayerSummary L;
+    L.mass_initial_kg = mass_solid_initial_;
+    L.mass_kg = solver_.mass_solid();
+    L.lost_kg = tot.mass_solid_out;
+    L.measured = fire_.size() >= 2;
+    L.plane_x_m = plane_x_m_;
+    L.transported_kg = tot.transported;
+    L.transported_kg_per_m = tot.transported * (1.0 / grid_.thickness);  // as series.csv has it
+    L.transport_rate_kg_per_s_per_m = transport_rate(t_last_, L.transported_kg_per_m);
+    double weight = 0.0, weighted = 0.0;
+    for (int j = 1; j <= grid_.ny; ++j) {
+      for (int i = 1; i <= grid_.nx; ++i) {
+        const double a = s.solid.alpha(i, j);
+        if (!(a > LayerSummary::kMovingAlpha)) continue;
+        const double speed = std::hypot(s.solid.u(i, j), s.solid.v(i, j));
+        weight += a;
+        weighted += a * speed;
+        L.max_speed_m_s = std::max(L.max_speed_m_s, speed);
+      }
+    }
+    L.mean_speed_m_s = weight > 0.0 ? weighted / weight : 0.0;
+    L.moving = L.mean_speed_m_s > LayerSummary::kMovingSpeed_m_s;
+    return L;
+  }
+
  private:
   // Transported mass / delay: the mass a pulse pair moves per delay. It means that only once the
   // second source has fired (before, it is the first blast's push divided by a delay that has not
@@ -232,6 +266,9 @@ class MixtureModel {
   std::vector<std::pair<int, int>> probe_cells_;
   std::vector<ProbeReading> readings_;
   Field alpha_gas_, rho_gas_, T_gas_, rho_solid_, sxx_, syy_, sxy_;
+  double mass_solid_initial_ = 0.0;
+  double t_last_ = 0.0;  // time of the latest frame
+  double plane_x_m_ = 0.0;
 };
 
 // The time loop every model shares: frames at t = 0, every output time and the end; model events
@@ -270,6 +307,7 @@ RunSummary run_model(const Scene& scene, Model& model, RunObserver& observer) {
   sum.t = t;
   sum.steps = step;
   observer.on_frame(model.frame(t, step, dt, true));
+  sum.layer = model.layer_summary();
   return sum;
 }
 

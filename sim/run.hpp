@@ -9,6 +9,28 @@
 
 namespace pinblast {
 
+// What a run with a layer (continuum, particles) did to it, from its last state: the answer a
+// user asks for first. Masses are for the tray's width (domain.thickness_m), as series.csv's are.
+struct LayerSummary {
+  double mass_initial_kg = 0.0;       // the layer at t = 0
+  double mass_kg = 0.0;               // in the domain at the end
+  double lost_kg = 0.0;               // through the open boundaries (series.csv mass_solid_out_kg)
+  bool measured = false;              // a measuring plane exists (two sources or more)
+  double plane_x_m = 0.0;             // where (the cell face midway between the first two to fire)
+  double transported_kg_per_m = 0.0;  // across the measuring plane (series.csv)
+  double transported_kg = 0.0;        // the same for the tray's width
+  // Transported mass / delay, once the second source has fired (empty before, or without a pair).
+  std::optional<double> transport_rate_kg_per_s_per_m;
+  // Solid speed at the end over the cells holding grains (alpha_solid > kMovingAlpha): the
+  // mass-weighted mean and the largest; the layer is still moving while the mean exceeds
+  // kMovingSpeed_m_s.
+  double mean_speed_m_s = 0.0;
+  double max_speed_m_s = 0.0;
+  bool moving = false;
+  static constexpr double kMovingAlpha = 1e-3;
+  static constexpr double kMovingSpeed_m_s = 1e-3;
+};
+
 struct RunSummary {
   bool ok = true;                           // false: stopped by a numerical failure
   std::optional<NumericalFailure> failure;  // set when !ok
@@ -16,6 +38,7 @@ struct RunSummary {
   long steps = 0;                           // accepted steps
   long cells = 0;
   double wall_s = 0.0;
+  std::optional<LayerSummary> layer;  // models with a layer
 };
 
 // Runs the scene to its end time (or until a numerical failure), reporting frames to the observer.

@@ -34,7 +34,10 @@ commands:
             series.csv   a row per output time (t_s, step, dt_s, mass_gas_kg, ...; every
                          column name ends in its unit)
             final.csv    a row per cell of the last state
+            summary.yaml what the run did (also printed at the end)
             fields/      VTK snapshots (*.vtr) and the collection run.pvd for ParaView
+          DIR must be absent, empty, or an earlier run's: its files are replaced; a folder
+          holding anything else is refused (exit 2) and nothing in it is removed
 
 options:
   --set KEY=VALUE   override a scene key, validated like the file, e.g. --set grid.nx=400
@@ -64,6 +67,48 @@ class Tee : public RunObserver {
   RunObserver& a_;
   RunObserver& b_;
 };
+
+// The end of a run as a user reads it: how much moved, how fast, whether the layer has stopped,
+// what was lost, and the wall time (to stdout; DIR/summary.yaml holds the same for scripts).
+void print_summary(const RunSummary& sum, const Scene& scene, const std::string& out_dir) {
+  std::printf("pinblast: %s to t = %.6g s: %ld steps in %.3f s wall time (%.3g cell-updates/s)\n",
+              sum.ok ? "done" : "stopped by a numerical failure", sum.t, sum.steps, sum.wall_s,
+              sum.wall_s > 0 ? static_cast<double>(sum.steps) * sum.cells / sum.wall_s : 0.0);
+  if (sum.layer) {
+    const LayerSummary& L = *sum.layer;
+    const double width = scene.domain.thickness_m;
+    if (L.measured) {
+      std::printf(
+          "  transported across x = %.4g m: %.4g kg/m (%.4g kg for the tray's %.4g m width, "
+          "%.3g %% of the layer)\n",
+          L.plane_x_m, L.transported_kg_per_m, L.transported_kg, width,
+          L.mass_initial_kg > 0 ? 100.0 * L.transported_kg / L.mass_initial_kg : 0.0);
+    } else {
+      std::printf(
+          "  transported: not measured (the plane is midway between the first two sources to "
+          "fire; this scene has fewer)\n");
+    }
+    if (L.transport_rate_kg_per_s_per_m) {
+      std::printf("  transport rate (transported / delay %.4g s): %.4g kg/(s m)\n",
+                  scene.sources.delay_s, *L.transport_rate_kg_per_s_per_m);
+    } else if (L.measured) {
+      std::printf(
+          "  transport rate: none yet (it is transported / delay once the second source "
+          "has fired)\n");
+    } else {
+      std::printf("  transport rate: none (it needs two sources)\n");
+    }
+    std::printf("  solid lost through the boundaries: %.4g kg of %.4g kg (%.3g %%)\n", L.lost_kg,
+                L.mass_initial_kg,
+                L.mass_initial_kg > 0 ? 100.0 * L.lost_kg / L.mass_initial_kg : 0.0);
+    std::printf(
+        "  layer at the end: %s (solid speed over the cells with grains: mean %.3g m/s, "
+        "max %.3g m/s)\n",
+        L.moving ? "still moving" : "at rest", L.mean_speed_m_s, L.max_speed_m_s);
+  }
+  std::printf("  outputs: %s (numbers in full: %s)\n", out_dir.c_str(),
+              (fs::path(out_dir) / "summary.yaml").c_str());
+}
 
 int usage_error(const std::string& what) {
   std::cerr << "pinblast: " << what << "\n(see pinblast --help)\n";
@@ -109,13 +154,23 @@ int cmd_run(const std::vector<std::string>& args) {
   if (out_dir.empty()) out_dir = (fs::path("out") / fs::path(scene_path).stem()).string();
 
   try {
-    fs::create_directories(out_dir);
+    prepare_output_folder(out_dir);
+  } catch (const OutputFolderError& e) {
+    std::cerr << "pinblast: --out " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "pinblast: " << e.what() << "\n";
+    return kExitIo;
+  }
+  try {
     write_file_atomic(fs::path(out_dir) / "scene.yaml", emit_scene(scene));
     OutputWriter writer(out_dir, scene.output.fields);
     ProgressReporter progress(scene.time.end_s, stderr);
     Tee both(writer, progress);
     const RunSummary sum = run_scene(scene, both);
     progress.finish();
+    write_file_atomic(fs::path(out_dir) / "summary.yaml", format_summary_yaml(sum, scene));
+    print_summary(sum, scene, out_dir);
     if (!sum.ok) {
       const NumericalFailure& f = *sum.failure;
       std::fprintf(stderr,
@@ -124,10 +179,6 @@ int cmd_run(const std::vector<std::string>& args) {
                    f.t, f.step, f.i, f.j, f.field.c_str(), f.value, sum.t, out_dir.c_str());
       return kExitNumerical;
     }
-    std::fprintf(stderr, "pinblast: %ld steps to t = %.6g s in %.3f s (%.3g cell-updates/s) -> %s\n",
-                 sum.steps, sum.t, sum.wall_s,
-                 sum.wall_s > 0 ? static_cast<double>(sum.steps) * sum.cells / sum.wall_s : 0.0,
-                 out_dir.c_str());
   } catch (const std::exception& e) {
     std::cerr << "pinblast: " << e.what() << "\n";
     return kExitIo;

@@ -145,7 +145,158 @@ void append_coordinates(std::string& out, const char* name, int n, double d) {
   out += "\n        </DataArray>\n";
 }
 
+// What pinblast (and tools/plot_fields.py) write in an output folder, and nothing else: the
+// run's files, the folders of per-frame files and pictures, and the temporary files of a write
+// that was interrupted (".NAME.tmp.PID").
+bool is_temporary_of(const std::string& name, std::string_view written) {
+  const std::string prefix = "." + std::string(written) + ".tmp.";
+  return name.size() > prefix.size() && name.rfind(prefix, 0) == 0 &&
+         name.find_first_not_of("0123456789", prefix.size()) == std::string::npos;
+}
+
+bool is_frame_file(const std::string& name, std::string_view extension) {
+  return name.size() == 6 + extension.size() && name.find_first_not_of("0123456789") == 6 &&
+         name.substr(6) == extension;
+}
+
+bool written_in_subfolder(const std::string& folder, const std::string& name) {
+  // NNNNNN.ext, or its temporary .NNNNNN.ext.tmp.PID
+  const auto base = [&](std::string_view ext) {
+    const std::string frame = name.substr(name.empty() || name[0] != '.' ? 0 : 1, 6 + ext.size());
+    return is_frame_file(frame, ext) && (name == frame || is_temporary_of(name, frame));
+  };
+  if (folder == "fields")
+    return base(".vtr") || name == "run.pvd" || is_temporary_of(name, "run.pvd");
+  if (folder == "probes" || folder == "particles") return base(".csv");
+  if (folder == "plots") return name.size() > 4 && name.substr(name.size() - 4) == ".png";
+  return false;
+}
+
+constexpr std::string_view kRunFiles[] = {"scene.yaml", "summary.yaml", "series.csv",
+                                          "final.csv",  "probes.csv",   "particles.csv"};
+constexpr std::string_view kRunFolders[] = {"fields", "probes", "particles", "plots"};
+
+// The first entry of an earlier run's folder pinblast did not write ("" if none); fills `ours`
+// with every entry to remove, files before the folders holding them.
+std::string foreign_entry(const fs::path& dir, std::vector<fs::path>& ours) {
+  std::vector<fs::path> folders;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const fs::file_status st = e.symlink_status();
+    const auto in = [&](const auto& names) {
+      for (const std::string_view n : names)
+        if (name == n) return true;
+      return false;
+    };
+    bool temporary = false;
+    for (const std::string_view n : kRunFiles) temporary = temporary || is_temporary_of(name, n);
+    if (fs::is_regular_file(st) && (in(kRunFiles) || temporary)) {
+      ours.push_back(e.path());
+    } else if (fs::is_directory(st) && in(kRunFolders)) {
+      for (const fs::directory_entry& f : fs::directory_iterator(e.path())) {
+        const std::string inner = f.path().filename().string();
+        if (!fs::is_regular_file(f.symlink_status()) || !written_in_subfolder(name, inner))
+          return (fs::path(name) / inner).string();
+        ours.push_back(f.path());
+      }
+      folders.push_back(e.path());
+    } else {
+      return name;
+    }
+  }
+  ours.insert(ours.end(), folders.begin(), folders.end());
+  return "";
+}
+
+const char* model_name(Model m) {
+  switch (m) {
+    case Model::gas:
+      return "gas";
+    case Model::continuum:
+      return "continuum";
+    case Model::particles:
+      return "particles";
+    case Model::reduced:
+      return "reduced";
+  }
+  return "unknown";
+}
+
+// A YAML value: the number in full precision, or null.
+std::string yaml_number(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? number(*v) : "null";
+}
+
 }  // namespace
+
+void prepare_output_folder(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) {
+    create_folder(dir);
+    return;
+  }
+  if (!fs::is_directory(dir, ec)) throw OutputFolderError(dir.string() + " is not a folder");
+  if (fs::is_empty(dir, ec)) return;
+  const std::string refused = " nothing was removed (give another --out, or empty the folder)";
+  if (!fs::exists(dir / "scene.yaml")) {
+    throw OutputFolderError(dir.string() +
+                            " is not empty and not an earlier pinblast run's folder (it has no "
+                            "scene.yaml);" +
+                            refused);
+  }
+  std::vector<fs::path> ours;
+  const std::string foreign = foreign_entry(dir, ours);
+  if (!foreign.empty()) {
+    throw OutputFolderError(dir.string() + " is not an earlier pinblast run's folder: it holds " +
+                            foreign + ", which pinblast did not write;" + refused);
+  }
+  for (const fs::path& p : ours) {
+    fs::remove(p, ec);
+    if (ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+  }
+}
+
+std::string format_summary_yaml(const RunSummary& sum, const Scene& scene) {
+  std::string out =
+      "# pinblast run: what it did. Masses in kg are for the tray's width (domain.thickness_m);\n"
+      "# null: no meaning for this run.\n";
+  out += "model: " + std::string(model_name(scene.model)) + "\n";
+  out += "ok: " + std::string(sum.ok ? "true" : "false") + "\n";
+  out += "t_s: " + number(sum.t) + "\n";
+  out += "end_s: " + number(scene.time.end_s) + "\n";
+  out += "steps: " + std::to_string(sum.steps) + "\n";
+  out += "cells: " + std::to_string(sum.cells) + "\n";
+  out += "wall_s: " + number(sum.wall_s) + "\n";
+  out += "thickness_m: " + number(scene.domain.thickness_m) + "\n";
+  if (sum.failure) {
+    const NumericalFailure& f = *sum.failure;
+    out += "failure: {t_s: " + number(f.t) + ", step: " + std::to_string(f.step) +
+           ", i: " + std::to_string(f.i) + ", j: " + std::to_string(f.j) + ", field: " + f.field +
+           ", value: " + yaml_number(f.value) + "}\n";
+  }
+  if (sum.layer) {
+    const LayerSummary& L = *sum.layer;
+    const auto measured = [&](double v) { return L.measured ? number(v) : std::string("null"); };
+    out += "layer:\n";
+    out += "  mass_initial_kg: " + number(L.mass_initial_kg) + "\n";
+    out += "  mass_kg: " + number(L.mass_kg) + "\n";
+    out += "  lost_kg: " + number(L.lost_kg) + "\n";
+    out += "  lost_percent: " +
+           yaml_number(L.mass_initial_kg > 0 ? std::optional(100.0 * L.lost_kg / L.mass_initial_kg)
+                                             : std::nullopt) +
+           "\n";
+    out += "  plane_x_m: " + measured(L.plane_x_m) + "\n";
+    out += "  transported_mass_kg_per_m: " + measured(L.transported_kg_per_m) + "\n";
+    out += "  transported_mass_kg: " + measured(L.transported_kg) + "\n";
+    out +=
+        "  transport_rate_kg_per_s_per_m: " + yaml_number(L.transport_rate_kg_per_s_per_m) + "\n";
+    out += "  solid_speed_mean_m_s: " + number(L.mean_speed_m_s) + "\n";
+    out += "  solid_speed_max_m_s: " + number(L.max_speed_m_s) + "\n";
+    out += "  moving: " + std::string(L.moving ? "true" : "false") + "\n";
+    out += "  moving_above_mean_speed_m_s: " + number(LayerSummary::kMovingSpeed_m_s) + "\n";
+  }
+  return out;
+}
 
 void write_file_atomic(const fs::path& path, const std::string& content) {
   write_file_atomic_with(path, [&content](std::ostream& out) {

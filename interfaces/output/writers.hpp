@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "sim/core/frame.hpp"
+#include "sim/core/scene.hpp"
+#include "sim/run.hpp"
 
 namespace pinblast {
 
@@ -21,15 +23,33 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 void write_file_atomic_with(const std::filesystem::path& path,
                             const std::function<void(std::ostream&)>& fill);
 
+// A folder that --out may not use: it holds something pinblast did not write.
+class OutputFolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Makes `dir` ready for a run, so no file of an earlier run is left to be read as this one's.
+// Absent or empty: created. Holding an earlier run (scene.yaml, and nothing but what pinblast
+// and tools/plot_fields.py write: the files below, summary.yaml, plots/*.png and the temporary
+// files of an interrupted write): those are removed. Anything else: OutputFolderError naming the
+// first entry pinblast did not write, and nothing is removed.
+void prepare_output_folder(const std::filesystem::path& dir);
+
+// DIR/summary.yaml: what the run did, for scripts (the numbers pinblast prints at the end, in
+// full precision; null where a value has no meaning).
+std::string format_summary_yaml(const RunSummary& sum, const Scene& scene);
+
 // Observer that writes a run's output folder:
-//   DIR/series.csv          a row per frame: the frame's scalars in order (header from the first)
+//   DIR/series.csv          a row per frame: the frame's scalars in order (header from the first;
+//                           an empty scalar is an empty cell)
 //   DIR/final.csv           a row per cell of the last frame: x, y, then the frame's fields
 //   DIR/fields/NNNNNN.vtr   a snapshot per frame (if write_fields), cell data, RectilinearGrid
 //   DIR/fields/run.pvd      the time collection, rewritten after every snapshot
-//   DIR/probes.csv          probe readings, for scenes with probes: t, probe, p_gas, T_gas, u_gas,
-//                           v_gas, alpha_solid, u_solid, v_solid
-//   DIR/particles.csv       the particle model's particles at every frame: t, id, x, y, u, v, mass,
-//                           radius
+//   DIR/probes.csv          probe readings, for scenes with probes: t_s, probe, p_gas_pa, T_gas_k,
+//                           u_gas_m_s, v_gas_m_s, alpha_solid, u_solid_m_s, v_solid_m_s
+//   DIR/particles.csv       the particle model's particles at every frame: t_s, id, x_m, y_m,
+//                           u_m_s, v_m_s, mass_kg, radius_m
 // Both grow with the run, so neither is rewritten at every frame: the rows since the last frame go
 // to a file of their own, DIR/probes/NNNNNN.csv and DIR/particles/NNNNNN.csv (same columns), as
 // the run goes, and the last frame joins them into the one file and removes them. A run stopped

@@ -71,7 +71,8 @@ TEST_F(Cli, run_writes_every_output_and_exits_zero) {
   const fs::path out = dir_ / "out";
   const Result r = run_cli("run " + scene.string() + " --out " + out.string(), dir_);
   EXPECT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"scene.yaml", "series.csv", "final.csv", "fields/run.pvd", "fields/000000.vtr"}) {
+  for (const char* f : {"scene.yaml", "summary.yaml", "series.csv", "final.csv", "fields/run.pvd",
+                        "fields/000000.vtr"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   // The resolved scene reruns to the same scene.
@@ -139,4 +140,69 @@ output: {fields: false}
   const int n = per_frame.begin()->second;
   EXPECT_GT(n, 0);
   for (const auto& [t, count] : per_frame) EXPECT_EQ(count, n) << "t = " << t;
+}
+
+// A rerun into the folder of an earlier run leaves none of the earlier run's files (a particle
+// run's particles.csv was drawn over a later continuum run); a folder holding anything pinblast
+// did not write is refused, exit 2, and nothing in it is touched.
+TEST_F(Cli, rerun_replaces_an_earlier_run_and_refuses_a_folder_it_did_not_make) {
+  const fs::path scene = write("sod.yaml", kSmallSod);
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run_cli("run " + scene.string() + " --out " + out.string(), dir_).code, 0);
+  for (const char* stale :
+       {"particles.csv", "probes.csv", "fields/000099.vtr", "plots/000000.png"}) {
+    fs::create_directories((out / stale).parent_path());
+    std::ofstream(out / stale) << "from an earlier run";
+  }
+  const Result r = run_cli("run " + scene.string() + " --out " + out.string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* stale : {"particles.csv", "probes.csv", "fields/000099.vtr", "plots"}) {
+    EXPECT_FALSE(fs::exists(out / stale)) << stale << " left from the earlier run";
+  }
+  EXPECT_TRUE(fs::exists(out / "series.csv"));
+
+  std::ofstream(out / "notes.txt") << "mine";
+  const Result refused = run_cli("run " + scene.string() + " --out " + out.string(), dir_);
+  std::printf("%s", refused.err.c_str());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("notes.txt"), std::string::npos) << refused.err;
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "series.csv")) << "a refused folder lost a file";
+}
+
+// The end of a run answers how much moved, how fast and whether the layer stopped, on stdout and
+// in summary.yaml.
+TEST_F(Cli, layer_run_prints_and_writes_its_summary) {
+  const fs::path scene = write("layer.yaml", R"(model: continuum
+domain: {length_m: 0.2, height_m: 0.1, thickness_m: 0.02}
+grid: {nx: 16, ny: 8}
+time: {end_s: 0.004, output_every_s: 0.002}
+boundaries: {left: wall, right: wall, bottom: wall, top: outflow}
+layer: {height_m: 0.04}
+sources: {x_m: [0.06, 0.14], delay_s: 0.002}
+output: {fields: false}
+)");
+  const fs::path out = dir_ / "out";
+  const std::string cmd = std::string(PINBLAST_CLI) + " run " + scene.string() + " --out " +
+                          out.string() + " > " + (dir_ / "stdout.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(dir_ / "stdout.txt");
+  std::stringstream printed;
+  printed << in.rdbuf();
+  std::printf("%s", printed.str().c_str());
+  for (const char* line :
+       {"transported across x = 0.1 m: ", "kg for the tray's 0.02 m width",
+        "transport rate (transported / delay 0.002 s): ", "solid lost through the boundaries: ",
+        "layer at the end: ", "wall time"}) {
+    EXPECT_NE(printed.str().find(line), std::string::npos) << line;
+  }
+  std::ifstream y(out / "summary.yaml");
+  std::stringstream yaml;
+  yaml << y.rdbuf();
+  for (const char* key : {"ok: true", "  transported_mass_kg_per_m: ", "  transported_mass_kg: ",
+                          "  transport_rate_kg_per_s_per_m: ", "  lost_kg: ",
+                          "  solid_speed_mean_m_s: ", "  moving: ", "wall_s: "}) {
+    EXPECT_NE(yaml.str().find(key), std::string::npos) << key;
+  }
+  EXPECT_EQ(yaml.str().find("transport_rate_kg_per_s_per_m: null"), std::string::npos);
 }

@@ -222,6 +222,85 @@ TEST(OutputWriters, empty_scalar_is_an_empty_cell) {
   EXPECT_EQ(lines[2], "0,0,0.001,1.5,250000,0.25,2");
 }
 
+namespace {
+
+// An earlier run's folder, as pinblast and tools/plot_fields.py leave it.
+void write_earlier_run(const fs::path& dir) {
+  for (const char* f : {"scene.yaml", "summary.yaml", "series.csv", "final.csv", "particles.csv",
+                        "probes.csv", ".series.csv.tmp.123", "fields/000000.vtr", "fields/run.pvd",
+                        "fields/.000001.vtr.tmp.99", "particles/000003.csv", "plots/t0.035s.png"}) {
+    fs::create_directories((dir / f).parent_path());
+    std::ofstream(dir / f) << "x";
+  }
+}
+
+}  // namespace
+
+TEST(OutputWriters, earlier_run_in_the_output_folder_is_removed) {
+  TempDir dir;
+  write_earlier_run(dir.path() / "out");
+  prepare_output_folder(dir.path() / "out");
+  EXPECT_TRUE(fs::is_directory(dir.path() / "out"));
+  EXPECT_TRUE(fs::is_empty(dir.path() / "out")) << *fs::directory_iterator(dir.path() / "out");
+  prepare_output_folder(dir.path() / "absent" / "out");  // created
+  EXPECT_TRUE(fs::is_empty(dir.path() / "absent" / "out"));
+}
+
+TEST(OutputWriters, folder_holding_anything_else_is_refused_and_left_as_it_was) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  for (const char* foreign : {"notes.txt", "fields/mine.vtk", "plots/sketch.pdf", "data/a.csv"}) {
+    write_earlier_run(out);
+    fs::create_directories((out / foreign).parent_path());
+    std::ofstream(out / foreign) << "mine";
+    std::size_t before = 0;
+    for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator();
+         ++it)
+      ++before;
+    try {
+      prepare_output_folder(out);
+      ADD_FAILURE() << foreign << ": accepted";
+    } catch (const OutputFolderError& e) {
+      std::printf("%s: %s\n", foreign, e.what());
+      EXPECT_NE(std::string(e.what()).find(fs::path(foreign).begin()->string()), std::string::npos);
+    }
+    std::size_t after = 0;
+    for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator();
+         ++it)
+      ++after;
+    EXPECT_EQ(after, before) << foreign << ": something was removed";
+    fs::remove_all(out);
+  }
+  // Files pinblast writes, but no scene.yaml: not known to be a run's folder.
+  fs::create_directories(out);
+  std::ofstream(out / "series.csv") << "mine";
+  EXPECT_THROW(prepare_output_folder(out), OutputFolderError);
+  EXPECT_TRUE(fs::exists(out / "series.csv"));
+}
+
+TEST(OutputWriters, summary_yaml_leaves_what_has_no_meaning_null) {
+  Scene scene;
+  scene.model = Model::continuum;
+  RunSummary sum;
+  sum.t = 0.15;
+  sum.steps = 10;
+  sum.layer = LayerSummary{};
+  sum.layer->mass_initial_kg = 2.0;
+  sum.layer->lost_kg = 0.5;
+  std::string text = format_summary_yaml(sum, scene);
+  std::printf("%s", text.c_str());
+  EXPECT_NE(text.find("model: continuum\n"), std::string::npos);
+  EXPECT_NE(text.find("  lost_percent: 25\n"), std::string::npos);
+  EXPECT_NE(text.find("  transported_mass_kg_per_m: null\n"), std::string::npos);
+  EXPECT_NE(text.find("  transport_rate_kg_per_s_per_m: null\n"), std::string::npos);
+  sum.layer->measured = true;
+  sum.layer->transported_kg_per_m = 7.5;
+  sum.layer->transport_rate_kg_per_s_per_m = 250.0;
+  text = format_summary_yaml(sum, scene);
+  EXPECT_NE(text.find("  transported_mass_kg_per_m: 7.5\n"), std::string::npos);
+  EXPECT_NE(text.find("  transport_rate_kg_per_s_per_m: 250\n"), std::string::npos);
+}
+
 // particles.csv grows with the run only once: each frame's particles go to a file of their own as
 // the run goes (a run stopped on the way keeps every frame it finished), and the last frame joins
 // them into particles.csv and removes them.
