@@ -72,15 +72,16 @@ class GasModel {
     const GasState& s = solver_.state();
     T_ = s.p / (s.rho * scene_.gas.R_j_per_kg_k);
     Frame f{t, step, dt, last, &grid_, {}, {}, std::nullopt};
-    f.scalars = {{"t", t},
+    f.scalars = {{"t_s", t},
                  {"step", static_cast<double>(step)},
-                 {"dt", dt},
-                 {"mass_gas", solver_.mass()},
-                 {"energy_gas", solver_.energy()}};
-    f.fields = {{"alpha_gas", &alpha_}, {"rho_gas", &s.rho}, {"u_gas", &s.u},
-                {"v_gas", &s.v},        {"p_gas", &s.p},     {"T_gas", &T_}};
+                 {"dt_s", dt},
+                 {"mass_gas_kg", solver_.mass()},
+                 {"energy_gas_j", solver_.energy()}};
+    f.fields = {{"alpha_gas", &alpha_}, {"rho_gas_kg_m3", &s.rho}, {"u_gas_m_s", &s.u},
+                {"v_gas_m_s", &s.v},    {"p_gas_pa", &s.p},        {"T_gas_k", &T_}};
     return f;
   }
+  std::optional<LayerSummary> layer_summary() const { return std::nullopt; }
 
  private:
   const Scene& scene_;
@@ -134,6 +135,7 @@ class MixtureModel {
     if (xs.size() >= 2) {
       const int face = static_cast<int>(std::lround(0.5 * (xs[0] + xs[1]) / grid_.dx));
       solver_.set_measuring_plane(std::clamp(face, 0, grid_.nx), xs[1] > xs[0] ? -1.0 : 1.0);
+      plane_x_m_ = std::clamp(face, 0, grid_.nx) * grid_.dx;
     }
     for (const Probe& p : s.output.probes) {
       const int i = std::clamp(static_cast<int>(p.x_m / grid_.dx) + 1, 1, grid_.nx);
@@ -141,6 +143,7 @@ class MixtureModel {
       probe_cells_.push_back({i, j});
       readings_.push_back(ProbeReading{&p.name});
     }
+    mass_solid_initial_ = solver_.mass_solid();
   }
 
   const Grid& grid() const { return grid_; }
@@ -173,6 +176,7 @@ class MixtureModel {
   }
 
   Frame frame(double t, long step, double dt, bool last) {
+    t_last_ = t;
     const TwoFluidState& s = solver_.state();
     alpha_gas_ = 1.0 - s.solid.alpha;
     rho_gas_ = s.gas.rho / alpha_gas_;
@@ -181,28 +185,26 @@ class MixtureModel {
     const double bottom = bottom_stress(solver_, sxx_, syy_, sxy_, t);
     const auto tot = solver_.totals();
     const double per_m = 1.0 / grid_.thickness;
-    const bool pair = fire_.size() >= 2;
     Frame f{t, step, dt, last, &grid_, {}, {}, std::nullopt};
-    f.scalars = {{"t", t},
+    f.scalars = {{"t_s", t},
                  {"step", static_cast<double>(step)},
-                 {"dt", dt},
-                 {"mass_gas", solver_.mass_gas()},
-                 {"energy_gas", solver_.energy_gas()},
-                 {"mass_gas_injected", tot.mass_gas_injected},
-                 {"mass_solid", solver_.mass_solid()},
-                 {"mass_solid_out", tot.mass_solid_out},
-                 {"x_cm_solid", solver_.x_cm_solid()},
+                 {"dt_s", dt},
+                 {"mass_gas_kg", solver_.mass_gas()},
+                 {"energy_gas_j", solver_.energy_gas()},
+                 {"mass_gas_injected_kg", tot.mass_gas_injected},
+                 {"mass_solid_kg", solver_.mass_solid()},
+                 {"mass_solid_out_kg", tot.mass_solid_out},
+                 {"x_cm_solid_m", solver_.x_cm_solid()},
                  {"transported_mass_kg_per_m", tot.transported * per_m},
-                 {"transport_rate_kg_per_s_per_m",
-                  pair && scene_.sources.delay_s > 0.0
-                      ? tot.transported * per_m / scene_.sources.delay_s
-                      : 0.0},
+                 {"transport_rate_kg_per_s_per_m", transport_rate(t, tot.transported * per_m)},
                  {"bottom_stress_pa", bottom}};
-    f.fields = {{"alpha_gas", &alpha_gas_}, {"rho_gas", &rho_gas_},      {"u_gas", &s.gas.u},
-                {"v_gas", &s.gas.v},        {"p_gas", &s.gas.p},         {"T_gas", &T_gas_},
-                {"alpha_solid", &s.solid.alpha}, {"rho_solid", &rho_solid_}, {"u_solid", &s.solid.u},
-                {"v_solid", &s.solid.v},    {"sigma_xx", &sxx_},         {"sigma_yy", &syy_},
-                {"sigma_xy", &sxy_},        {"T_solid", &s.solid.T}};
+    f.fields = {{"alpha_gas", &alpha_gas_},      {"rho_gas_kg_m3", &rho_gas_},
+                {"u_gas_m_s", &s.gas.u},         {"v_gas_m_s", &s.gas.v},
+                {"p_gas_pa", &s.gas.p},          {"T_gas_k", &T_gas_},
+                {"alpha_solid", &s.solid.alpha}, {"rho_solid_kg_m3", &rho_solid_},
+                {"u_solid_m_s", &s.solid.u},     {"v_solid_m_s", &s.solid.v},
+                {"sigma_xx_pa", &sxx_},          {"sigma_yy_pa", &syy_},
+                {"sigma_xy_pa", &sxy_},          {"T_solid_k", &s.solid.T}};
     if constexpr (std::is_same_v<Solver, ParticleSolver>) {
       const Particles& p = solver_.particles();
       f.particles = ParticleColumns{p.id, p.x, p.y, p.u, p.v, p.mass, p.radius};
@@ -210,7 +212,47 @@ class MixtureModel {
     return f;
   }
 
+  // The layer at the end (call after the last frame): masses, transport, and how fast the solid
+  // still moves over the cells holding grains.
+  std::optional<LayerSummary> layer_summary() const {
+    const TwoFluidState& s = solver_.state();
+    const auto tot = solver_.totals();
+    LayerSummary L;
+    L.mass_initial_kg = mass_solid_initial_;
+    L.mass_kg = solver_.mass_solid();
+    L.lost_kg = tot.mass_solid_out;
+    L.measured = fire_.size() >= 2;
+    L.plane_x_m = plane_x_m_;
+    L.transported_kg = tot.transported;
+    L.transported_kg_per_m = tot.transported * (1.0 / grid_.thickness);  // as series.csv has it
+    L.transport_rate_kg_per_s_per_m = transport_rate(t_last_, L.transported_kg_per_m);
+    double weight = 0.0, weighted = 0.0;
+    for (int j = 1; j <= grid_.ny; ++j) {
+      for (int i = 1; i <= grid_.nx; ++i) {
+        const double a = s.solid.alpha(i, j);
+        if (!(a > LayerSummary::kMovingAlpha)) continue;
+        const double speed = std::hypot(s.solid.u(i, j), s.solid.v(i, j));
+        weight += a;
+        weighted += a * speed;
+        L.max_speed_m_s = std::max(L.max_speed_m_s, speed);
+      }
+    }
+    L.mean_speed_m_s = weight > 0.0 ? weighted / weight : 0.0;
+    L.moving = L.mean_speed_m_s > LayerSummary::kMovingSpeed_m_s;
+    return L;
+  }
+
  private:
+  // Transported mass / delay: the mass a pulse pair moves per delay. It means that only once the
+  // second source has fired (before, it is the first blast's push divided by a delay that has not
+  // happened); empty until then, and without a pair.
+  std::optional<double> transport_rate(double t, double transported_kg_per_m) const {
+    if (fire_.size() < 2 || !(scene_.sources.delay_s > 0.0) || !(t > fire_[1].t)) {
+      return std::nullopt;
+    }
+    return transported_kg_per_m / scene_.sources.delay_s;
+  }
+
   struct Firing {
     double t, x;
   };
@@ -224,6 +266,9 @@ class MixtureModel {
   std::vector<std::pair<int, int>> probe_cells_;
   std::vector<ProbeReading> readings_;
   Field alpha_gas_, rho_gas_, T_gas_, rho_solid_, sxx_, syy_, sxy_;
+  double mass_solid_initial_ = 0.0;
+  double t_last_ = 0.0;  // time of the latest frame
+  double plane_x_m_ = 0.0;
 };
 
 // The time loop every model shares: frames at t = 0, every output time and the end; model events
@@ -262,6 +307,7 @@ RunSummary run_model(const Scene& scene, Model& model, RunObserver& observer) {
   sum.t = t;
   sum.steps = step;
   observer.on_frame(model.frame(t, step, dt, true));
+  sum.layer = model.layer_summary();
   return sum;
 }
 

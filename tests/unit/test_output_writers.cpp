@@ -99,11 +99,11 @@ class FrameSource {
     f.dt = 1e-3;
     f.last = last;
     f.grid = &grid_;
-    f.scalars = {{"t", t},
+    f.scalars = {{"t_s", t},
                  {"step", static_cast<double>(step)},
-                 {"dt", 1e-3},
-                 {"mass_gas", 1.5 + t},
-                 {"energy_gas", 2.5e5 - t}};
+                 {"dt_s", 1e-3},
+                 {"mass_gas_kg", 1.5 + t},
+                 {"energy_gas_j", 2.5e5 - t}};
     for (std::size_t k = 0; k < names_.size(); ++k) f.fields.push_back({names_[k], &data_[k]});
     return f;
   }
@@ -181,13 +181,13 @@ TEST(OutputWriters, series_csv_has_a_row_per_frame_with_header) {
     writer.on_frame(src.frame(times[k], static_cast<long>(10 * k), k + 1 == times.size()));
     const auto lines = split(read_text(dir.path() / "out" / "series.csv"), '\n');
     ASSERT_EQ(lines.size(), k + 2) << "after frame " << k;
-    EXPECT_EQ(lines[0], "t,step,dt,mass_gas,energy_gas");
+    EXPECT_EQ(lines[0], "t_s,step,dt_s,mass_gas_kg,energy_gas_j");
     for (std::size_t r = 0; r <= k; ++r) {
       const Frame expected = src.frame(times[r], static_cast<long>(10 * r));
       const auto cols = split(lines[r + 1], ',');
       ASSERT_EQ(cols.size(), expected.scalars.size());
       for (std::size_t c = 0; c < cols.size(); ++c) {
-        EXPECT_EQ(parse(cols[c]), expected.scalars[c].value) << "row " << r << " column " << c;
+        EXPECT_EQ(parse(cols[c]), *expected.scalars[c].value) << "row " << r << " column " << c;
       }
     }
   }
@@ -196,6 +196,105 @@ TEST(OutputWriters, series_csv_has_a_row_per_frame_with_header) {
             "0.30000000000000004,20,0.001,1.8,249999.7");
   EXPECT_TRUE(fs::is_empty(dir.path() / "out" / "fields"));
   EXPECT_TRUE(fs::exists(dir.path() / "out" / "final.csv"));
+}
+
+// A scalar with no meaning yet (transport_rate_kg_per_s_per_m before the second firing) is an
+// empty cell, not a number that reads as one.
+TEST(OutputWriters, empty_scalar_is_an_empty_cell) {
+  TempDir dir;
+  FrameSource src(2, 2, 1.0, 1.0, {"alpha_gas"});
+  fill_interior(src, 0, [](int, int) { return 1.0; });
+  OutputWriter writer(dir.path(), false);
+  Frame f = src.frame(0.0, 0);
+  f.scalars.push_back({"rate_kg_per_s", std::nullopt});
+  f.scalars.push_back({"after_kg", 2.0});
+  writer.on_frame(f);
+  f.scalars[5].value = 0.25;
+  writer.on_frame(f);
+  const auto lines = split(read_text(dir.path() / "series.csv"), '\n');
+  ASSERT_EQ(lines.size(), 3u);
+  std::printf("series.csv rows: '%s' then '%s'\n", lines[1].c_str(), lines[2].c_str());
+  EXPECT_EQ(lines[1], "0,0,0.001,1.5,250000,,2");
+  EXPECT_EQ(lines[2], "0,0,0.001,1.5,250000,0.25,2");
+}
+
+namespace {
+
+// An earlier run's folder, as pinblast and tools/plot_fields.py leave it.
+void write_earlier_run(const fs::path& dir) {
+  for (const char* f : {"scene.yaml", "summary.yaml", "series.csv", "final.csv", "particles.csv",
+                        "probes.csv", ".series.csv.tmp.123", "fields/000000.vtr", "fields/run.pvd",
+                        "fields/.000001.vtr.tmp.99", "particles/000003.csv", "plots/t0.035s.png"}) {
+    fs::create_directories((dir / f).parent_path());
+    std::ofstream(dir / f) << "x";
+  }
+}
+
+}  // namespace
+
+TEST(OutputWriters, earlier_run_in_the_output_folder_is_removed) {
+  TempDir dir;
+  write_earlier_run(dir.path() / "out");
+  prepare_output_folder(dir.path() / "out");
+  EXPECT_TRUE(fs::is_directory(dir.path() / "out"));
+  EXPECT_TRUE(fs::is_empty(dir.path() / "out")) << *fs::directory_iterator(dir.path() / "out");
+  prepare_output_folder(dir.path() / "absent" / "out");  // created
+  EXPECT_TRUE(fs::is_empty(dir.path() / "absent" / "out"));
+}
+
+TEST(OutputWriters, folder_holding_anything_else_is_refused_and_left_as_it_was) {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  for (const char* foreign : {"notes.txt", "fields/mine.vtk", "plots/sketch.pdf", "data/a.csv"}) {
+    write_earlier_run(out);
+    fs::create_directories((out / foreign).parent_path());
+    std::ofstream(out / foreign) << "mine";
+    std::size_t before = 0;
+    for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator();
+         ++it)
+      ++before;
+    try {
+      prepare_output_folder(out);
+      ADD_FAILURE() << foreign << ": accepted";
+    } catch (const OutputFolderError& e) {
+      std::printf("%s: %s\n", foreign, e.what());
+      EXPECT_NE(std::string(e.what()).find(fs::path(foreign).begin()->string()), std::string::npos);
+    }
+    std::size_t after = 0;
+    for (auto it = fs::recursive_directory_iterator(out); it != fs::recursive_directory_iterator();
+         ++it)
+      ++after;
+    EXPECT_EQ(after, before) << foreign << ": something was removed";
+    fs::remove_all(out);
+  }
+  // Files pinblast writes, but no scene.yaml: not known to be a run's folder.
+  fs::create_directories(out);
+  std::ofstream(out / "series.csv") << "mine";
+  EXPECT_THROW(prepare_output_folder(out), OutputFolderError);
+  EXPECT_TRUE(fs::exists(out / "series.csv"));
+}
+
+TEST(OutputWriters, summary_yaml_leaves_what_has_no_meaning_null) {
+  Scene scene;
+  scene.model = Model::continuum;
+  RunSummary sum;
+  sum.t = 0.15;
+  sum.steps = 10;
+  sum.layer = LayerSummary{};
+  sum.layer->mass_initial_kg = 2.0;
+  sum.layer->lost_kg = 0.5;
+  std::string text = format_summary_yaml(sum, scene);
+  std::printf("%s", text.c_str());
+  EXPECT_NE(text.find("model: continuum\n"), std::string::npos);
+  EXPECT_NE(text.find("  lost_percent: 25\n"), std::string::npos);
+  EXPECT_NE(text.find("  transported_mass_kg_per_m: null\n"), std::string::npos);
+  EXPECT_NE(text.find("  transport_rate_kg_per_s_per_m: null\n"), std::string::npos);
+  sum.layer->measured = true;
+  sum.layer->transported_kg_per_m = 7.5;
+  sum.layer->transport_rate_kg_per_s_per_m = 250.0;
+  text = format_summary_yaml(sum, scene);
+  EXPECT_NE(text.find("  transported_mass_kg_per_m: 7.5\n"), std::string::npos);
+  EXPECT_NE(text.find("  transport_rate_kg_per_s_per_m: 250\n"), std::string::npos);
 }
 
 // particles.csv grows with the run only once: each frame's particles go to a file of their own as
@@ -211,7 +310,7 @@ TEST(OutputWriters, particle_frames_are_written_as_the_run_goes_and_joined_at_th
   const std::vector<double> y = {0.3, 0.4}, u = {0.0, 1.0}, v = {2.0, 3.0}, m = {0.5, 0.5},
                             r = {0.01, 0.01};
   const std::vector<double> times = {0.0, 0.1, 0.2};
-  const std::string header = "t,id,x,y,u,v,mass,radius";
+  const std::string header = "t_s,id,x_m,y_m,u_m_s,v_m_s,mass_kg,radius_m";
   for (std::size_t k = 0; k < times.size(); ++k) {
     Frame f = src.frame(times[k], static_cast<long>(k), k + 1 == times.size());
     x[0] = 0.1 + static_cast<double>(k);  // the first particle moves
@@ -249,7 +348,8 @@ TEST(OutputWriters, probe_readings_are_written_a_frame_at_a_time_and_joined_at_t
   fill_interior(src, 0, [](int, int) { return 1.0; });
   OutputWriter writer(dir.path(), false);
   const std::string gauge = "gauge", other = "other";
-  const std::string header = "t,probe,p_gas,T_gas,u_gas,v_gas,alpha_solid,u_solid,v_solid";
+  const std::string header =
+      "t_s,probe,p_gas_pa,T_gas_k,u_gas_m_s,v_gas_m_s,alpha_solid,u_solid_m_s,v_solid_m_s";
   auto reading = [](const std::string* name, double p) {
     ProbeReading r;
     r.name = name;
@@ -317,7 +417,7 @@ TEST(OutputWriters, final_csv_has_a_row_per_cell_with_cell_centres) {
   const auto lines = split(read_text(dir.path() / "final.csv"), '\n');
   const Grid& g = src.grid();
   ASSERT_EQ(lines.size(), static_cast<std::size_t>(g.cells()) + 1);
-  EXPECT_EQ(lines[0], "x,y,alpha_gas,p_gas");
+  EXPECT_EQ(lines[0], "x_m,y_m,alpha_gas,p_gas");
   std::size_t row = 1;
   for (int j = 1; j <= g.ny; ++j) {
     for (int i = 1; i <= g.nx; ++i, ++row) {
@@ -350,7 +450,7 @@ TEST(OutputWriters, non_finite_value_is_refused) {
   Frame bad_scalar = src.frame(0.0, 0, true);
   bad_scalar.scalars[4].value = kNaN;
   OutputWriter writer(dir.path(), true);
-  expect_refused([&] { writer.on_frame(bad_scalar); }, "energy_gas");
+  expect_refused([&] { writer.on_frame(bad_scalar); }, "energy_gas_j");
   // Refused before anything was written.
   EXPECT_FALSE(fs::exists(dir.path() / "series.csv"));
   EXPECT_TRUE(fs::is_empty(dir.path() / "fields"));
