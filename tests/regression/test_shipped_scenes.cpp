@@ -49,7 +49,10 @@ class AnswerRecorder : public RunObserver {
   void on_frame(const Frame& f) override {
     if (!f.last) return;
     entries.clear();
-    for (const NamedScalar& s : f.scalars) entries.push_back({s.name, "scalar " + s.name, s.value});
+    // A scalar without a meaning yet (an empty CSV cell) is stored as such: it must stay empty.
+    for (const NamedScalar& s : f.scalars)
+      entries.push_back({s.name, "scalar " + s.name + (s.value ? "" : " (empty)"),
+                         s.value.value_or(0.0)});
     const Grid& g = *f.grid;
     const int samples = 4;  // cells at 0, 1/4, ..., 4/4 of the way along the diagonal
     for (const NamedField& nf : f.fields) {
