@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "sim/continuum/drag.hpp"
+#include "sim/core/cell_check.hpp"
 #include "sim/core/kernels.hpp"
 #include "sim/gas/initial.hpp"
 
@@ -1067,24 +1068,8 @@ std::optional<NumericalFailure> TwoFluidSolver::check_next() const {
   const GasState& gn = next_.gas;
   const SolidState& sn = next_.solid;
   return first_bad_cell(grid_, [&](int i, int j, const char*& field, double& value) {
-    const double a2 = sn.alpha(i, j), r = gn.rho(i, j), P = gn.p(i, j);
-    if (!(a2 > -1e-12 && a2 < 1.0)) {
-      field = "alpha_solid";
-      value = a2;
-    } else if (!(r > 0.0 && r < 1e300)) {
-      field = "rho_gas";
-      value = r / (1.0 - a2);
-    } else if (!(std::abs(gn.u(i, j)) + std::abs(gn.v(i, j)) < 1e300)) {
-      field = "u_gas";
-      value = gn.u(i, j);
-    } else if (!(std::abs(sn.u(i, j)) + std::abs(sn.v(i, j)) < 1e300)) {
-      field = "u_solid";
-      value = sn.u(i, j);
-    } else if (!(P > 0.0 && P < 1e300)) {
-      field = "p_gas";
-      value = P;
-    }
-    return field != nullptr;
+    return mixture_cell_fault(sn.alpha(i, j), gn.rho(i, j), gn.u(i, j), gn.v(i, j), gn.p(i, j),
+                              sn.u(i, j), sn.v(i, j), field, value);
   });
 }
 
@@ -1203,9 +1188,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step(double dt) {
           const bool empty = a2 < kNoGrains;
           const double inv = 1.0 / a2;
           const double U2 = empty ? U1 : q0 * inv, V2 = empty ? V1 : q1 * inv;
-          const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
-                            std::abs(U1) + std::abs(V1) < 1e300 &&
-                            std::abs(U2) + std::abs(V2) < 1e300;
+          const bool good = mixture_cell_ok(a2, r1, U1, V1, P, U2, V2);
           bad_row |= static_cast<int>(!good);
           r1_w[k] = r1;
           u1_w[k] = U1;
@@ -1325,9 +1308,7 @@ std::optional<NumericalFailure> TwoFluidSolver::step_with(double dt, SolidMover&
       gn.v.data()[k] = V1;
       gn.E.data()[k] = E1;
       gn.p.data()[k] = P;
-      const bool good = r1 > 0.0 && P > 0.0 && P < 1e300 && a2 > -1e-12 && a1 > 0.0 &&
-                        std::abs(U1) + std::abs(V1) < 1e300 &&
-                        std::abs(sn.u.data()[k]) + std::abs(sn.v.data()[k]) < 1e300;
+      const bool good = mixture_cell_ok(a2, r1, U1, V1, P, sn.u.data()[k], sn.v.data()[k]);
       bad_row |= static_cast<unsigned char>(!good);
     }
     w.row_bad[j] = bad_row;

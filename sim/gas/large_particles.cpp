@@ -1,5 +1,6 @@
 #include "sim/gas/large_particles.hpp"
 
+#include "sim/core/cell_check.hpp"
 #include "sim/core/kernels.hpp"
 
 #include <algorithm>
@@ -179,9 +180,7 @@ bool final_stage(const Grid& g, const GasProperties& gas, const GasState& s, con
       vn[k] = vv;
       En[k] = me / r;
       pn[k] = pp;
-      // NaN fails every comparison, so this also catches non-finite values.
-      const bool good = r > 0.0 && pp > 0.0 && std::abs(uu) + std::abs(vv) < 1e300 &&
-                        pp < 1e300 && r < 1e300;
+      const bool good = gas_cell_ok(r, uu, vv, pp);
       bad |= static_cast<int>(!good);
     }
   }
@@ -190,21 +189,7 @@ bool final_stage(const Grid& g, const GasProperties& gas, const GasState& s, con
 
 NumericalFailure locate_failure(const Grid& g, const GasState& s) {
   return first_bad_cell(g, [&](int i, int j, const char*& field, double& value) {
-    const double r = s.rho(i, j), u = s.u(i, j), v = s.v(i, j), p = s.p(i, j);
-    if (!(r > 0.0 && r < 1e300)) {
-      field = "rho_gas";
-      value = r;
-    } else if (!(std::abs(u) < 1e300)) {
-      field = "u_gas";
-      value = u;
-    } else if (!(std::abs(v) < 1e300)) {
-      field = "v_gas";
-      value = v;
-    } else if (!(p > 0.0 && p < 1e300)) {
-      field = "p_gas";  // P <= 0 with rho > 0 is a negative internal energy
-      value = p;
-    }
-    return field != nullptr;
+    return gas_cell_fault(s.rho(i, j), s.u(i, j), s.v(i, j), s.p(i, j), field, value);
   });
 }
 

@@ -1,11 +1,11 @@
-// The threads' shares of a row loop (sim/core/kernels.hpp: RowShares): the runs they give cover
+// The threads' shares of a row loop (sim/core/row_loops.hpp: RowShares): the runs they give cover
 // every row once, and the shares settle where each thread's part takes the same time, whatever the
 // threads' speeds.
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "sim/core/kernels.hpp"
+#include "sim/core/row_loops.hpp"
 
 namespace pinblast {
 namespace {
