@@ -35,8 +35,8 @@ inline double drag_dense(const DragInputs& in) {
          1.75 * in.alpha2 * in.rho_gas * in.slip / in.d;
 }
 
-// Dilute regime (1.6) with the restricted-motion Reynolds number Re* = alpha1 Re / (1 - b alpha2^(2/3)),
-// given cb = cbrt(alpha2^2).
+// Dilute regime (1.6) with the restricted-motion Reynolds number Re* = alpha1 Re / (1 - b
+// alpha2^(2/3)), given cb = cbrt(alpha2^2).
 inline double drag_dilute(const DragInputs& in, double cb) {
   constexpr double b = 1.16;
   const double a1 = 1.0 - in.alpha2;

@@ -14,98 +14,74 @@
 //   P = rho1^0 R T1                                                               (1.15)
 //   sigma_f by Hooke's law on the tracked skeleton displacement h2                (1.23)-(1.26)
 //
-// A step:
-//   effective_stress        sigma_f on every face: volumetric part from the packing (continued
-//                           linearly behind walls, stress_packing), deviatoric part from h2
-//                           (compact differences), no tension, friction-capped; the cells' mean
-//                           stress for the solid's face correction
-//   skeleton_viscosity      the odd-even artificial viscosity of the skeleton, added to sigma_f
-//   surface_impact          grains in flight landing on the skeleton: the face stress that stops
-//                           their approach
-//   gas_face_pressures      the gas pressure on every face (a bed's surface takes the free side's)
-//   velocity_stage          Eulerian stage of both phases: pressure, stress, gravity, and drag
-//                           and added mass implicit in one 2x2 solve per cell
-//   gas_face_velocities     superficial face fluxes of the gas with the Rhie-Chow correction
-//   solid_face_velocities   the solid's face velocities with the mean-stress correction; the
-//                           skeleton's surface moves with its top cell
-//   solid_fluxes            Lagrangian stage of the solid (alpha2 carrying V2, h2, T2)
-//   gas_energy_stage        Eulerian stage of the gas energy; the pore-volume work uses the
-//                           solid's own fluxes, so gas and grains exchange volume consistently
-//   gas_fluxes              Lagrangian stage of the gas (rho1 carrying V1, E1)
-//   final_stage             new values of both phases, P from the EOS, the state checked
-//   heat_exchange           exact relaxation of T1 and T2 over dt (energy conserving)
+// A step (TwoFluidSolver::step), each stage a free function in the file named beside it:
+//   1. effective_stress       skeleton_stress   sigma_f on every face (1.23)-(1.26): volumetric
+//                                               part from the packing (continued linearly behind
+//                                               walls, stress_packing), deviatoric part from h2,
+//                                               no tension, friction-capped; the cells' mean stress
+//   2. skeleton_viscosity     skeleton_stress   the odd-even artificial viscosity of the skeleton
+//   3. surface_impact         skeleton_stress   grains in flight landing on the skeleton
+//   4. gas_face_pressures     face_velocities   the gas pressure on every face
+//   5. velocity_stage         velocity_stage    Eulerian stage of both phases (1.3)-(1.5):
+//   pressure,
+//                                               stress, gravity, drag and added mass implicit
+//   6. gas_face_velocities    face_velocities   the gas's superficial face fluxes (Rhie-Chow)
+//   7. solid_face_velocities  face_velocities   the solid's, with the mean-stress correction
+//   8. solid_fluxes           lagrange_stage    Lagrangian stage of the solid (1.2): alpha2
+//   carrying
+//                                               V2, h2, T2
+//   9. gas_energy_stage       energy_stage      Eulerian stage of the gas energy (1.16), the
+//                                               pore-volume work on the solid's own fluxes
+//  10. gas_fluxes             lagrange_stage    Lagrangian stage of the gas (1.1): rho1 carrying
+//                                               V1, E1
+//  11. final_stage            final_stage       new values of both phases, P from (1.15), the
+//                                               state checked; in the same row loop
+//      heat_exchange_row      heat_exchange     exact relaxation of T1 and T2 over dt (1.17)-(1.22)
+//  12. apply_two_fluid_boundaries  boundaries   the fictitious cells (outlet, distributor)
+// Around it: initial_state (the layer at rest under gravity), sources (the charges), time_step
+// (the Courant and pressure limits of dt).
 #pragma once
 
 #include <optional>
-#include <vector>
 
+#include "sim/continuum/boundaries.hpp"
+#include "sim/continuum/heat_exchange.hpp"
+#include "sim/continuum/initial_state.hpp"
 #include "sim/continuum/material.hpp"
+#include "sim/continuum/sources.hpp"
+#include "sim/continuum/two_fluid_state.hpp"
 #include "sim/core/frame.hpp"
 #include "sim/core/scene.hpp"
-#include "sim/gas/gas_state.hpp"
 
 namespace pinblast {
 
-// Gas of the mixture: GasState with rho the bulk density alpha1 rho1^0; the solid alongside.
-struct SolidState {
-  Field alpha;   // alpha2
-  Field u, v;    // V2
-  Field hx, hy;  // skeleton displacement h2
-  Field T;       // grain temperature T2
-  explicit SolidState(const Grid& g)
-      : alpha(g.make_field()),
-        u(g.make_field()),
-        v(g.make_field()),
-        hx(g.make_field()),
-        hy(g.make_field()),
-        T(g.make_field()) {}
+// The physics constants and numerical options the stages read, resolved once from the scene.
+struct TwoFluidParm {
+  GasProperties gas;
+  Material mat;
+  double gravity = 9.81;         // m/s2
+  double added_mass = 0.0;       // chi of (1.5); 0: no added mass
+  DragLaw drag = DragLaw::seed;  // (1.6)-(1.9)
+  bool effective_stress = true;  // deviatoric skeleton stress, h2 tracked (1.23)
+  bool heat_exchange = true;     // (1.17)-(1.22), T2 tracked
+  HeatParm heat{};
+  double viscosity_solid = 0.0;          // coefficient of skeleton_viscosity; 0: none
+  double stress_correction_solid = 1.0;  // of solid_face_velocities
+  FaceInterpolation face_interpolation = FaceInterpolation::minmod;
+  int threads = 1;
+  double courant = 0.5;
+  double solid_signal_speed = 0.0;  // m/s: the solid's signal speed beyond its own velocity
 };
 
-struct TwoFluidState {
-  GasState gas;
-  SolidState solid;
-  explicit TwoFluidState(const Grid& g) : gas(g), solid(g) {}
-};
+// solid_signal_speed: the solid's own (none: the skeleton's wave speed, material.hpp).
+TwoFluidParm two_fluid_parm(const Scene& scene, std::optional<double> solid_signal_speed);
 
-struct TwoFluidWork {
-  Field u1, v1, E1;      // gas Eulerian-stage values
-  Field u2, v2, hx, hy;  // solid Eulerian-stage values
-  Field src;             // gas energy source of the velocity stage, J/m3 over dt
-  Field d1, gpx, gpy;    // gas velocity response to a pressure gradient (s m3/kg), central grad P
-  Field d2, s2;          // solid velocity response to a stress gradient; cell mean stress
-  Field a2s;             // packing the stress reads: alpha2, continued linearly into walls
-  Field uf2, vf2;        // solid face velocities (x faces, y faces) of the Lagrangian stage
-  Field pfx, pfy;        // gas pressure on x faces and y faces
-  Field uf1, vf1;        // gas face fluxes as superficial velocities alpha1 V1 (x faces, y faces)
-  Field ui1, vi1;        // the same over the donor cell's porosity: the transport's velocity
-  Field cb;              // cbrt(alpha2^2) of the cells the dilute drag law reads
-  std::vector<unsigned char> grain_rows;  // per row j: 1 where a cell of it holds grains
-  std::vector<unsigned char> row_bad;     // per row j: 1 where the final stage found a bad cell
-  std::vector<double> row_speed;          // per row j: the fastest signal of the new state
-  Field sxx_x, sxy_x;                     // effective stress on x faces (face i+1/2 at cell i)
-  Field rep;                              // cell stress beyond the densest packing
-  Field sxy_y, syy_y;                     // effective stress on y faces
-  Field fa_x, fa_y;                       // solid volume fluxes
-  std::array<Field, 5> fs_x, fs_y;        // solid carried fluxes: u2, v2, hx, hy, T2
-  Field fm_x, fm_y;                       // gas mass fluxes
-  std::array<Field, 3> fg_x, fg_y;        // gas carried fluxes: u1, v1, E1
-  explicit TwoFluidWork(const Grid& g);
+// The problem's set-up apart from its boundaries: the ambient gas and the charges.
+struct TwoFluidProb {
+  double p_ref = 0.0;        // Pa, ambient pressure: the scene's background gas
+  double rho_ambient = 0.0;  // kg/m3, ambient gas density
+  Charge charge;
 };
-
-// Boundary behaviour of each side per phase, resolved once from the scene: for the solid the
-// left and right sides are impenetrable below the layer's surface and open above it.
-struct TwoFluidBoundaries {
-  Boundaries gas;
-  std::optional<double> inflow_superficial;  // bottom distributor
-  double inflow_ramp = 0.0;                  // s: the distributor's rise from 0
-  double inflow_T = 293.0;
-  std::vector<double> gas_left_sign, gas_right_sign;      // per row j: -1 wall, +1 open
-  std::vector<double> solid_left_sign, solid_right_sign;  // per row j: -1 wall, +1 open
-  double solid_bottom_sign = -1.0, solid_top_sign = 1.0;
-};
-
-// Below this solid fraction a cell holds no grains: its solid velocity follows the gas.
-inline constexpr double kNoGrains = 1e-9;
 
 // The solid phase of the mixture when it is not a continuum (the particle model's grains). In a
 // step with a mover (TwoFluidSolver::step_with) the solver runs the Eulerian velocity stage of both
@@ -132,7 +108,10 @@ struct TwoFluidTotals {
 
 class TwoFluidSolver {
  public:
-  TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState initial);
+  // solid_signal_speed: the solid's signal speed beyond its own velocity, for the step's Courant
+  // limit; none: the skeleton's wave speed (a solid moved by a SolidMover supplies its own).
+  TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState initial,
+                 std::optional<double> solid_signal_speed = std::nullopt);
 
   double stable_dt() const;
   std::optional<NumericalFailure> step(double dt);
@@ -145,7 +124,7 @@ class TwoFluidSolver {
 
   const TwoFluidState& state() const { return state_; }
   const Grid& grid() const { return grid_; }
-  const Material& material() const { return mat_; }
+  const Material& material() const { return parm_.mat; }
   const TwoFluidTotals& totals() const { return totals_; }
   // The x face (index i of face i+1/2) whose solid flux is counted as transport, and its sign.
   void set_measuring_plane(int face_i, double sign) {
@@ -162,30 +141,17 @@ class TwoFluidSolver {
 
  private:
   void apply_boundaries(TwoFluidState& s) const;
-  void fill_solid_velocity(Field& u, Field& v) const;
-  void fill_solid_volume(Field& alpha) const;
-  void stress_packing(const Field& alpha, Field& a2s) const;
-  void open_to_ambient(TwoFluidState& s) const;
-  void fill_gas_velocity(Field& u, Field& v) const;
   void velocity_phase(double dt, bool continuum_stress);
   template <class PoreInflow>
   void gas_phase(double dt, PoreInflow&& inflow);
+  void count_solid_crossings();
+  void finish_step(double dt);
   std::optional<NumericalFailure> check_next() const;
-  // Particles carry no skeleton stress: their speed limits the step through the solid velocity.
-  double skeleton_wave_speed() const {
-    return scene_.model == Model::particles ? 0.0 : mat_.wave_speed;
-  }
-  double signal_speed_max() const;
-  double pressure_step_limit(double h) const;
 
   Grid grid_;
-  Scene scene_;
-  Material mat_;
+  TwoFluidParm parm_;
+  TwoFluidProb prob_;
   TwoFluidBoundaries bounds_;
-  double p_ref_;        // ambient pressure: the scene's background gas
-  double rho_ambient_;  // ambient gas density
-  double charge_side_;  // m, square footprint of a charge in the layer's pores
-  double charge_rho_;   // kg/m3, rho1^0 of the charge
   TwoFluidState state_;
   TwoFluidState next_;
   TwoFluidWork work_;
@@ -199,15 +165,9 @@ class TwoFluidSolver {
   mutable bool check_pressure_ = true;
   double plane_sign_ = 1.0;
   double t_ = 0.0;  // time of state_, the sum of the steps taken
-  // The distributor's superficial velocity at the time of state_ (its ramp, then the scene's).
+  // The distributor's superficial velocity at the time of state_ (its ramp, then the scene's); 0
+  // without one.
   double inflow_now() const;
 };
-
-// The pocket volume of a charge of pressure P and total energy E with allowance for the degree of
-// expansion: E is the isentropic work of the gas expanding from P to the ambient p0,
-//   E = P V / (gamma - 1) [1 - (p0 / P)^((gamma - 1) / gamma)].
-double charge_volume(double energy, double pressure, double p0, double gamma);
-
-TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const Material& m);
 
 }  // namespace pinblast

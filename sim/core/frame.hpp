@@ -1,5 +1,6 @@
 // What a solver shows the outside world at an output time: named scalars (a row of series.csv) and
-// named cell fields (final.csv columns, VTK arrays). Writers depend on this, never on a model's state.
+// named cell fields (final.csv columns, VTK arrays). Writers depend on this, never on a model's
+// state.
 #pragma once
 
 #include <optional>
@@ -40,9 +41,9 @@ struct Frame {
 
 // A numerical failure: the first bad value found after a step.
 struct NumericalFailure {
-  double t = 0.0;   // time the failed step would have reached
-  long step = 0;    // number of the failed step
-  int i = 0;        // 0-based interior cell index
+  double t = 0.0;  // time the failed step would have reached
+  long step = 0;   // number of the failed step
+  int i = 0;       // 0-based interior cell index
   int j = 0;
   std::string field;
   double value = 0.0;

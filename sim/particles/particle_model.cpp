@@ -87,7 +87,8 @@ ParticleSolver::ParticleSolver(const Grid& g, const Scene& scene)
       px_(g.make_field()), py_(g.make_field()), ke_(g.make_field()), du_(g.make_field()),
       dv_(g.make_field()), relax_(g.make_field()),
       sxx_sum_(g.make_field()), syy_sum_(g.make_field()), sxy_sum_(g.make_field()),
-      mix_(g, scene, initial_state(scene)) {
+      // Collisions, not a skeleton, resist the grains' compression: no wave runs ahead of them.
+      mix_(g, scene, initial_state(scene), 0.0) {
 }
 
 TwoFluidState ParticleSolver::initial_state(const Scene& scene) {
