@@ -1,11 +1,11 @@
 // Interphase heat exchange of the two-fluid model, (1.17)-(1.22): per unit volume
-//   Q1 = -Q2 = S12 h (T2 - T1),  S12 = 6 alpha2 / d,  h = lambda1 lambda2 Nu1 Nu2 / (d (lambda1 Nu1
-//   + lambda2 Nu2)), Nu1 = 2 + 0.459 Re^0.55 Pr^0.33,  Re = d rho1^0 |V1 - V2| / mu,  Pr = gamma cv
-//   mu / lambda1,
+//   Q1 = -Q2 = H (T2 - T1),  H = S12 h,  S12 = 6 alpha2 / d,
+//   h = (lambda1 Nu1) (lambda2 Nu2) / (lambda1 Nu1 + lambda2 Nu2) / d,
+//   Nu1 = 2 + 0.459 Re^0.55 Pr^0.33,  Re = d rho1^0 |V1 - V2| / mu,  Pr = gamma cv mu / lambda1,
 // with heat capacities C1 = rho1 cv (at constant volume: the cell's gas volume is frozen over the
 // exchange) and C2 = alpha2 rho2^0 c2. For coefficients frozen over dt the exchange is exact:
 //   Tm = (C1 T1 + C2 T2) / (C1 + C2),  T_k(dt) = Tm + (T_k - Tm) exp(-H dt (1/C1 + 1/C2)),
-// H = S12 h, so C1 T1 + C2 T2 (the mixture's internal energy) is kept to round-off. The gas's E1
+// so C1 T1 + C2 T2 (the mixture's internal energy) is kept to round-off. The gas's E1
 // and P follow its T1 at its material density.
 #pragma once
 

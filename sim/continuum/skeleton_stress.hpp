@@ -1,7 +1,6 @@
 // The effective stress of the granular skeleton, sigma_f of (1.4), on every face: Hooke's law
 // (1.23)-(1.26) on the skeleton's strain, with the corrections of the README's model section,
-//   sigma_f = alpha2 [ (lambda_f + mu_f) e_vol + theta_f (P - p0) - theta_f K_f beta_T (T2 - T0) ]
-//   I
+//   sigma_f = alpha2 [(lambda_f + mu_f) e_vol + theta_f (P - p0) - theta_f K_f beta_T (T2 - T0)] I
 //             + alpha2 2 mu_f dev(e),
 // e_vol from the packing (mass conservation (1.2) keeps it exact), dev(e) from the tracked
 // displacement h2; no tension, the shear capped by dry friction. Two face stresses join it:

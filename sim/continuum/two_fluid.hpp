@@ -22,14 +22,12 @@
 //   2. skeleton_viscosity     skeleton_stress   the odd-even artificial viscosity of the skeleton
 //   3. surface_impact         skeleton_stress   grains in flight landing on the skeleton
 //   4. gas_face_pressures     face_velocities   the gas pressure on every face
-//   5. velocity_stage         velocity_stage    Eulerian stage of both phases (1.3)-(1.5):
-//   pressure,
-//                                               stress, gravity, drag and added mass implicit
+//   5. velocity_stage         velocity_stage    Eulerian stage of both phases (1.3)-(1.5): the
+//                                               forces; drag and added mass implicit
 //   6. gas_face_velocities    face_velocities   the gas's superficial face fluxes (Rhie-Chow)
 //   7. solid_face_velocities  face_velocities   the solid's, with the mean-stress correction
 //   8. solid_fluxes           lagrange_stage    Lagrangian stage of the solid (1.2): alpha2
-//   carrying
-//                                               V2, h2, T2
+//                                               carrying V2, h2, T2
 //   9. gas_energy_stage       energy_stage      Eulerian stage of the gas energy (1.16), the
 //                                               pore-volume work on the solid's own fluxes
 //  10. gas_fluxes             lagrange_stage    Lagrangian stage of the gas (1.1): rho1 carrying
