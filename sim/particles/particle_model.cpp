@@ -35,7 +35,8 @@ ParticleSolver::ParticleSolver(const Grid& g, const Scene& scene)
       sxx_sum_(g.make_field()),
       syy_sum_(g.make_field()),
       sxy_sum_(g.make_field()),
-      mix_(g, scene, initial_state(scene)) {}
+      // Collisions, not a skeleton, resist the grains' compression: no wave runs ahead of them.
+      mix_(g, scene, initial_state(scene), 0.0) {}
 
 TwoFluidState ParticleSolver::initial_state(const Scene& scene) {
   // The continuum's initial state gives the gas; the solid is the particles' deposit, and the gas's
