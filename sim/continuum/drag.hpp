@@ -3,7 +3,7 @@
 //
 // Per particle (1.10): F_p = C pi a^2 rho1^0 w^2 / 2; n = alpha2 / (4/3 pi a^3) particles per unit
 // volume give n F_p = (3 alpha2 / (4 d)) C rho1^0 |w| w, d = 2a, w the interstitial slip.
-// With the dense law (1.8) this is exactly Ergun's pressure gradient (README, model section): the
+// With the dense law (1.8) this is exactly Ergun's pressure gradient (docs/model-continuum.md): the
 // whole force of the stream on the grains per unit volume, buoyancy included. The two-fluid
 // momentum equations carry the buoyancy -alpha2 grad P separately, so the friction is
 // F = alpha1 n F_p; then a fixed bed gives grad P = Ergun exactly.

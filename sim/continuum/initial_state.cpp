@@ -24,8 +24,9 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
     }
   }
   // Skeleton in equilibrium with gravity (K0 state): on every y face the compaction carries the
-  // weight of the grains above it (the gas's own weight is neglected, README): the packing gives
-  // the volumetric strain e and the displacement the same strain along y, none along x, so
+  // weight of the grains above it (the gas's own weight is neglected, docs/model-continuum.md): the
+  // packing gives the volumetric strain e and the displacement the same strain along y, none along
+  // x, so
   //   sigma_yy = alpha2f (lambda + 2 mu) e = -W,   alpha2f = alpha_ref / (1 + e)
   // with alpha2f the face packing the stress stage forms: the mean of the two cells' on interior
   // faces, the bottom cell's continued linearly to the wall (stress_packing) on the bottom face.

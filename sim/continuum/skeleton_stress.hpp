@@ -1,5 +1,5 @@
 // The effective stress of the granular skeleton, sigma_f of (1.4), on every face: Hooke's law
-// (1.23)-(1.26) on the skeleton's strain, with the corrections of the README's model section,
+// (1.23)-(1.26) on the skeleton's strain, with the corrections of docs/model-continuum.md,
 //   sigma_f = alpha2 [(lambda_f + mu_f) e_vol + theta_f (P - p0) - theta_f K_f beta_T (T2 - T0)] I
 //             + alpha2 2 mu_f dev(e),
 // e_vol from the packing (mass conservation (1.2) keeps it exact), dev(e) from the tracked
@@ -30,17 +30,17 @@ inline double odd_even_part(const double* q, const double* a, double packed, int
 }
 
 // Effective stress on every face, seed (1.23)-(1.26), split into its volumetric and deviatoric
-// parts (README): the volumetric strain from the packing, e_vol = alpha_ref / alpha2 - 1 (the
-// bulk volume per grain volume against the poured layer's), which
-// mass conservation keeps exact however far the grains travel; the deviatoric strain from the
-// tracked displacement h2 by compact differences across the face. A loose medium carries no
-// tension (the mean stress is cut at zero) and its shear is bounded by dry friction,
-// |s_dev| <= sin(phi) |s_mean|, so no principal stress is ever tensile. Given grains (per row j:
-// whether it holds a cell with grains), the rows of faces between cells without grains are left
-// as they are: the velocity stage reads the stress only on the faces of cells with grains.
-// deviatoric: whether the deviatoric part is formed (physics.effective_stress); without it the
-// stress is the volumetric part alone. Reads w.a2s (stress_packing); writes w.sxx_x, w.sxy_x,
-// w.sxy_y, w.syy_y, w.rep and the cells' mean stress w.s2.
+// parts (docs/model-continuum.md): the volumetric strain from the packing, e_vol = alpha_ref /
+// alpha2 - 1 (the bulk volume per grain volume against the poured layer's), which mass conservation
+// keeps exact however far the grains travel; the deviatoric strain from the tracked displacement h2
+// by compact differences across the face. A loose medium carries no tension (the mean stress is cut
+// at zero) and its shear is bounded by dry friction, |s_dev| <= sin(phi) |s_mean|, so no principal
+// stress is ever tensile. Given grains (per row j: whether it holds a cell with grains), the rows
+// of faces between cells without grains are left as they are: the velocity stage reads the stress
+// only on the faces of cells with grains. deviatoric: whether the deviatoric part is formed
+// (physics.effective_stress); without it the stress is the volumetric part alone. Reads w.a2s
+// (stress_packing); writes w.sxx_x, w.sxy_x, w.sxy_y, w.syy_y, w.rep and the cells' mean stress
+// w.s2.
 void effective_stress(const Grid& g, const Material& m, const SolidState& s, const Field& p,
                       double p_ref, bool deviatoric, TwoFluidWork& w, const unsigned char* grains,
                       int threads);

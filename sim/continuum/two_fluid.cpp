@@ -261,7 +261,9 @@ std::optional<NumericalFailure> TwoFluidSolver::step_with(double dt, SolidMover&
   if (!gas_final_stage(grid_, parm_.gas.gamma - 1.0, state_, w, next_, parm_.threads)) {
     return check_next();
   }
-  next_.solid.T = state_.solid.T;  // the particle model is adiabatic (README): the grains keep T0
+  next_.solid.T =
+      state_.solid
+          .T;  // the particle model is adiabatic (docs/model-particles.md): the grains keep T0
   finish_step(dt);
   return std::nullopt;
 }

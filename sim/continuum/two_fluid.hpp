@@ -1,6 +1,6 @@
 // The two-fluid continuum model of the seed's section 1: gas and granular skeleton as two
 // interpenetrating continua, alpha1 + alpha2 = 1, by the method of large particles on the gas
-// solver's grid and stages. Equations (README, model section, for the derivations and the
+// solver's grid and stages. Equations (docs/model-continuum.md, for the derivations and the
 // corrections of the printed seed):
 //
 //   d(rho1)/dt + div(rho1 V1) = 0,  rho1 = alpha1 rho1^0                         (1.1)

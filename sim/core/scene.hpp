@@ -117,15 +117,17 @@ enum class FaceInterpolation {
 struct Numerics {
   FaceInterpolation face_interpolation = FaceInterpolation::minmod;
   // Artificial viscosity added to the pressure in the Eulerian stage, in compression only:
-  // q = rho (c_quadratic |du|^2 + c_linear a |du|), du the cell's velocity jump (see README).
+  // q = rho (c_quadratic |du|^2 + c_linear a |du|), du the cell's velocity jump
+  // (docs/model-gas.md).
   double viscosity_quadratic = 0.0;
   double viscosity_linear = 0.0;
   // Artificial viscosity of the granular skeleton (continuum model) against odd-even modes:
   // mu_v = c rho2 c_s h on the part of each face's velocity difference that a linear field does
-  // not have (README), c_s the skeleton's wave speed, where the grains are in contact.
+  // not have (docs/model-continuum.md), c_s the skeleton's wave speed, where the grains are in
+  // contact.
   double viscosity_solid = 0.1;
   // Coefficient of the solid's face velocity correction by its mean stress (continuum model, after
-  // Rhie and Chow, README): 1 the full correction, 0 none.
+  // Rhie and Chow, docs/model-continuum.md): 1 the full correction, 0 none.
   double stress_correction_solid = 1.0;
   int threads = 1;  // OpenMP threads for the cell loops
 
@@ -170,7 +172,8 @@ struct SourcesSpec {
 };
 
 enum class DragLaw {
-  seed,   // (1.6)-(1.10), blended regimes, Re* of (1.9) in the dilute regime (README)
+  seed,   // (1.6)-(1.10), blended regimes, Re* of (1.9) in the dilute regime
+          // (docs/model-continuum.md)
   ergun,  // the dense-regime law (1.8) at every concentration
 };
 

@@ -12,7 +12,7 @@
 //      stage 1 (u~_{i+1/2} = (u~_i + u~_{i+1}) / 2)
 //        E~ = E - dt/rho [ (P u~)_{i+1/2} - (P u~)_{i-1/2} ] / dx - (same in y)
 //      Using u~ rather than u^n makes the acoustic part symplectic, hence neutrally stable for
-//      a dt/dx <= 2; with u^n it grows by (1 + s^2)^(1/2) a step (README, model section).
+//      a dt/dx <= 2; with u^n it grows by (1 + s^2)^(1/2) a step (docs/model-gas.md).
 //   3. lagrange_fluxes: mass crossing each face in dt, from the donor (upwind) cell,
 //        dM_{i+1/2} = rho_donor u~_{i+1/2} dt / dx   (per unit cell volume)
 //      carrying the donor's u~, v~, E~. Face interpolation (named in the scene): `donor` takes

@@ -11,7 +11,7 @@ namespace {
 // Two sweeps a step, the second in the reverse order of the first: a symmetric Gauss-Seidel pass,
 // whose result hardly depends on which end of the tray the particles are numbered from. With one
 // sweep the transported mass of the paper scene fired forward and in reverse differed by 3 %; with
-// two, by 0.1-0.3 % (README).
+// two, by 0.1-0.3 % (docs/model-particles.md).
 CollisionOptions model_collision_options(const LayerSpec& layer) {
   CollisionOptions o = collision_options(layer);
   o.sweeps = 2;

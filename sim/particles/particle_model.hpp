@@ -1,6 +1,6 @@
 // The particle model of the seed's section 2: the transported mass as discrete spherical lumps of
 // grains in an Euler gas, in the cellular-continuous representation (remap.hpp), with inelastic
-// collisions (collisions.hpp). README, "The particle model", has the derivations.
+// collisions (collisions.hpp). docs/model-particles.md has the derivations.
 //
 // The gas is the mixture gas of the continuum model (two_fluid.hpp) with the cell's solid given by
 // the particles: alpha2 is their deposited mass over rho2^0 V_calc, and the solid's cell velocity

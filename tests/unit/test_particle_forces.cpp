@@ -40,7 +40,7 @@ GasAtParticle still_air(double alpha2, double rho = kRhoAir) {
 }
 
 // The drag coefficient of the seed as printed, (1.6)-(1.9), with Re* in the dilute law only
-// (README), written out independently of sim/continuum/drag.hpp.
+// (docs/model-particles.md), written out independently of sim/continuum/drag.hpp.
 double seed_c_mu(double alpha2, double re) {
   const double a1 = 1.0 - alpha2;
   const double re_star = a1 * re / (1.0 - 1.16 * std::pow(alpha2, 2.0 / 3.0));

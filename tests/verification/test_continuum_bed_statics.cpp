@@ -162,7 +162,8 @@ TEST(ContinuumBedStatics, fixed_bed_pressure_drop_matches_ergun) {
 // Below U* the bed rests on the tray: it does not rise, no grain moves from cell to cell, no cell
 // moves, and the tray carries the weight the stream does not. Above U* nothing is left on the tray
 // and the bed expands. The distributor opens over 50 ms, as a fluidisation experiment raises its
-// flow: switched on at once, the unloading throws a few grains of the surface up (README).
+// flow: switched on at once, the unloading throws a few grains of the surface up
+// (docs/validation.md).
 TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
   // U*: Ergun's drop over the layer equals its buoyant weight per unit area (rho at the bed's
   // mean pressure, p0 + W/2). Below it the skeleton carries what the stream does not and nothing

@@ -120,7 +120,7 @@ TEST(ContinuumPaperTransport, DISABLED_centre_of_mass_moves_against_firing_by_0_
 // second firing moves is smaller for the earlier firing (12.16 vs 12.73 kg/m: the seed's counter
 // motion), but until it fires the layer between the sources keeps moving away from the first
 // charge, carrying no stress (-6.26 vs -8.39 kg/m across the plane), and that loss decides
-// (README: "Why (f) fails", tools/delay_scan.sh).
+// (docs/delay-scan.md: "Why (f) fails", tools/delay_scan.sh).
 TEST(ContinuumPaperTransport, DISABLED_shorter_delay_transports_less) {
   ASSERT_TRUE(ensure({Which::forward, Which::delay20})) << "a paper run stopped early";
   const PaperRun& fwd = paper(Which::forward);
