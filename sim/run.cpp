@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "sim/continuum/two_fluid.hpp"
+#include "sim/core/settled.hpp"
 #include "sim/gas/initial.hpp"
 #include "sim/gas/large_particles.hpp"
 #include "sim/particles/particle_model.hpp"
@@ -60,13 +61,17 @@ Grid make_grid(const Scene& s) {
 class GasModel {
  public:
   explicit GasModel(const Scene& s)
-      : scene_(s), grid_(make_grid(s)), solver_(grid_, s, initial_gas_state(s, grid_)),
-        alpha_(grid_.make_field(1.0)), T_(grid_.make_field()) {}
+      : scene_(s),
+        grid_(make_grid(s)),
+        solver_(grid_, s, initial_gas_state(s, grid_)),
+        alpha_(grid_.make_field(1.0)),
+        T_(grid_.make_field()) {}
   const Grid& grid() const { return grid_; }
   double stable_dt() const { return solver_.stable_dt(); }
   std::optional<NumericalFailure> step(double dt) { return solver_.step(dt); }
   double next_event() const { return kInf; }
   void at_time(double, RunObserver&) {}
+  bool settled_after_firings() const { return false; }  // no solid (refused at load)
 
   Frame frame(double t, long step, double dt, bool last) {
     const GasState& s = solver_.state();
@@ -91,7 +96,8 @@ class GasModel {
 };
 
 // The two solvers of a layer with sources, built from the scene; and the bottom effective stress
-// (the continuum's skeleton on the tray bottom, or the particles' wall contacts since the last frame).
+// (the continuum's skeleton on the tray bottom, or the particles' wall contacts since the last
+// frame).
 template <class Solver>
 Solver make_mixture_solver(const Grid& g, const Scene& s);
 template <>
@@ -115,28 +121,46 @@ template <class Solver>
 class MixtureModel {
  public:
   explicit MixtureModel(const Scene& s)
-      : scene_(s), grid_(make_grid(s)), solver_(make_mixture_solver<Solver>(grid_, s)),
-        probes_(s.output.probe_every_s, s.time.end_s) {
+      : scene_(s),
+        grid_(make_grid(s)),
+        solver_(make_mixture_solver<Solver>(grid_, s)),
+        probes_(s.output.probe_every_s, s.time.end_s),
+        settle_(s.time.settle_fraction, s.time.settle_hold_s) {
     for (Field* f : {&alpha_gas_, &rho_gas_, &T_gas_, &rho_solid_, &sxx_, &syy_, &sxy_}) {
       *f = grid_.make_field();
     }
-    // Firing sequence: a travelling wave along x, forward (increasing x) or reverse.
+    // Firing sequence: a travelling wave along x, forward (increasing x) or reverse, repeated
+    // sources.cycles times, each cycle len(x_m) * delay_s long.
     std::vector<double> xs = s.sources.x_m;
     std::sort(xs.begin(), xs.end());
     if (s.sources.order == FiringOrder::reverse) std::reverse(xs.begin(), xs.end());
-    std::vector<double> times;
-    for (std::size_t k = 0; k < xs.size(); ++k) {
-      fire_.push_back({s.sources.first_fire_s + k * s.sources.delay_s, xs[k]});
-      times.push_back(fire_.back().t);
+    const std::size_t n = xs.size();
+    period_ = static_cast<double>(n) * s.sources.delay_s;
+    std::vector<double> times, ends;
+    for (int c = 0; c < s.sources.cycles; ++c) {
+      for (std::size_t k = 0; k < n; ++k) {
+        fire_.push_back(
+            {s.sources.first_fire_s + static_cast<double>(c * n + k) * s.sources.delay_s, xs[k]});
+        times.push_back(fire_.back().t);
+      }
     }
     fire_times_ = EventTimes(times);
     // Transport is measured across the cell face nearest the plane midway between the first two
-    // sources to fire, counted positive against the direction in which the firing proceeds.
-    if (xs.size() >= 2) {
-      const int face = static_cast<int>(std::lround(0.5 * (xs[0] + xs[1]) / grid_.dx));
+    // sources to fire, counted positive against the direction in which the firing proceeds. In
+    // continuous operation (cycles > 1) the plane lies midway between the two middle sources, where
+    // the wave runs through whole, and the transport there is also averaged over whole cycles.
+    if (n >= 2) {
+      const std::size_t a = s.sources.cycles > 1 ? n / 2 - 1 : 0;
+      const int face = static_cast<int>(std::lround(0.5 * (xs[a] + xs[a + 1]) / grid_.dx));
       solver_.set_measuring_plane(std::clamp(face, 0, grid_.nx), xs[1] > xs[0] ? -1.0 : 1.0);
       plane_x_m_ = std::clamp(face, 0, grid_.nx) * grid_.dx;
+      if (s.sources.cycles > 1 && period_ > 0.0) {
+        for (int c = 1; c <= s.sources.cycles; ++c) {
+          ends.push_back(s.sources.first_fire_s + c * period_);
+        }
+      }
     }
+    cycle_ends_ = EventTimes(ends);
     for (const Probe& p : s.output.probes) {
       const int i = std::clamp(static_cast<int>(p.x_m / grid_.dx) + 1, 1, grid_.nx);
       const int j = std::clamp(static_cast<int>(p.y_m / grid_.dy) + 1, 1, grid_.ny);
@@ -151,10 +175,17 @@ class MixtureModel {
   std::optional<NumericalFailure> step(double dt) { return solver_.step(dt); }
   // Probes do not shorten steps: a reading is taken at the end of the first step that reaches
   // its time, and stamped with that step's time, as a sampling gauge would.
-  double next_event() const { return fire_times_.next(); }
+  double next_event() const { return std::min(fire_times_.next(), cycle_ends_.next()); }
 
   void at_time(double t, RunObserver& obs) {
-    while (fire_times_.due(t)) solver_.fire_source(fire_[fired_++].x);
+    while (fire_times_.due(t)) {
+      solver_.fire_source(fire_[fired_++].x);
+      settle_.disturb(t);
+    }
+    settle_.observe(t, solver_.kinetic_energy_solid());
+    while (cycle_ends_.due(t)) {
+      transported_at_cycle_end_.push_back(solver_.totals().transported * (1.0 / grid_.thickness));
+    }
     bool read = false;
     while (probes_.due(t)) read = true;
     if (!probe_cells_.empty() && read) {
@@ -174,6 +205,9 @@ class MixtureModel {
       obs.on_probes(t, readings_);
     }
   }
+
+  // The layer has come to rest after the last firing (time.stop_when_settled ends the run here).
+  bool settled_after_firings() const { return fired_ == fire_.size() && settle_.settled(); }
 
   Frame frame(double t, long step, double dt, bool last) {
     t_last_ = t;
@@ -197,7 +231,10 @@ class MixtureModel {
                  {"x_cm_solid_m", solver_.x_cm_solid()},
                  {"transported_mass_kg_per_m", tot.transported * per_m},
                  {"transport_rate_kg_per_s_per_m", transport_rate(t, tot.transported * per_m)},
-                 {"bottom_stress_pa", bottom}};
+                 {"bottom_stress_pa", bottom},
+                 {"kinetic_energy_solid_j_per_m", solver_.kinetic_energy_solid() * per_m},
+                 {"settled", settle_.settled() ? 1.0 : 0.0},
+                 {"steady_rate_kg_per_s_per_m", steady_rate()}};
     f.fields = {{"alpha_gas", &alpha_gas_},      {"rho_gas_kg_m3", &rho_gas_},
                 {"u_gas_m_s", &s.gas.u},         {"v_gas_m_s", &s.gas.v},
                 {"p_gas_pa", &s.gas.p},          {"T_gas_k", &T_gas_},
@@ -226,6 +263,16 @@ class MixtureModel {
     L.transported_kg = tot.transported;
     L.transported_kg_per_m = tot.transported * (1.0 / grid_.thickness);  // as series.csv has it
     L.transport_rate_kg_per_s_per_m = transport_rate(t_last_, L.transported_kg_per_m);
+    L.kinetic_energy_solid_j_per_m = solver_.kinetic_energy_solid() / grid_.thickness;
+    L.kinetic_energy_solid_peak_j_per_m = settle_.peak() / grid_.thickness;
+    L.settled = settle_.settled();
+    L.settle_fraction = settle_.fraction();
+    L.settle_hold_s = settle_.hold_s();
+    L.cycles = scene_.sources.cycles;
+    L.steady_rate_kg_per_s_per_m = steady_rate();
+    L.steady_cycles = transported_at_cycle_end_.size() >= 2
+                          ? static_cast<int>(transported_at_cycle_end_.size()) - 1
+                          : 0;
     double weight = 0.0, weighted = 0.0;
     for (int j = 1; j <= grid_.ny; ++j) {
       for (int i = 1; i <= grid_.nx; ++i) {
@@ -246,11 +293,22 @@ class MixtureModel {
   // Transported mass / delay: the mass a pulse pair moves per delay. It means that only once the
   // second source has fired (before, it is the first blast's push divided by a delay that has not
   // happened); empty until then, and without a pair.
+  // In continuous operation the transported mass sums every cycle's: empty there (see steady_rate).
   std::optional<double> transport_rate(double t, double transported_kg_per_m) const {
-    if (fire_.size() < 2 || !(scene_.sources.delay_s > 0.0) || !(t > fire_[1].t)) {
+    if (fire_.size() < 2 || !(scene_.sources.delay_s > 0.0) || !(t > fire_[1].t) ||
+        scene_.sources.cycles > 1) {
       return std::nullopt;
     }
     return transported_kg_per_m / scene_.sources.delay_s;
+  }
+  // Continuous operation: the mass per second per metre of width across the plane between the
+  // middle sources, averaged over the whole cycles after the first that have ended (empty before
+  // the second has ended, and with one cycle).
+  std::optional<double> steady_rate() const {
+    const std::size_t k = transported_at_cycle_end_.size();
+    if (k < 2) return std::nullopt;
+    return (transported_at_cycle_end_[k - 1] - transported_at_cycle_end_[0]) /
+           (static_cast<double>(k - 1) * period_);
   }
 
   struct Firing {
@@ -262,7 +320,11 @@ class MixtureModel {
   std::vector<Firing> fire_;
   std::size_t fired_ = 0;
   EventTimes fire_times_;
+  EventTimes cycle_ends_;                         // continuous operation: the end of each cycle
+  double period_ = 0.0;                           // s, one cycle of the firing sequence
+  std::vector<double> transported_at_cycle_end_;  // kg/m
   EventTimes probes_;
+  SettleWatch settle_;
   std::vector<std::pair<int, int>> probe_cells_;
   std::vector<ProbeReading> readings_;
   Field alpha_gas_, rho_gas_, T_gas_, rho_solid_, sxx_, syy_, sxy_;
@@ -302,6 +364,7 @@ RunSummary run_model(const Scene& scene, Model& model, RunObserver& observer) {
     ++step;
     observer.on_step(t, step, dt);
     model.at_time(t, observer);
+    if (scene.time.stop_when_settled && model.settled_after_firings()) break;
     if (outputs.due(t) && t < scene.time.end_s) observer.on_frame(model.frame(t, step, dt, false));
   }
   sum.t = t;

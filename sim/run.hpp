@@ -21,6 +21,19 @@ struct LayerSummary {
   double transported_kg = 0.0;        // the same for the tray's width
   // Transported mass / delay, once the second source has fired (empty before, or without a pair).
   std::optional<double> transport_rate_kg_per_s_per_m;
+  // Settled transport (sim/core/settled.hpp): the solid's kinetic energy at the end and its peak,
+  // per metre of width; settled: it has stayed at or below settle_fraction of the peak for
+  // settle_hold_s since the last firing.
+  double kinetic_energy_solid_j_per_m = 0.0;
+  double kinetic_energy_solid_peak_j_per_m = 0.0;
+  bool settled = false;
+  double settle_fraction = 0.0;
+  double settle_hold_s = 0.0;
+  // Continuous operation (sources.cycles > 1): the transport rate across the plane between the
+  // middle sources averaged over steady_cycles whole cycles after the first (empty before).
+  int cycles = 1;
+  std::optional<double> steady_rate_kg_per_s_per_m;
+  int steady_cycles = 0;
   // Solid speed at the end over the cells holding grains (alpha_solid > kMovingAlpha): the
   // mass-weighted mean and the largest; the layer is still moving while the mean exceeds
   // kMovingSpeed_m_s.

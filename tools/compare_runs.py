@@ -10,6 +10,8 @@ Numbers are written as the shortest text that reads back to the same double, so 
 same value to the bit. One exception is expected and reported apart: transport_rate_kg_per_s_per_m
 is empty until the second source has fired (it used to hold transported mass / delay there too);
 the cells it left empty are counted with their time range, and every other one must be equal.
+Columns added since (ADDED: the settled-transport and continuous-operation columns of series.csv)
+may be in NEW only; they are named apart and every other column compared.
 Prints one line per file and exits 1 if any value differs.
 """
 import csv
@@ -29,6 +31,7 @@ RENAMED = {
 # particles.csv's own columns
 RENAMED_PARTICLES = dict(RENAMED, u="u_m_s", v="v_m_s", mass="mass_kg", radius="radius_m")
 MAY_EMPTY = "transport_rate_kg_per_s_per_m"
+ADDED = {"kinetic_energy_solid_j_per_m", "settled", "steady_rate_kg_per_s_per_m"}
 FILES = ["series.csv", "final.csv", "probes.csv", "particles.csv"]
 
 
@@ -38,7 +41,8 @@ def compare(old_path, new_path, renamed):
         ro, rn = csv.reader(fo), csv.reader(fn)
         ho, hn = next(ro), next(rn)
         mapped = [renamed.get(c, c) for c in ho]
-        if sorted(mapped) != sorted(hn):
+        added = [c for c in hn if c in ADDED and c not in mapped]
+        if sorted(mapped) != sorted(c for c in hn if c not in added):
             return False, f"columns differ: old {ho} -> {mapped}, new {hn}"
         where = [hn.index(c) for c in mapped]
         t_col = mapped.index("t_s") if "t_s" in mapped else None
@@ -61,6 +65,8 @@ def compare(old_path, new_path, renamed):
     text = f"{rows} rows, {values} values identical"
     if renames := [f"{o}->{n}" for o, n in zip(ho, mapped) if o != n]:
         text += f" (renamed {len(renames)} of {len(ho)} columns)"
+    if added:
+        text += f"; added in new: {', '.join(added)}"
     if emptied:
         text += (f"; {MAY_EMPTY} left empty in {emptied} rows"
                  + (f" (t = {min(t_emptied):g} .. {max(t_emptied):g} s)" if t_emptied else ""))

@@ -91,6 +91,11 @@ void print_summary(const RunSummary& sum, const Scene& scene, const std::string&
     if (L.transport_rate_kg_per_s_per_m) {
       std::printf("  transport rate (transported / delay %.4g s): %.4g kg/(s m)\n",
                   scene.sources.delay_s, *L.transport_rate_kg_per_s_per_m);
+    } else if (L.cycles > 1 && L.steady_rate_kg_per_s_per_m) {
+      std::printf("  steady transport rate (over %d whole cycles after the first): %.4g kg/(s m)\n",
+                  L.steady_cycles, *L.steady_rate_kg_per_s_per_m);
+    } else if (L.cycles > 1) {
+      std::printf("  steady transport rate: none yet (it needs the second cycle to have ended)\n");
     } else if (L.measured) {
       std::printf(
           "  transport rate: none yet (it is transported / delay once the second source "
@@ -101,10 +106,13 @@ void print_summary(const RunSummary& sum, const Scene& scene, const std::string&
     std::printf("  solid lost through the boundaries: %.4g kg of %.4g kg (%.3g %%)\n", L.lost_kg,
                 L.mass_initial_kg,
                 L.mass_initial_kg > 0 ? 100.0 * L.lost_kg / L.mass_initial_kg : 0.0);
+    // Settled is the kinetic-energy judgement over time; moving reads the last state only.
+    const char* state = L.settled ? "settled" : L.moving ? "still moving" : "slow, not settled";
     std::printf(
-        "  layer at the end: %s (solid speed over the cells with grains: mean %.3g m/s, "
-        "max %.3g m/s)\n",
-        L.moving ? "still moving" : "at rest", L.mean_speed_m_s, L.max_speed_m_s);
+        "  layer at the end: %s (kinetic energy %.3g J/m, peak %.3g J/m; solid speed over the "
+        "cells with grains: mean %.3g m/s, max %.3g m/s)\n",
+        state, L.kinetic_energy_solid_j_per_m, L.kinetic_energy_solid_peak_j_per_m,
+        L.mean_speed_m_s, L.max_speed_m_s);
   }
   std::printf("  outputs: %s (numbers in full: %s)\n", out_dir.c_str(),
               (fs::path(out_dir) / "summary.yaml").c_str());
@@ -174,7 +182,12 @@ int cmd_run(const std::vector<std::string>& args) {
                    f.t, f.step, f.i, f.j, f.field.c_str(), f.value, sum.t, out_dir.c_str());
       return kExitNumerical;
     }
-    if (sum.t < scene.time.end_s)
+    if (sum.t < scene.time.end_s && sum.layer && sum.layer->settled && scene.time.stop_when_settled)
+      std::fprintf(stderr,
+                   "pinblast: settled at t = %.9g s (time.stop_when_settled), before time.end_s = "
+                   "%.9g s\n",
+                   sum.t, scene.time.end_s);
+    else if (sum.t < scene.time.end_s)
       std::fprintf(
           stderr,
           "pinblast: time.max_steps = %ld reached at t = %.9g s, before time.end_s = %.9g s\n",

@@ -294,6 +294,15 @@ std::string format_summary_yaml(const RunSummary& sum, const Scene& scene) {
     out += "  solid_speed_max_m_s: " + number(L.max_speed_m_s) + "\n";
     out += "  moving: " + std::string(L.moving ? "true" : "false") + "\n";
     out += "  moving_above_mean_speed_m_s: " + number(LayerSummary::kMovingSpeed_m_s) + "\n";
+    out += "  kinetic_energy_solid_j_per_m: " + number(L.kinetic_energy_solid_j_per_m) + "\n";
+    out += "  kinetic_energy_solid_peak_j_per_m: " + number(L.kinetic_energy_solid_peak_j_per_m) +
+           "\n";
+    out += "  settled: " + std::string(L.settled ? "true" : "false") + "\n";
+    out += "  settle_fraction: " + number(L.settle_fraction) + "\n";
+    out += "  settle_hold_s: " + number(L.settle_hold_s) + "\n";
+    out += "  cycles: " + std::to_string(L.cycles) + "\n";
+    out += "  steady_rate_kg_per_s_per_m: " + yaml_number(L.steady_rate_kg_per_s_per_m) + "\n";
+    out += "  steady_cycles: " + std::to_string(L.steady_cycles) + "\n";
   }
   return out;
 }

@@ -290,6 +290,7 @@ constexpr Range kThermalExpansion{0, 1e-3};
 constexpr Range kChargePressure{0, 1e9, true};
 constexpr Range kGravity{0, 100};
 constexpr Range kFrictionAngle{0, 60};
+constexpr Range kCycles{1, 1e6};
 
 struct Flag {};
 constexpr Flag kFlag;
@@ -359,6 +360,10 @@ void describe(V& v, TimeSpec& t) {
   v.field("courant", t.courant, kCourant);
   v.field("output_every_s", t.output_every_s, kPositive);
   v.field("max_steps", t.max_steps, kNonNegative);
+  // Settled transport.
+  v.field("stop_when_settled", t.stop_when_settled, kFlag);
+  v.field("settle_fraction", t.settle_fraction, kOpenUnit);
+  v.field("settle_hold_s", t.settle_hold_s, kPositive);
 }
 
 template <class V>
@@ -458,6 +463,8 @@ void describe(V& v, SourcesSpec& s) {
   v.field("first_fire_s", s.first_fire_s, kNonNegative);
   v.field("order", s.order, kFiringOrders);
   v.field("T_k", s.T_k, kPositive);
+  // Continuous operation.
+  v.field("cycles", s.cycles, kCycles);
 }
 
 template <class V>
@@ -576,6 +583,20 @@ void describe(V& v, Scene& s) {
   v.require("layer.height_m", !gas || s.layer.height_m == 0, [&] { return ignored("layer"); });
   v.require("sources.x_m", !gas || s.sources.x_m.empty(), [&] { return ignored("sources"); });
   v.require("output.probes", !gas || s.output.probes.empty(), [&] { return ignored("probes"); });
+  // Settled transport: a run that nothing sets moving would stop at once, its answer the state it
+  // started from. Motion comes from a source, a distributor, a moving initial gas, or solid regions
+  // painted over the poured layer (a column or drop that falls).
+  const auto moving_gas = [](const GasStateSpec& g) { return g.u_m_s != 0 || g.v_m_s != 0; };
+  bool moves = !s.sources.x_m.empty() || s.boundaries.bottom.inflow_superficial_m_s.has_value() ||
+               moving_gas(s.initial.gas);
+  for (const Region& r : s.initial.regions)
+    moves = moves || r.solid || (r.gas && moving_gas(*r.gas));
+  v.require("time.stop_when_settled", !s.time.stop_when_settled || (!gas && moves), [&] {
+    return std::string(gas ? "the gas model has no solid to come to rest"
+                           : "nothing sets this scene's solid moving (no sources, no distributor, "
+                             "no moving gas, no solid regions): it would stop at once") +
+           " (set it false, or add sources)";
+  });
 
   const double cells = static_cast<double>(s.grid.nx) * s.grid.ny;
   const double need = bytes_per_cell(s.model) * cells, have = machine_memory_bytes();

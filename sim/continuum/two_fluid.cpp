@@ -280,6 +280,18 @@ double TwoFluidSolver::mass_solid() const {
   return interior_sum(grid_, state_.solid.alpha) * parm_.mat.rho_grain * grid_.cell_volume();
 }
 
+double TwoFluidSolver::kinetic_energy_solid() const {
+  // Row by row in the fixed order of interior_sum, so every build adds the same numbers alike.
+  const SolidState& ss = state_.solid;
+  double s = 0.0;
+  for (int j = 1; j <= grid_.ny; ++j) {
+    for (int i = 1; i <= grid_.nx; ++i) {
+      s += ss.alpha(i, j) * (ss.u(i, j) * ss.u(i, j) + ss.v(i, j) * ss.v(i, j));
+    }
+  }
+  return 0.5 * parm_.mat.rho_grain * grid_.cell_volume() * s;
+}
+
 double TwoFluidSolver::x_cm_solid() const {
   double m = 0.0, mx = 0.0;
   for (int j = 1; j <= grid_.ny; ++j) {

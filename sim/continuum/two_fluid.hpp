@@ -132,6 +132,9 @@ class TwoFluidSolver {
   double mass_gas() const;
   double energy_gas() const;
   double mass_solid() const;
+  // The solid's kinetic energy, sum of 1/2 alpha2 rho2^0 |V2|^2 over the cells, J for the tray's
+  // width: the total that tells when the layer has come to rest (sim/core/settled.hpp).
+  double kinetic_energy_solid() const;
   double x_cm_solid() const;
   // Effective stress at cell centres (face averages), for output. Returns the mean effective
   // stress on the tray bottom (the wall faces), compressive positive, Pa.

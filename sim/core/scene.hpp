@@ -39,6 +39,13 @@ struct TimeSpec {
   double output_every_s = 0.005;
   long max_steps = 0;  // 0: no limit
 
+  // Settled transport (sim/core/settled.hpp): the run ends once the layer has come to rest after
+  // the last firing (at end_s at the latest); the solid's kinetic energy has then stayed at or
+  // below settle_fraction of its peak for settle_hold_s.
+  bool stop_when_settled = false;
+  double settle_fraction = 1e-4;
+  double settle_hold_s = 0.05;
+
   bool operator==(const TimeSpec&) const = default;
 };
 
@@ -167,6 +174,10 @@ struct SourcesSpec {
   double first_fire_s = 0.0;
   FiringOrder order = FiringOrder::forward;  // forward: increasing x
   double T_k = 293.0;                        // charge temperature
+
+  // Continuous operation: the whole sequence fires `cycles` times, each source again every
+  // len(x_m) * delay_s.
+  int cycles = 1;
 
   bool operator==(const SourcesSpec&) const = default;
 };

@@ -142,6 +142,14 @@ double ParticleSolver::mass_solid() const {
   return m;
 }
 
+double ParticleSolver::kinetic_energy_solid() const {
+  double e = 0.0;
+  for (std::size_t k = 0; k < p_.size(); ++k) {
+    e += p_.mass[k] * (p_.u[k] * p_.u[k] + p_.v[k] * p_.v[k]);
+  }
+  return 0.5 * e;
+}
+
 double ParticleSolver::x_cm_solid() const {
   double m = 0.0, mx = 0.0;
   for (std::size_t k = 0; k < p_.size(); ++k) {

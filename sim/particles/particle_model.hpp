@@ -78,6 +78,8 @@ class ParticleSolver final : private SolidMover {
   double mass_gas() const { return mix_.mass_gas(); }
   double energy_gas() const { return mix_.energy_gas(); }
   double mass_solid() const;
+  // The particles' kinetic energy of translation, sum of 1/2 m |V|^2, J for the tray's width.
+  double kinetic_energy_solid() const;
   double x_cm_solid() const;
   // The contact stress of the cells since the last call (t: now), compressive negative, Pa: the
   // contacts' impulses times branch vectors (collisions.hpp, ContactStress) deposited with the

@@ -54,7 +54,7 @@ consteval std::size_t member_count() {
 static_assert(member_count<Scene>() == 12);
 static_assert(member_count<Domain>() == 3);
 static_assert(member_count<GridSpec>() == 2);
-static_assert(member_count<TimeSpec>() == 4);
+static_assert(member_count<TimeSpec>() == 7);
 static_assert(member_count<GasProperties>() == 4);
 static_assert(member_count<Boundaries>() == 4);
 static_assert(member_count<BoundarySpec>() == 4);
@@ -66,14 +66,15 @@ static_assert(member_count<Numerics>() == 6);
 static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
 static_assert(member_count<LayerSpec>() == 15);
-static_assert(member_count<SourcesSpec>() == 7);
+static_assert(member_count<SourcesSpec>() == 8);
 static_assert(member_count<PhysicsSpec>() == 6);
 
 // A scene in which every key differs from its default.
 constexpr const char* kFull = R"(model: particles
 domain: {length_m: 2.5, height_m: 0.75, thickness_m: 0.03}
 grid: {nx: 120, ny: 40}
-time: {end_s: 0.5, courant: 0.3, output_every_s: 0.01, max_steps: 1000}
+time: {end_s: 0.5, courant: 0.3, output_every_s: 0.01, max_steps: 1000, stop_when_settled: true,
+       settle_fraction: 5.0e-5, settle_hold_s: 0.1}
 gas: {gamma: 1.3, R_j_per_kg_k: 296.8, mu_pa_s: 1.8e-5, conductivity_w_per_m_k: 0.03}
 boundaries: {left: wall, right: wall, bottom: {inflow_superficial_m_s: 0.1, T_k: 310.0, ramp_s: 0.05}, top: wall}
 initial:
@@ -105,7 +106,7 @@ layer:
   restitution: 0.8
 sources:
   {x_m: [0.425, 0.575], pressure_pa: 6.0e5, energy_j: 50.0, delay_s: 0.02, first_fire_s: 0.01,
-   order: reverse, T_k: 400.0}
+   order: reverse, T_k: 400.0, cycles: 3}
 physics:
   added_mass: false
   heat_exchange: false
@@ -147,7 +148,13 @@ Scene full_scene() {
   s.model = Model::particles;
   s.domain = {.length_m = 2.5, .height_m = 0.75, .thickness_m = 0.03};
   s.grid = {.nx = 120, .ny = 40};
-  s.time = {.end_s = 0.5, .courant = 0.3, .output_every_s = 0.01, .max_steps = 1000};
+  s.time = {.end_s = 0.5,
+            .courant = 0.3,
+            .output_every_s = 0.01,
+            .max_steps = 1000,
+            .stop_when_settled = true,
+            .settle_fraction = 5.0e-5,
+            .settle_hold_s = 0.1};
   s.gas = {.gamma = 1.3, .R_j_per_kg_k = 296.8, .mu_pa_s = 1.8e-5, .conductivity_w_per_m_k = 0.03};
   s.boundaries.left = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
   s.boundaries.right = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
@@ -189,7 +196,8 @@ Scene full_scene() {
                .delay_s = 0.02,
                .first_fire_s = 0.01,
                .order = FiringOrder::reverse,
-               .T_k = 400.0};
+               .T_k = 400.0,
+               .cycles = 3};
   s.physics = {.added_mass = false,
                .heat_exchange = false,
                .effective_stress = false,
@@ -582,6 +590,41 @@ TEST(SceneYaml, source_outside_tray_is_rejected) {
             kParsed);
 }
 
+TEST(SceneYaml, cycles_below_one_are_rejected) {
+  const std::string with =
+      "model: continuum\nlayer: {height_m: 0.1}\nsources: {x_m: [0.5], cycles: ";
+  EXPECT_EQ(error_of(with + "0}\n"),
+            "x.yaml:3:31: sources.cycles: must be an integer in [1, 1000000] (got 0)");
+  EXPECT_EQ(error_of(with + "1.5}\n"),
+            "x.yaml:3:31: sources.cycles: must be an integer in [1, 1000000] (got 1.5)");
+  EXPECT_EQ(error_of(with + "1}\n"), kParsed);
+  EXPECT_EQ(error_of(with + "12}\n"), kParsed);
+}
+
+// Nothing would move: the run would stop at once with the state it started from as its answer.
+TEST(SceneYaml, stop_when_settled_needs_something_that_moves) {
+  const std::string still =
+      "x.yaml:2:27: time.stop_when_settled: nothing sets this scene's solid moving (no sources, no "
+      "distributor, no moving gas, no solid regions): it would stop at once (set it false, or add "
+      "sources)";
+  const std::string layer =
+      "model: continuum\ntime: {stop_when_settled: true}\nlayer: {height_m: 0.1}\n";
+  EXPECT_EQ(error_of(layer), still);
+  EXPECT_EQ(error_of(layer + "sources: {x_m: [0.5]}\n"), kParsed);
+  EXPECT_EQ(error_of(layer + "initial:\n  regions:\n    - {box_m: [0.4, 0.1, 0.6, 0.3], solid: "
+                             "{alpha_solid: 0.6}}\n"),
+            kParsed);  // a column that falls
+  EXPECT_EQ(error_of(layer + "initial: {gas: {T_k: 293, u_m_s: 1}}\n"), kParsed);
+  EXPECT_EQ(error_of(layer + "boundaries: {bottom: {inflow_superficial_m_s: 0.1}}\n"), kParsed);
+  EXPECT_EQ(
+      error_of("time: {stop_when_settled: true}\n"),
+      "x.yaml:1:27: time.stop_when_settled: the gas model has no solid to come to rest (set it "
+      "false, or add sources)");
+  EXPECT_EQ(
+      error_of("model: continuum\ntime: {stop_when_settled: false}\nlayer: {height_m: 0.1}\n"),
+      kParsed);
+}
+
 TEST(SceneYaml, sources_need_a_layer) {
   EXPECT_EQ(error_of("sources: {x_m: [0.5]}\n"),
             "x.yaml:1:16: sources.x_m: sources sit at the bottom of the layer: layer.height_m must "
@@ -800,6 +843,9 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
   s.time.courant = 0.9999999999999999;
   s.time.output_every_s = 1e-300;
   s.time.max_steps = 123456789012;
+  s.time.stop_when_settled = true;  // the scene has sources
+  s.time.settle_fraction = std::nextafter(1.0, 0.0);
+  s.time.settle_hold_s = 1.0 / 3.0;
   s.gas.gamma = 5.0 / 3.0;
   s.gas.R_j_per_kg_k = 8314.462618 / 28.9647;
   s.gas.mu_pa_s = 0.0;
@@ -834,7 +880,8 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
                .delay_s = 0.0,
                .first_fire_s = 2.5e-3,
                .order = FiringOrder::reverse,
-               .T_k = 1e-3};
+               .T_k = 1e-3,
+               .cycles = 1000000};
   s.physics = {.added_mass = false,
                .heat_exchange = true,
                .effective_stress = false,
