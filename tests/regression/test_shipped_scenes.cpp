@@ -51,8 +51,8 @@ class AnswerRecorder : public RunObserver {
     entries.clear();
     // A scalar without a meaning yet (an empty CSV cell) is stored as such: it must stay empty.
     for (const NamedScalar& s : f.scalars)
-      entries.push_back({s.name, "scalar " + s.name + (s.value ? "" : " (empty)"),
-                         s.value.value_or(0.0)});
+      entries.push_back(
+          {s.name, "scalar " + s.name + (s.value ? "" : " (empty)"), s.value.value_or(0.0)});
     const Grid& g = *f.grid;
     const int samples = 4;  // cells at 0, 1/4, ..., 4/4 of the way along the diagonal
     for (const NamedField& nf : f.fields) {
@@ -192,6 +192,12 @@ TEST(ShippedScenes, paper_fig5_final_state_matches_stored_answer) {
 
 TEST(ShippedScenes, paper_fig5_particles_final_state_matches_stored_answer) {
   expect_stored_answer("paper-fig5-particles", kTray);
+}
+
+// The 2 m tray: half the cells each way, the first 10 ms (its first source fires at 0).
+TEST(ShippedScenes, tray_wave_final_state_matches_stored_answer) {
+  expect_stored_answer("tray-wave",
+                       {"grid.nx=80", "grid.ny=25", "time.end_s=0.01", "time.output_every_s=0.01"});
 }
 
 TEST(ShippedScenes, every_shipped_scene_has_a_stored_answer) {

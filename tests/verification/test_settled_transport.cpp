@@ -22,7 +22,7 @@ using verification::RunCapture;
 
 constexpr const char* kBox = R"(model: particles
 domain: {length_m: 0.4, height_m: 0.3, thickness_m: 0.02}
-grid: {nx: 16, ny: 15}
+grid: {nx: 32, ny: 30}
 time: {end_s: 1.5, output_every_s: 0.01, stop_when_settled: true}
 boundaries: {left: wall, right: wall, bottom: wall, top: outflow}
 layer: {height_m: 0.05}
@@ -36,6 +36,14 @@ struct Settled {
   double settled_flag = 0.0;
 };
 
+Settled run_box(const std::vector<std::string>& overrides);
+
+// The box as given, run once for all the tests below (8 s).
+const Settled& box() {
+  static const Settled s = run_box({});
+  return s;
+}
+
 Settled run_box(const std::vector<std::string>& overrides) {
   const Scene scene = parse_scene(kBox, "box.yaml", overrides);
   RunCapture cap;
@@ -47,7 +55,7 @@ Settled run_box(const std::vector<std::string>& overrides) {
 }
 
 TEST(SettledTransport, run_stops_when_settled_and_its_last_row_says_so) {
-  const Settled a = run_box({});
+  const Settled& a = box();
   std::printf(
       "[settled] box: settled at %.4f s, transported %.6f kg/m, kinetic energy %.3g of "
       "its peak\n",
@@ -63,7 +71,7 @@ TEST(SettledTransport, run_stops_when_settled_and_its_last_row_says_so) {
 }
 
 TEST(SettledTransport, halving_the_threshold_moves_the_settled_mass_by_under_one_percent) {
-  const Settled a = run_box({});
+  const Settled& a = box();
   const Settled b = run_box({"time.settle_fraction=5e-5"});
   const double change = std::abs(b.transported - a.transported) / std::abs(a.transported);
   std::printf("[settled] box: %.6f kg/m at %.4f s (1e-4), %.6f kg/m at %.4f s (5e-5): %.2e\n",
@@ -74,7 +82,7 @@ TEST(SettledTransport, halving_the_threshold_moves_the_settled_mass_by_under_one
 }
 
 TEST(SettledTransport, settled_mass_read_at_twice_the_settling_time_moves_by_under_one_percent) {
-  const Settled a = run_box({});
+  const Settled& a = box();
   const Settled b =
       run_box({"time.stop_when_settled=false", "time.end_s=" + std::to_string(2.0 * a.sum.t)});
   const double change = std::abs(b.transported - a.transported) / std::abs(a.transported);
