@@ -207,7 +207,8 @@ class MixtureModel {
                 {"sigma_xy_pa", &sxy_},          {"T_solid_k", &s.solid.T}};
     if constexpr (std::is_same_v<Solver, ParticleSolver>) {
       const Particles& p = solver_.particles();
-      f.particles = ParticleColumns{p.id, p.x, p.y, p.u, p.v, p.mass, p.radius};
+      const std::span<const double> omega = solver_.rotates() ? p.omega : std::span<const double>{};
+      f.particles = ParticleColumns{p.id, p.x, p.y, p.u, p.v, p.mass, p.radius, omega};
     }
     return f;
   }

@@ -351,6 +351,11 @@ OutputWriter::OutputWriter(fs::path dir, bool write_fields)
 OutputWriter::FrameChunks::FrameChunks(fs::path folder, fs::path joined, std::string header)
     : folder_(std::move(folder)), joined_(std::move(joined)), header_(std::move(header)) {}
 
+void OutputWriter::FrameChunks::set_header(std::string header) {
+  if (used_) throw std::logic_error("pinblast output: a header set after the first frame");
+  header_ = std::move(header);
+}
+
 void OutputWriter::FrameChunks::add(long index, const std::string& rows) {
   used_ = true;
   if (rows.empty()) return;
@@ -383,7 +388,7 @@ void OutputWriter::FrameChunks::join() {
 void append_particle_rows(std::string& out, double t, const ParticleColumns& p) {
   const std::size_t n = p.id.size();
   if (p.x.size() != n || p.y.size() != n || p.u.size() != n || p.v.size() != n ||
-      p.mass.size() != n || p.radius.size() != n) {
+      p.mass.size() != n || p.radius.size() != n || (!p.omega.empty() && p.omega.size() != n)) {
     throw std::logic_error("pinblast output: particle columns of unequal length");
   }
   for (std::size_t k = 0; k < n; ++k) {
@@ -394,6 +399,11 @@ void append_particle_rows(std::string& out, double t, const ParticleColumns& p) 
       require_finite(v, "particles.csv");
       out += ',';
       append_number(out, v);
+    }
+    if (!p.omega.empty()) {
+      require_finite(p.omega[k], "particles.csv");
+      out += ',';
+      append_number(out, p.omega[k]);
     }
     out += '\n';
   }
@@ -446,6 +456,9 @@ void OutputWriter::on_frame(const Frame& frame) {
   }
 
   if (frame.particles) {
+    if (frames_ == 0 && !frame.particles->omega.empty()) {
+      particles_.set_header("t_s,id,x_m,y_m,u_m_s,v_m_s,mass_kg,radius_m,omega_rad_s\n");
+    }
     std::string rows;
     append_particle_rows(rows, frame.t, *frame.particles);
     particles_.add(frames_, rows);

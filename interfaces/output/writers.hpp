@@ -49,7 +49,8 @@ std::string format_summary_yaml(const RunSummary& sum, const Scene& scene);
 //   DIR/probes.csv          probe readings, for scenes with probes: t_s, probe, p_gas_pa, T_gas_k,
 //                           u_gas_m_s, v_gas_m_s, alpha_solid, u_solid_m_s, v_solid_m_s
 //   DIR/particles.csv       the particle model's particles at every frame: t_s, id, x_m, y_m,
-//                           u_m_s, v_m_s, mass_kg, radius_m
+//                           u_m_s, v_m_s, mass_kg, radius_m, and omega_rad_s if the contacts
+//                           are rough (the frames' ParticleColumns carry it)
 // Both grow with the run, so neither is rewritten at every frame: the rows since the last frame go
 // to a file of their own, DIR/probes/NNNNNN.csv and DIR/particles/NNNNNN.csv (same columns), as
 // the run goes, and the last frame joins them into the one file and removes them. A run stopped
@@ -73,6 +74,8 @@ class OutputWriter : public RunObserver {
     // Joins every frame's rows after one header into the joined file and removes the frames'
     // files (nothing happens if add was never called; a header alone if no frame had rows).
     void join();
+    // Replaces the header; before the first add only.
+    void set_header(std::string header);
 
    private:
     std::filesystem::path folder_, joined_;
@@ -90,8 +93,8 @@ class OutputWriter : public RunObserver {
   long frames_ = 0;  // frames written so far; names the next snapshot
 };
 
-// Appends particles.csv rows (t_s, id, x_m, y_m, u_m_s, v_m_s, mass_kg, radius_m) for one frame's
-// particles.
+// Appends particles.csv rows (t_s, id, x_m, y_m, u_m_s, v_m_s, mass_kg, radius_m, and omega_rad_s
+// if p.omega is not empty) for one frame's particles.
 // Throws std::logic_error on a non-finite value or columns of unequal length.
 void append_particle_rows(std::string& out, double t, const ParticleColumns& p);
 

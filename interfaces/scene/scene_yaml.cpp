@@ -283,6 +283,8 @@ constexpr Range kAlphaSolid{0, 0.9, true};
 constexpr Range kLayerHeight{0, 1e3};  // 0: no layer; below the top: a rule across sections
 constexpr Range kOpenUnit{0, 1, true, true};
 constexpr Range kUnit{0, 1};
+constexpr Range kSignedUnit{-1, 1};
+constexpr Range kFrictionCoefficient{0, 10};
 constexpr Range kGrainDiameter{0, 0.1, true};
 constexpr Range kGrainDensity{0, 3e4, true};
 constexpr Range kPoissonRatio{0, 0.5, false, true};
@@ -447,6 +449,8 @@ void describe(V& v, LayerSpec& l) {
   v.field("temperature_k", l.temperature_k, kPositive);
   v.field("friction_angle_deg", l.friction_angle_deg, kFrictionAngle);
   v.field("restitution", l.restitution, kUnit);
+  v.field("particle_friction", l.particle_friction, kFrictionCoefficient);
+  v.field("particle_tangential_restitution", l.particle_tangential_restitution, kSignedUnit);
 }
 
 template <class V>

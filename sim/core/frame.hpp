@@ -23,10 +23,12 @@ struct NamedField {
   const Field* data = nullptr;  // full array with ghost layer; writers read i = 1..nx, j = 1..ny
 };
 
-// The particles of a particle-model frame, column by column (particles.csv).
+// The particles of a particle-model frame, column by column (particles.csv). omega is empty
+// unless the contacts are rough (layer.particle_friction > 0): smooth grains never turn.
 struct ParticleColumns {
   std::span<const long> id;
   std::span<const double> x, y, u, v, mass, radius;
+  std::span<const double> omega = {};
 };
 
 struct Frame {

@@ -153,6 +153,13 @@ struct LayerSpec {
   double friction_angle_deg = 30.0;  // internal friction of the dry sand: caps shear stress
   double restitution = 0.6;          // particle model: normal restitution, quartz sand
 
+  // Particle model: Coulomb friction of the contacts with rotation (Walton's rough spheres,
+  // sim/particles/collisions.hpp), grain-grain and grain-wall. 0: smooth spheres, no rotation.
+  double particle_friction = 0.0;
+  // beta0 in [-1, 1] of sticking contacts: -1 smooth, 0 the contact points stop, 1 they reverse;
+  // 0.35 after Foerster et al., Phys. Fluids 6 (1994) 1108 (glass 0.33, cellulose acetate 0.43).
+  double particle_tangential_restitution = 0.35;
+
   bool operator==(const LayerSpec&) const = default;
 };
 

@@ -23,6 +23,7 @@ ParticleBox particle_box(const Scene& scene) {
 CollisionOptions collision_options(const LayerSpec& layer) {
   CollisionOptions o;
   o.restitution = o.wall_restitution = layer.restitution;
+  o.roughness = {layer.particle_friction, layer.particle_tangential_restitution};
   return o;
 }
 
@@ -158,10 +159,12 @@ namespace {
 
 // One pair, recording its impulse: P = m_j dV_j on j (on i, -P); branches -R_j n for j and R_i n
 // for i, so the pair adds -(R_i + R_j) P (x) n, split between the two in proportion to the radii.
-inline bool collide_pair_recorded(Particles& p, int i, int j, double e, ContactStress& s) {
+template <ContactLaw Law>
+inline bool collide_pair_recorded(Particles& p, int i, int j, double e, ContactStress& s,
+                                  const Roughness& rough) {
   const double uj = p.u[j], vj = p.v[j];
   double n[2];
-  if (!collide_pair(p, i, j, e, n)) return false;
+  if (!collide_pair<Law>(p, i, j, e, n, rough)) return false;
   const double nx = n[0], ny = n[1];
   const double px = p.mass[j] * (p.u[j] - uj), py = p.mass[j] * (p.v[j] - vj);
   const double xx = px * nx, yy = py * ny, xy = 0.5 * (px * ny + py * nx);
@@ -177,11 +180,13 @@ inline bool collide_pair_recorded(Particles& p, int i, int j, double e, ContactS
 
 }  // namespace
 
+template <ContactLaw Law>
 long collide_pairs(Particles& p, const std::vector<ParticlePair>& pairs, double e, bool backward,
-                   ContactStress* stress) {
+                   ContactStress* stress, const Roughness& rough) {
   long count = 0;
   auto one = [&](const ParticlePair& q) {
-    return stress ? collide_pair_recorded(p, q.i, q.j, e, *stress) : collide_pair(p, q.i, q.j, e);
+    return stress ? collide_pair_recorded<Law>(p, q.i, q.j, e, *stress, rough)
+                  : collide_pair<Law>(p, q.i, q.j, e, nullptr, rough);
   };
   if (backward) {
     for (auto q = pairs.rbegin(); q != pairs.rend(); ++q) count += one(*q);
@@ -191,13 +196,21 @@ long collide_pairs(Particles& p, const std::vector<ParticlePair>& pairs, double 
   return count;
 }
 
+template <ContactLaw Law>
 long collide_walls(Particles& p, const ParticleBox& box, double e, double* bottom_impulse,
-                   ContactStress* stress) {
+                   ContactStress* stress, const Roughness& rough) {
   const std::size_t n = p.size();
   long count = 0;
   // A wall's impulse P along its normal, times the branch (the radius toward the wall): -P R.
   auto record = [&](std::vector<double>* comp, std::size_t k, double impulse) {
     if (stress) (*comp)[k] -= impulse * p.radius[k] * (impulse < 0.0 ? -1.0 : 1.0);
+  };
+  // The wall's friction on grain k, its normal velocity having gone from vn0 to vn: t = (-n_y, n_x)
+  // is -x at the bottom (n = +y), +x at the top, +y on the left (n = +x), -y on the right.
+  auto rub = [&](std::size_t k, double vn0, double vn, std::vector<double>& vt, double sign) {
+    if constexpr (Law == ContactLaw::rough) {
+      wall_friction(vn0, vn, vt[k], sign, p.omega[k], p.radius[k], rough);
+    }
   };
   // One loop per wall, the side's kind decided once. Bottom and top first, so that the side walls
   // judge "below their top" by the corrected height.
@@ -207,6 +220,7 @@ long collide_walls(Particles& p, const ParticleBox& box, double e, double* botto
       const double v0 = p.v[k];
       if (wall_contact<true>(p.y[k], p.v[k], p.radius[k], 0.0, e)) {
         ++count;
+        rub(k, v0, p.v[k], p.u, -1.0);
         const double dp = p.mass[k] * (p.v[k] - v0);
         impulse += dp;
         if (stress) record(&stress->yy, k, dp);
@@ -219,6 +233,7 @@ long collide_walls(Particles& p, const ParticleBox& box, double e, double* botto
       const double v0 = p.v[k];
       if (wall_contact<false>(p.y[k], p.v[k], p.radius[k], box.height, e)) {
         ++count;
+        rub(k, v0, p.v[k], p.u, 1.0);
         if (stress) record(&stress->yy, k, p.mass[k] * (p.v[k] - v0));
       }
     }
@@ -228,6 +243,7 @@ long collide_walls(Particles& p, const ParticleBox& box, double e, double* botto
       const double u0 = p.u[k];
       if (p.y[k] < box.left_wall_top && wall_contact<true>(p.x[k], p.u[k], p.radius[k], 0.0, e)) {
         ++count;
+        rub(k, u0, p.u[k], p.v, 1.0);
         if (stress) record(&stress->xx, k, p.mass[k] * (p.u[k] - u0));
       }
     }
@@ -238,12 +254,22 @@ long collide_walls(Particles& p, const ParticleBox& box, double e, double* botto
       if (p.y[k] < box.right_wall_top &&
           wall_contact<false>(p.x[k], p.u[k], p.radius[k], box.length, e)) {
         ++count;
+        rub(k, u0, p.u[k], p.v, -1.0);
         if (stress) record(&stress->xx, k, p.mass[k] * (p.u[k] - u0));
       }
     }
   }
   return count;
 }
+
+template long collide_pairs<ContactLaw::smooth>(Particles&, const std::vector<ParticlePair>&,
+                                                double, bool, ContactStress*, const Roughness&);
+template long collide_pairs<ContactLaw::rough>(Particles&, const std::vector<ParticlePair>&, double,
+                                               bool, ContactStress*, const Roughness&);
+template long collide_walls<ContactLaw::smooth>(Particles&, const ParticleBox&, double, double*,
+                                                ContactStress*, const Roughness&);
+template long collide_walls<ContactLaw::rough>(Particles&, const ParticleBox&, double, double*,
+                                               ContactStress*, const Roughness&);
 
 double remove_escaped(Particles& p, const ParticleBox& box, double margin_x, double margin_y) {
   const std::size_t n = p.size();
@@ -258,12 +284,13 @@ double remove_escaped(Particles& p, const ParticleBox& box, double margin_x, dou
     p.y[kept] = p.y[k];
     p.u[kept] = p.u[k];
     p.v[kept] = p.v[k];
+    p.omega[kept] = p.omega[k];
     p.mass[kept] = p.mass[k];
     p.radius[kept] = p.radius[k];
     p.id[kept] = p.id[k];
     ++kept;
   }
-  for (auto* q : {&p.x, &p.y, &p.u, &p.v, &p.mass, &p.radius}) q->resize(kept);
+  for (auto* q : {&p.x, &p.y, &p.u, &p.v, &p.omega, &p.mass, &p.radius}) q->resize(kept);
   p.id.resize(kept);
   return mass_out;
 }
@@ -276,9 +303,22 @@ CollisionStage::CollisionStage(const ParticleBox& box, const CollisionOptions& o
         options.wall_restitution >= 0.0 && options.wall_restitution <= 1.0)) {
     throw std::invalid_argument("collision options: restitution outside [0, 1]");
   }
+  const Roughness& r = options.roughness;
+  if (!(r.friction >= 0.0 && r.tangential_restitution >= -1.0 && r.tangential_restitution <= 1.0)) {
+    throw std::invalid_argument(
+        "collision options: friction < 0 or tangential restitution outside "
+        "[-1, 1]");
+  }
 }
 
 CollisionCounts CollisionStage::apply(Particles& p, ContactStress* stress) {
+  return options_.roughness.friction > 0.0 ? apply_law<ContactLaw::rough>(p, stress)
+                                           : apply_law<ContactLaw::smooth>(p, stress);
+}
+
+template <ContactLaw Law>
+CollisionCounts CollisionStage::apply_law(Particles& p, ContactStress* stress) {
+  const Roughness& rough = options_.roughness;
   CollisionCounts counts;
   for (int s = 0; s < options_.sweeps; ++s) {
     if (options_.search == PairSearch::cell_list) {
@@ -287,10 +327,11 @@ CollisionCounts CollisionStage::apply(Particles& p, ContactStress* stress) {
       find_pairs_exhaustive(p, pairs_);
     }
     counts.pairs += static_cast<long>(pairs_.size());
-    counts.collisions += collide_pairs(p, pairs_, options_.restitution,
-                                       options_.alternate && (sweeps_done_++ % 2 == 1), stress);
-    counts.wall_hits +=
-        collide_walls(p, box_, options_.wall_restitution, &counts.bottom_impulse, stress);
+    counts.collisions +=
+        collide_pairs<Law>(p, pairs_, options_.restitution,
+                           options_.alternate && (sweeps_done_++ % 2 == 1), stress, rough);
+    counts.wall_hits += collide_walls<Law>(p, box_, options_.wall_restitution,
+                                           &counts.bottom_impulse, stress, rough);
   }
   return counts;
 }

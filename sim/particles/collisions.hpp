@@ -29,6 +29,37 @@
 // the particles whose centre is below its top; above, they leave. Particles whose centre is
 // outside the box have left through an open side: remove_escaped takes them out.
 //
+// Rough contacts (layer.particle_friction mu > 0): Coulomb friction with rotation, Walton's model
+// of rough inelastic spheres (O. R. Walton, Mech. Mater. 16 (1993) 239; C. K. K. Lun, J. Fluid
+// Mech. 233 (1991) 539; as event-driven and hard-sphere DEM codes carry it). The lumps are spheres
+// of radius R in the plane turning about z at omega, I = q m R^2, q = 2/5 (a solid sphere: they
+// carry a sphere's mass). The pair's contact point c divides the line of centres in the ratio of
+// the radii, arms a_i = lambda R_i and a_j = lambda R_j with lambda = d/(R_i + R_j) (1 when they
+// touch; the stepping detects them a little overlapped), so that a_i + a_j = d and c is one point
+// of both. With t = (-n_y, n_x), the relative velocity of the contact points
+//
+//   g_t = w.t - (a_i omega_i + a_j omega_j)
+//
+// is not changed by the normal impulse J_n = -(1 + e) mu w_n (>= 0, on j along n; mu the reduced
+// mass here, mu_f the friction coefficient). A tangential impulse J_t t on j (-J_t t on i) at c
+// changes it by J_t / m_t, m_t = mu q/(q + lambda^2) (2/7 mu touching), through
+//
+//   V_i' = V_i - J_t/m_i t,   V_j' = V_j + J_t/m_j t,
+//   omega_i' = omega_i - a_i J_t/(q m_i R_i^2),   omega_j' = omega_j - a_j J_t/(q m_j R_j^2),
+//
+// and Walton's law takes the sticking impulse, which leaves g_t' = -beta0 g_t, unless it exceeds
+// Coulomb's bound, when the contact slides:
+//
+//   J_t = -sign(g_t) min((1 + beta0) m_t |g_t|,  mu_f J_n),
+//   Delta KE = -(1 - e^2) mu w_n^2 / 2 - (1 - beta^2) m_t g_t^2 / 2,   g_t' = -beta g_t,
+//
+// with beta = beta0 (sticking) or -1 < beta < beta0 (sliding), so that no contact gains energy
+// for beta0 in [-1, 1]. Linear momentum is kept as in the smooth collision; so is angular momentum
+// about c: each body's (x - c) x J there is a J_t, cancelled by its spin's I Delta omega = -a J_t.
+// A wall is a body of infinite mass at rest, the grain put back touching it (a = R, m_t = 2/7 m):
+// with n the wall's normal into the grain, g_t = V.t - R omega, the same law. mu_f = 0 is the
+// smooth collision above, and the stage then never reads or writes omega.
+//
 // Detection: a uniform cell list of cells no smaller than the largest diameter, built by a
 // counting sort into flat arrays, each pair tested once (its own cell and the 4 forward
 // neighbours): O(N) per step. The seed's exhaustive pair search, O(N^2), is kept as the reference;
@@ -60,9 +91,19 @@ enum class PairSearch {
   exhaustive,  // O(N^2), the seed's; the reference
 };
 
+// Walton's rough contact (above): Coulomb friction coefficient and tangential restitution.
+struct Roughness {
+  double friction = 0.0;                 // mu_f >= 0; 0: smooth
+  double tangential_restitution = 0.35;  // beta0 in [-1, 1] of sticking contacts
+};
+
+// Which contact law a run uses, chosen once by the stage from Roughness::friction.
+enum class ContactLaw { smooth, rough };
+
 struct CollisionOptions {
   double restitution = 0.6;       // e of particle-particle collisions
   double wall_restitution = 0.6;  // e of particle-wall collisions
+  Roughness roughness;            // of both, particle-particle and particle-wall
   int sweeps = 1;                 // detection + pairs + walls per step (>= 1)
   PairSearch search = PairSearch::cell_list;
   // Sweep the pairs in (i, j) order and in the reverse order on alternate sweeps: a one-way sweep
@@ -74,7 +115,7 @@ struct CollisionOptions {
 // distributor at the bottom is one for grains); an `outflow` left or right side is a wall below
 // the layer's surface and open above; an `outflow` bottom or top is open.
 ParticleBox particle_box(const Scene& scene);
-// Both restitution coefficients from the layer's material.
+// Both restitution coefficients and the roughness from the layer's material.
 CollisionOptions collision_options(const LayerSpec& layer);
 
 struct ParticlePair {
@@ -86,9 +127,19 @@ struct ParticlePair {
 // separation of the centres (either sign), rsum the sum of the radii.
 inline bool overlaps(double dx, double dy, double rsum) { return dx * dx + dy * dy < rsum * rsum; }
 
+// Walton's tangential impulse (above) for the contact points' tangential relative velocity g_t,
+// the normal impulse j_n >= 0 and the tangential effective mass m_t.
+inline double tangential_impulse(double gt, double jn, double mt, const Roughness& r) {
+  const double stick = -(1.0 + r.tangential_restitution) * mt * gt;
+  const double bound = r.friction * jn;
+  return stick > bound ? bound : (stick < -bound ? -bound : stick);
+}
+
 // Collides particles i and j if they overlap and approach (the equations above); returns whether
 // they did. If they did and `normal` is given, it receives n (normal[0], normal[1]).
-inline bool collide_pair(Particles& p, int i, int j, double e, double* normal = nullptr) {
+template <ContactLaw Law = ContactLaw::smooth>
+inline bool collide_pair(Particles& p, int i, int j, double e, double* normal = nullptr,
+                         const Roughness& rough = {}) {
   const double dx = p.x[j] - p.x[i], dy = p.y[j] - p.y[i];
   const double rsum = p.radius[i] + p.radius[j];
   const double d2 = dx * dx + dy * dy;
@@ -103,6 +154,22 @@ inline bool collide_pair(Particles& p, int i, int j, double e, double* normal = 
   const double total = p.mass[i] + p.mass[j];
   const double wi = p.mass[j] / total, wj = p.mass[i] / total;
   const double k = (1.0 + e) * wn;  // < 0
+  if constexpr (Law == ContactLaw::rough) {
+    // Tangential impulse per reduced mass, kt = J_t / mu, from the velocities before the normal
+    // impulse (which leaves g_t as it is); arms a = lambda R.
+    const double tx = -ny, ty = nx;
+    const double lambda = d / rsum, ai = lambda * p.radius[i], aj = lambda * p.radius[j];
+    const double gt =
+        (p.u[j] - p.u[i]) * tx + (p.v[j] - p.v[i]) * ty - (ai * p.omega[i] + aj * p.omega[j]);
+    constexpr double q = kSphereInertia;
+    const double kt = tangential_impulse(gt, -k, q / (q + lambda * lambda), rough);
+    p.u[i] -= kt * wi * tx;
+    p.v[i] -= kt * wi * ty;
+    p.u[j] += kt * wj * tx;
+    p.v[j] += kt * wj * ty;
+    p.omega[i] -= kt * wi * lambda / (q * p.radius[i]);
+    p.omega[j] -= kt * wj * lambda / (q * p.radius[j]);
+  }
   p.u[i] += k * wi * nx;
   p.v[i] += k * wi * ny;
   p.u[j] -= k * wj * nx;
@@ -128,6 +195,18 @@ inline bool wall_contact(double& q, double& vq, double r, double w, double e) {
   q = Low ? w + r : w - r;
   if (Low ? vq < 0.0 : vq > 0.0) vq = -e * vq;
   return true;
+}
+
+// The rough contact (above) of a grain that wall_contact has just reflected: vn the normal velocity
+// before (into the wall: the normal impulse per mass is (1 + e) |vn|), vt the velocity along
+// t = (-n_y, n_x) times `sign` (t = sign times the axis of vt), omega and radius r the grain's.
+inline void wall_friction(double vn_before, double vn_after, double& vt, double sign, double& omega,
+                          double r, const Roughness& rough) {
+  constexpr double q = kSphereInertia;
+  const double gt = sign * vt - r * omega;
+  const double kt = tangential_impulse(gt, std::abs(vn_after - vn_before), q / (1.0 + q), rough);
+  vt += sign * kt;
+  omega -= kt / (q * r);
 }
 
 // The overlapping pairs by the seed's exhaustive search, sorted by (i, j): the reference.
@@ -180,13 +259,17 @@ struct ContactStress {
 
 // Collides the pairs in the given order (backward: in the reverse order); returns how many
 // collided. With `stress`, adds each collision's impulses times branch vectors.
+template <ContactLaw Law = ContactLaw::smooth>
 long collide_pairs(Particles& p, const std::vector<ParticlePair>& pairs, double e,
-                   bool backward = false, ContactStress* stress = nullptr);
+                   bool backward = false, ContactStress* stress = nullptr,
+                   const Roughness& rough = {});
 // Every wall of the box against every particle; returns the contacts. If bottom_impulse is given,
 // adds to it the momentum the bottom wall gave the particles; with `stress`, the walls' impulses
 // times the branch vectors (radius along the wall's normal).
+// The rough law adds the walls' friction; their tangential impulses are not in `stress`.
+template <ContactLaw Law = ContactLaw::smooth>
 long collide_walls(Particles& p, const ParticleBox& box, double e, double* bottom_impulse = nullptr,
-                   ContactStress* stress = nullptr);
+                   ContactStress* stress = nullptr, const Roughness& rough = {});
 // Whether a centre lies in the box widened by margin_x (left, right) and margin_y (bottom, top).
 inline bool inside_box(const ParticleBox& box, double x, double y, double margin_x = 0.0,
                        double margin_y = 0.0) {
@@ -214,6 +297,9 @@ class CollisionStage {
   [[nodiscard]] const CollisionOptions& options() const { return options_; }
 
  private:
+  template <ContactLaw Law>
+  CollisionCounts apply_law(Particles& p, ContactStress* stress);
+
   ParticleBox box_;
   CollisionOptions options_;
   CellList cells_;

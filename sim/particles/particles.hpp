@@ -6,6 +6,9 @@
 //
 // Structure of arrays: the stages loop over one quantity of every particle at a time, and the
 // collision search reads only x, y and radius.
+//
+// A grain rotates about the plane's normal z at omega (rough contacts, collisions.hpp, give it
+// a spin; smooth ones never touch it): a sphere's moment of inertia, I = 2/5 m R^2.
 #pragma once
 
 #include <cassert>
@@ -19,18 +22,20 @@ namespace pinblast {
 struct Particles {
   std::vector<double> x, y;    // centre, m
   std::vector<double> u, v;    // velocity, m/s
+  std::vector<double> omega;   // angular velocity about z (counter-clockwise positive), rad/s
   std::vector<double> mass;    // kg
   std::vector<double> radius;  // m
   std::vector<long> id;  // for the outputs: numbered in the order added, kept when others leave
 
   [[nodiscard]] std::size_t size() const {
     assert(y.size() == x.size() && u.size() == x.size() && v.size() == x.size() &&
-           mass.size() == x.size() && radius.size() == x.size() && id.size() == x.size());
+           omega.size() == x.size() && mass.size() == x.size() && radius.size() == x.size() &&
+           id.size() == x.size());
     return x.size();
   }
 
   void reserve(std::size_t n) {
-    for (auto* q : {&x, &y, &u, &v, &mass, &radius}) q->reserve(n);
+    for (auto* q : {&x, &y, &u, &v, &omega, &mass, &radius}) q->reserve(n);
     id.reserve(n);
   }
 
@@ -39,6 +44,7 @@ struct Particles {
     y.push_back(y_m);
     u.push_back(u_m_s);
     v.push_back(v_m_s);
+    omega.push_back(0.0);
     mass.push_back(mass_kg);
     radius.push_back(radius_m);
     id.push_back(id.empty() ? 0 : id.back() + 1);
@@ -57,6 +63,9 @@ struct ParticleBox {
   double left_wall_top = std::numeric_limits<double>::infinity();
   double right_wall_top = std::numeric_limits<double>::infinity();
 };
+
+// I / (m R^2) of a solid sphere: the lumps carry a sphere's mass (above), so they turn like one.
+inline constexpr double kSphereInertia = 0.4;
 
 inline double sphere_mass(double radius, double density) {
   return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius * density;

@@ -340,6 +340,30 @@ TEST(OutputWriters, particle_frames_are_written_as_the_run_goes_and_joined_at_th
   }
 }
 
+// Rough grains turn: their angular velocity is a last column, omega_rad_s, in every row.
+TEST(OutputWriters, particle_spin_is_a_column_of_its_own_when_the_frames_carry_it) {
+  TempDir dir;
+  FrameSource src(2, 2, 1.0, 1.0, {"alpha_gas"});
+  fill_interior(src, 0, [](int, int) { return 1.0; });
+  OutputWriter writer(dir.path(), false);
+  const std::vector<long> id = {4, 7};
+  const std::vector<double> x = {0.1, 0.2}, y = {0.3, 0.4}, u = {0.0, 1.0}, v = {2.0, 3.0},
+                            m = {0.5, 0.5}, r = {0.01, 0.01}, omega = {-12.5, 3.0};
+  for (int k = 0; k < 2; ++k) {
+    Frame f = src.frame(0.1 * k, k, k == 1);
+    f.particles = ParticleColumns{id, x, y, u, v, m, r, omega};
+    writer.on_frame(f);
+  }
+  const auto lines = split(read_text(dir.path() / "particles.csv"), '\n');
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0], "t_s,id,x_m,y_m,u_m_s,v_m_s,mass_kg,radius_m,omega_rad_s");
+  for (std::size_t row = 1; row < 5; ++row) {
+    const auto cols = split(lines[row], ',');
+    ASSERT_EQ(cols.size(), 9u);
+    EXPECT_EQ(parse(cols[8]), omega[(row - 1) % 2]);
+  }
+}
+
 // probes.csv likewise: the readings since the last frame go to a file of their own at each frame,
 // and the last frame joins them, so a reading is written once however long the run.
 TEST(OutputWriters, probe_readings_are_written_a_frame_at_a_time_and_joined_at_the_last) {

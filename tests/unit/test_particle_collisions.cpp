@@ -2,7 +2,10 @@
 // collision conserves momentum and loses exactly the energy restitution takes, leaves the pair
 // touching with its centre of mass in place; the cell list finds exactly the seed's exhaustive
 // pairs; walls hold every particle below the layer's surface and open sides let them go; and a
-// step allocates nothing once its buffers are sized.
+// step allocates nothing once its buffers are sized. Rough contacts (Walton's friction with
+// rotation) conserve linear momentum and angular momentum about the contact, never gain energy,
+// stick with the tangential restitution or slide at Coulomb's bound, and with zero friction are
+// the smooth collision bit for bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -422,6 +425,283 @@ TEST(ParticleCollisions, step_does_not_allocate_after_the_first) {
     EXPECT_EQ(g_allocations - before, 0) << "step " << step;
     EXPECT_GT(c.pairs, 0);
   }
+}
+
+// ---- Rough contacts (Walton's model, collisions.hpp) ----
+
+// Translational and rotational kinetic energy (spheres: I = 2/5 m R^2).
+double total_kinetic_energy(const Particles& p) {
+  double ke = kinetic_energy(p);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    ke += 0.5 * kSphereInertia * p.mass[k] * p.radius[k] * p.radius[k] * p.omega[k] * p.omega[k];
+  }
+  return ke;
+}
+
+// Angular momentum about the point c: orbital sum m (x - c) x V and the spins I omega.
+double angular_momentum(const Particles& p, const std::vector<double>& x,
+                        const std::vector<double>& y, Vec c) {
+  double l = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    l += p.mass[k] * ((x[k] - c[0]) * p.v[k] - (y[k] - c[1]) * p.u[k]);
+    l += kSphereInertia * p.mass[k] * p.radius[k] * p.radius[k] * p.omega[k];
+  }
+  return l;
+}
+
+CollisionStage rough_pair_stage(double e, double mu, double beta0) {
+  CollisionOptions o;
+  o.restitution = o.wall_restitution = e;
+  o.roughness = {mu, beta0};
+  return CollisionStage(open_box(10.0, 10.0), o);
+}
+
+struct RoughCase {
+  double m1, m2, r1, r2;
+  Vec offset, v1, v2;
+  double w1, w2;  // spins
+};
+
+// A spread of pairs: masses, radii, spins, glancing and head-on.
+std::vector<RoughCase> rough_cases() {
+  std::vector<RoughCase> cases;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.3, 3.0);
+  for (int k = 0; k < 200; ++k) {
+    RoughCase c{pos(rng), pos(rng), 0.2 + 0.2 * pos(rng), 0.2 + 0.2 * pos(rng), {}, {}, {}, 0, 0};
+    const double a = std::numbers::pi * u(rng), d = 0.95 * (c.r1 + c.r2);
+    c.offset = {d * std::cos(a), d * std::sin(a)};
+    c.v1 = {2.0 * u(rng), 2.0 * u(rng)};
+    c.v2 = {2.0 * u(rng), 2.0 * u(rng)};
+    c.w1 = 10.0 * u(rng);
+    c.w2 = 10.0 * u(rng);
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+Particles rough_pair(const RoughCase& c) {
+  Particles p;
+  p.add(5.0, 5.0, c.v1[0], c.v1[1], c.m1, c.r1);
+  p.add(5.0 + c.offset[0], 5.0 + c.offset[1], c.v2[0], c.v2[1], c.m2, c.r2);
+  p.omega = {c.w1, c.w2};
+  return p;
+}
+
+constexpr std::array<double, 3> kFrictions{0.05, 0.5, 5.0};
+constexpr std::array<double, 4> kTangentialRestitutions{-1.0, 0.0, 0.35, 1.0};
+
+TEST(ParticleCollisions, rough_collision_conserves_linear_momentum) {
+  double worst = 0.0;
+  long collided = 0;
+  for (const RoughCase& rc : rough_cases()) {
+    for (double mu : kFrictions) {
+      Particles p = rough_pair(rc);
+      const Vec mom = momentum(p);
+      const double scale = momentum_scale(p);
+      collided += rough_pair_stage(0.6, mu, 0.35).apply(p).collisions;
+      const Vec mom2 = momentum(p);
+      worst =
+          std::max({worst, std::abs(mom2[0] - mom[0]) / scale, std::abs(mom2[1] - mom[1]) / scale});
+    }
+  }
+  std::printf("[rough momentum] %ld collisions, largest |dP| / sum m|V| %.2e (limit 1e-14)\n",
+              collided, worst);
+  EXPECT_GT(collided, 100);
+  EXPECT_LE(worst, 1e-14);
+}
+
+TEST(ParticleCollisions, rough_collision_conserves_angular_momentum_about_the_contact) {
+  double worst = 0.0;
+  long collided = 0;
+  for (const RoughCase& rc : rough_cases()) {
+    for (double mu : kFrictions) {
+      for (double beta0 : kTangentialRestitutions) {
+        Particles p = rough_pair(rc);
+        // The contact point, dividing the line of centres in the ratio of the radii, at the
+        // positions of the impulse.
+        const double d = std::hypot(rc.offset[0], rc.offset[1]), lambda = d / (rc.r1 + rc.r2);
+        const Vec c{5.0 + lambda * rc.r1 * rc.offset[0] / d,
+                    5.0 + lambda * rc.r1 * rc.offset[1] / d};
+        const std::vector<double> x = p.x, y = p.y;
+        const double l0 = angular_momentum(p, x, y, c);
+        double scale = 0.0;  // sum of |m (x - c) x V| + |I omega|: the round-off scale
+        for (std::size_t k = 0; k < 2; ++k) {
+          scale += p.mass[k] * std::hypot(x[k] - c[0], y[k] - c[1]) * std::hypot(p.u[k], p.v[k]) +
+                   kSphereInertia * p.mass[k] * p.radius[k] * p.radius[k] * std::abs(p.omega[k]);
+        }
+        if (rough_pair_stage(0.6, mu, beta0).apply(p).collisions == 0) continue;
+        ++collided;
+        worst = std::max(worst, std::abs(angular_momentum(p, x, y, c) - l0) / scale);
+      }
+    }
+  }
+  std::printf("[rough angular momentum] %ld collisions, largest |dL| / scale %.2e (limit 1e-14)\n",
+              collided, worst);
+  EXPECT_GT(collided, 100);
+  EXPECT_LE(worst, 1e-14);
+}
+
+TEST(ParticleCollisions, rough_collision_never_gains_energy_and_loses_what_walton_predicts) {
+  // Delta KE = -(1 - e^2) mu w_n^2 / 2 - (1 - beta^2) m_t g_t^2 / 2, beta from g_t' = -beta g_t.
+  double smallest_loss = std::numeric_limits<double>::infinity(), worst_formula = 0.0;
+  long collided = 0, sliding = 0;
+  for (const RoughCase& rc : rough_cases()) {
+    for (double mu : kFrictions) {
+      for (double beta0 : kTangentialRestitutions) {
+        for (double e : kRestitutions) {
+          Particles p = rough_pair(rc);
+          const double d = std::hypot(rc.offset[0], rc.offset[1]), lambda = d / (rc.r1 + rc.r2);
+          const Vec n{rc.offset[0] / d, rc.offset[1] / d}, t{-n[1], n[0]};
+          auto contact = [&](const Particles& q) {
+            const double wx = q.u[1] - q.u[0], wy = q.v[1] - q.v[0];
+            return std::array<double, 2>{
+                wx * n[0] + wy * n[1],
+                wx * t[0] + wy * t[1] -
+                    lambda * (q.radius[0] * q.omega[0] + q.radius[1] * q.omega[1])};
+          };
+          const auto [wn, gt] = contact(p);
+          const double ke = total_kinetic_energy(p);
+          if (rough_pair_stage(e, mu, beta0).apply(p).collisions == 0) continue;
+          ++collided;
+          const double loss = ke - total_kinetic_energy(p);
+          smallest_loss = std::min(smallest_loss, loss / ke);
+          const double gt2 = contact(p)[1];
+          const double red = rc.m1 * rc.m2 / (rc.m1 + rc.m2);
+          const double mt = red * kSphereInertia / (kSphereInertia + lambda * lambda);
+          const double beta = -gt2 / gt;
+          if (beta < beta0 - 1e-9) ++sliding;
+          EXPECT_GE(beta, -1.0 - 1e-12);
+          EXPECT_LE(beta, beta0 + 1e-12);
+          const double expected =
+              0.5 * (1.0 - e * e) * red * wn * wn + 0.5 * (1.0 - beta * beta) * mt * gt * gt;
+          worst_formula = std::max(worst_formula, std::abs(loss - expected) / ke);
+        }
+      }
+    }
+  }
+  std::printf(
+      "[rough energy] %ld collisions (%ld sliding), smallest loss / KE %.3e (limit "
+      ">= -1e-14), largest |loss - Walton| / KE %.2e (limit 1e-12)\n",
+      collided, sliding, smallest_loss, worst_formula);
+  EXPECT_GT(sliding, 100);
+  EXPECT_GE(smallest_loss, -1e-14);
+  EXPECT_LE(worst_formula, 1e-12);
+}
+
+TEST(ParticleCollisions,
+     rough_contact_sticks_with_tangential_restitution_or_slides_at_coulomb_bound) {
+  // Sticking: g_t' = -beta0 g_t; sliding: |J_t| = mu J_n, the tangential impulse opposing g_t.
+  for (const auto& [mu, sticks] : {std::pair{5.0, true}, std::pair{0.1, false}}) {
+    Particles p;
+    p.add(5.0, 5.0, 1.0, 0.0, 1.0, 0.5);   // approaching along x, n = (1, 0), t = (0, 1)
+    p.add(5.9, 5.0, -1.0, 0.3, 2.0, 0.5);  // sliding up past the first
+    p.omega = {4.0, -1.0};
+    const double lambda = 0.9;  // d / (R_1 + R_2): the arms are 0.9 R
+    const double gt = 0.3 - lambda * (0.5 * 4.0 - 0.5 * 1.0), wn = -2.0;
+    const double beta0 = 0.35, e = 0.6, red = 2.0 / 3.0;
+    const double v1 = p.v[1];
+    ASSERT_EQ(rough_pair_stage(e, mu, beta0).apply(p).collisions, 1);
+    const double jt = 2.0 * (p.v[1] - v1), jn = (1.0 + e) * red * -wn;
+    const double gt2 = p.v[1] - p.v[0] - lambda * (0.5 * p.omega[0] + 0.5 * p.omega[1]);
+    std::printf("[rough %s] mu %.2f: g_t %.4f -> %.4f, J_t %.5f, mu J_n %.5f\n",
+                sticks ? "stick" : "slide", mu, gt, gt2, jt, mu * jn);
+    if (sticks) {
+      EXPECT_NEAR(gt2, -beta0 * gt, 1e-14);
+      EXPECT_LT(std::abs(jt), mu * jn);
+    } else {
+      EXPECT_NEAR(std::abs(jt), mu * jn, 1e-14);
+      EXPECT_LT(jt * gt, 0.0);
+      EXPECT_GT(gt2 / gt, -beta0);
+    }
+  }
+}
+
+TEST(ParticleCollisions, zero_friction_is_the_smooth_collision_bit_for_bit) {
+  ParticleBox box;
+  Particles p = random_particles(3000, 5e-4, 1e-3, 0.5, 2.0, 5u, box);
+  box.left = box.right = box.bottom = box.top = BoxSide::wall;
+  Particles q = p;
+  for (std::size_t k = 0; k < q.size(); ++k) q.omega[k] = 0.1 * static_cast<double>(k % 7);
+  const std::vector<double> spins = q.omega;
+  CollisionOptions smooth, zero;
+  smooth.sweeps = zero.sweeps = 2;
+  zero.roughness = {0.0, 0.9};
+  CollisionStage(box, smooth).apply(p);
+  const CollisionCounts c = CollisionStage(box, zero).apply(q);
+  EXPECT_GT(c.collisions, 1000);
+  EXPECT_EQ(p.x, q.x);
+  EXPECT_EQ(p.y, q.y);
+  EXPECT_EQ(p.u, q.u);
+  EXPECT_EQ(p.v, q.v);
+  EXPECT_EQ(q.omega, spins);  // never read or written
+}
+
+TEST(ParticleCollisions,
+     rough_walls_conserve_angular_momentum_about_the_contact_and_never_gain_energy) {
+  // One grain into each wall with spin and a tangential velocity: the wall's impulse acts at the
+  // contact point, so the grain's angular momentum about that point stays; a rough wall takes
+  // energy, and a grain sliding along the bottom starts to roll (beta0 = 0: g_t' = 0).
+  ParticleBox box;
+  box.length = 2.0;
+  box.height = 1.0;
+  box.left = box.right = box.bottom = box.top = BoxSide::wall;
+  const double r = 0.1;
+  struct Hit {
+    Vec x, v;
+    double omega;
+    Vec contact_dir;  // from the centre to the contact, after the grain is put back
+  };
+  const std::array<Hit, 4> hits{{{{0.05, 0.5}, {-3.0, 0.7}, 5.0, {-1, 0}},
+                                 {{1.97, 0.5}, {3.0, -0.2}, -2.0, {1, 0}},
+                                 {{1.0, 0.05}, {0.4, -2.0}, 1.0, {0, -1}},
+                                 {{1.0, 0.95}, {-0.1, 1.5}, -7.0, {0, 1}}}};
+  for (double mu : kFrictions) {
+    for (double beta0 : kTangentialRestitutions) {
+      for (const Hit& h : hits) {
+        Particles p;
+        p.add(h.x[0], h.x[1], h.v[0], h.v[1], 1.3, r);
+        p.omega[0] = h.omega;
+        CollisionOptions o;
+        o.restitution = o.wall_restitution = 0.6;
+        o.roughness = {mu, beta0};
+        const double ke = total_kinetic_energy(p);
+        const Particles before = p;
+        ASSERT_EQ(CollisionStage(box, o).apply(p).wall_hits, 1);
+        // The contact on the wall; the impulse acts there at the corrected position.
+        const Vec c{p.x[0] + r * h.contact_dir[0], p.y[0] + r * h.contact_dir[1]};
+        const double l0 = angular_momentum(before, p.x, p.y, c);
+        const double l1 = angular_momentum(p, p.x, p.y, c);
+        // The wall's normal impulse has no arm about its own contact point: only the tangential
+        // one, which the spin balances.
+        EXPECT_NEAR(l1, l0, 1e-14 * 1.3 * 4.0) << "mu " << mu << " beta0 " << beta0;
+        EXPECT_LE(total_kinetic_energy(p), ke * (1.0 + 1e-15));
+      }
+    }
+  }
+  Particles p;
+  p.add(1.0, 0.05, 2.0, -0.5, 1.0, r);  // sliding to +x into the bottom, no spin
+  CollisionOptions o;
+  o.roughness = {5.0, 0.0};
+  CollisionStage(box, o).apply(p);
+  std::printf("[rough bottom] u %.4f m/s, -omega R %.4f m/s (rolling: equal), 5/7 of 2: %.4f\n",
+              p.u[0], -p.omega[0] * r, 2.0 * 5.0 / 7.0);
+  EXPECT_NEAR(p.u[0], -p.omega[0] * r, 1e-14);
+  EXPECT_NEAR(p.u[0], 2.0 * 5.0 / 7.0, 1e-14);
+}
+
+TEST(ParticleCollisions, layer_keys_give_the_roughness) {
+  Scene scene;
+  scene.layer.particle_friction = 0.4;
+  scene.layer.particle_tangential_restitution = -0.2;
+  const CollisionOptions o = collision_options(scene.layer);
+  EXPECT_EQ(o.roughness.friction, 0.4);
+  EXPECT_EQ(o.roughness.tangential_restitution, -0.2);
+  CollisionOptions bad;
+  bad.roughness = {-0.1, 0.35};
+  EXPECT_THROW(CollisionStage(ParticleBox{}, bad), std::invalid_argument);
+  bad.roughness = {0.5, 1.5};
+  EXPECT_THROW(CollisionStage(ParticleBox{}, bad), std::invalid_argument);
 }
 
 }  // namespace

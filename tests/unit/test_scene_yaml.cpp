@@ -65,7 +65,7 @@ static_assert(member_count<SolidStateSpec>() == 1);
 static_assert(member_count<Numerics>() == 6);
 static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
-static_assert(member_count<LayerSpec>() == 15);
+static_assert(member_count<LayerSpec>() == 17);
 static_assert(member_count<SourcesSpec>() == 7);
 static_assert(member_count<PhysicsSpec>() == 6);
 
@@ -103,6 +103,8 @@ layer:
   temperature_k: 300.0
   friction_angle_deg: 33.0
   restitution: 0.8
+  particle_friction: 0.45
+  particle_tangential_restitution: 0.2
 sources:
   {x_m: [0.425, 0.575], pressure_pa: 6.0e5, energy_j: 50.0, delay_s: 0.02, first_fire_s: 0.01,
    order: reverse, T_k: 400.0}
@@ -182,7 +184,9 @@ Scene full_scene() {
              .nusselt_solid = 12.0,
              .temperature_k = 300.0,
              .friction_angle_deg = 33.0,
-             .restitution = 0.8};
+             .restitution = 0.8,
+             .particle_friction = 0.45,
+             .particle_tangential_restitution = 0.2};
   s.sources = {.x_m = {0.425, 0.575},
                .pressure_pa = 6.0e5,
                .energy_j = 50.0,
@@ -422,6 +426,18 @@ TEST(SceneYaml, each_range_is_enforced_at_its_bounds) {
       {"layer: {restitution: 0}", ""},
       {"layer: {restitution: 1}", ""},
       {"layer: {restitution: 1.01}", "layer.restitution: must be a number in [0, 1] (got 1.01)"},
+      {"layer: {particle_friction: 0}", ""},
+      {"layer: {particle_friction: 10}", ""},
+      {"layer: {particle_friction: -0.1}",
+       "layer.particle_friction: must be a number in [0, 10] (got -0.1)"},
+      {"layer: {particle_friction: 11}",
+       "layer.particle_friction: must be a number in [0, 10] (got 11)"},
+      {"layer: {particle_tangential_restitution: -1}", ""},
+      {"layer: {particle_tangential_restitution: 1}", ""},
+      {"layer: {particle_tangential_restitution: 1.2}",
+       "layer.particle_tangential_restitution: must be a number in [-1, 1] (got 1.2)"},
+      {"layer: {particle_tangential_restitution: -1.5}",
+       "layer.particle_tangential_restitution: must be a number in [-1, 1] (got -1.5)"},
       {"sources: {x_m: []}", ""},
       {"sources: {x_m: 0.5}",
        "sources.x_m: must be a list of numbers, each a finite number (got 0.5)"},
@@ -827,7 +843,9 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
              .nusselt_solid = 10.5,
              .temperature_k = 293.15,
              .friction_angle_deg = 30.0 + 0.1,
-             .restitution = 0.0};
+             .restitution = 0.0,
+             .particle_friction = 0.1 + 0.2,
+             .particle_tangential_restitution = -1.0 / 3.0};
   s.sources = {.x_m = {1.0 / 7.0, 0.2, std::nextafter(1.0 / 3.0, 0.0)},  // inside (0, 1/3)
                .pressure_pa = 1e9,
                .energy_j = 1.0 / 3.0,
@@ -908,6 +926,8 @@ TEST(SceneYaml, emitted_scene_names_every_key) {
                           "temperature_k: 293",
                           "friction_angle_deg: 30",
                           "restitution: 0.6",
+                          "particle_friction: 0",
+                          "particle_tangential_restitution: 0.35",
                           "sources:",
                           "x_m: []",
                           "pressure_pa: 500000",
