@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds, and runs every test: an optimised build (all labels) and an
-# AddressSanitizer + UndefinedBehaviorSanitizer build (all labels).
+# AddressSanitizer + UndefinedBehaviorSanitizer build (every label but `slow`: its whole runs of a
+# minute or more would take the sanitizer build several times as long and the command past 30 min).
 # Usage: tools/test.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,4 +11,4 @@ tools/build.sh build-asan -DPINBLAST_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebIn
 echo "== tests, optimised build"
 ctest --test-dir build --output-on-failure -j 2
 echo "== tests, sanitizer build"
-ctest --test-dir build-asan --output-on-failure -j 2
+ctest --test-dir build-asan --output-on-failure -j 2 -LE slow
