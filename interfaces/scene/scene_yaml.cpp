@@ -32,6 +32,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "sim/continuum/sources.hpp"
+
 namespace pinblast {
 
 namespace {
@@ -555,6 +557,20 @@ void describe(V& v, Scene& s) {
     return "sources sit at the bottom of the layer: layer.height_m must be > 0 (got " +
            number_text(s.layer.height_m) + ")";
   });
+  // A charge's footprint (its volume in the layer's pores) must lie inside the tray, or part of
+  // its gas would be lost at the wall.
+  if (s.layer.height_m > 0 && s.sources.pressure_pa > s.initial.gas.p_pa) {
+    const double half = 0.5 * charge_footprint(s).width_m;
+    const Range fits{half, d.length_m - half};
+    for (std::size_t k = 0; k < s.sources.x_m.size(); ++k) {
+      if (!in_tray.contains(s.sources.x_m[k])) continue;
+      v.require(at_item("sources.x_m", k), fits.contains(s.sources.x_m[k]), [&] {
+        return "the charge's footprint, " + number_text(2.0 * half) +
+               " m wide (its volume in the layer's pores), must lie inside the tray: " +
+               outside(fits, "[width / 2, domain.length_m - width / 2]", s.sources.x_m[k]);
+      });
+    }
+  }
   const Range across{0, d.length_m}, up{0, d.height_m};
   for (std::size_t k = 0; k < s.output.probes.size(); ++k) {
     const Probe& p = s.output.probes[k];

@@ -86,7 +86,7 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
     : grid_(g),
       parm_(two_fluid_parm(scene, solid_signal_speed)),
       prob_{scene.initial.gas.p_pa, state_density(scene.initial.gas, scene.gas),
-            scene_charge(scene, g, scene.initial.gas.p_pa)},
+            scene_charge(scene)},
       bounds_(two_fluid_boundaries(g, scene)),
       state_(std::move(initial)),
       next_(g),

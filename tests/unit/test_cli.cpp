@@ -222,9 +222,9 @@ grid: {nx: 16, ny: 8}
 time: {end_s: 0.004, output_every_s: 0.002}
 boundaries: {left: wall, right: wall, bottom: wall, top: outflow}
 layer: {height_m: 0.04}
-sources: {x_m: [0.06, 0.14], delay_s: 0.002}
+sources: {x_m: [0.06, 0.14], delay_s: 0.002, energy_j: 5.0}
 output: {fields: false}
-)");
+)");  // a charge whose footprint (4.5 cm wide under the 4 cm layer) fits beside the walls
   const fs::path out = dir_ / "out";
   const std::string cmd = std::string(PINBLAST_CLI) + " run " + scene.string() + " --out " +
                           out.string() + " > " + (dir_ / "stdout.txt").string() + " 2>&1";

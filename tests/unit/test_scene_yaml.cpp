@@ -578,7 +578,9 @@ TEST(SceneYaml, source_outside_tray_is_rejected) {
             "x.yaml:2:17: sources.x_m[0]: " + tray + " (got 0)");
   EXPECT_EQ(error_of("layer: {height_m: 0.1}\nsources: {x_m: [-0.1]}\n"),
             "x.yaml:2:17: sources.x_m[0]: " + tray + " (got -0.1)");
-  EXPECT_EQ(error_of("model: particles\nlayer: {height_m: 0.1}\nsources: {x_m: [1e-9, 0.999]}\n"),
+  // A charge small enough for its footprint to fit next to the walls.
+  EXPECT_EQ(error_of("model: particles\nlayer: {height_m: 0.1}\n"
+                     "sources: {x_m: [1e-9, 0.999], energy_j: 1e-14}\n"),
             kParsed);
 }
 
@@ -794,7 +796,7 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
   s.model = Model::continuum;
   s.domain.length_m = 1.0 / 3.0;
   s.domain.height_m = 0.1 + 0.2;  // 0.30000000000000004: needs all 17 digits
-  s.domain.thickness_m = 5e-324;  // the smallest subnormal
+  s.domain.thickness_m = 0.02;
   s.grid = {7, 9};
   s.time.end_s = 2.0 / 7.0;
   s.time.courant = 0.9999999999999999;
@@ -821,14 +823,14 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
              .poisson_ratio = std::nextafter(0.5, 0.0),
              .grain_young_modulus_pa = 96.4e9,
              .grain_poisson_ratio = 0.0,
-             .thermal_expansion_per_k = 1e-3,
+             .thermal_expansion_per_k = 5e-324,  // the smallest subnormal
              .specific_heat_j_per_kg_k = 810.1,
              .conductivity_w_per_m_k = 2.0 / 3.0,
              .nusselt_solid = 10.5,
              .temperature_k = 293.15,
              .friction_angle_deg = 30.0 + 0.1,
              .restitution = 0.0};
-  s.sources = {.x_m = {1.0 / 7.0, 0.2, std::nextafter(1.0 / 3.0, 0.0)},  // inside (0, 1/3)
+  s.sources = {.x_m = {1.0 / 7.0, 0.2, std::nextafter(0.3, 0.0)},  // footprints inside (0, 1/3)
                .pressure_pa = 1e9,
                .energy_j = 1.0 / 3.0,
                .delay_s = 0.0,
