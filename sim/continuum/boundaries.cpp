@@ -95,16 +95,20 @@ void fill_gas_velocity(const Grid& g, const TwoFluidBoundaries& b, const Field& 
   }
 }
 
-void stress_packing(const Grid& g, const TwoFluidBoundaries& b, double packed, const Field& a,
+void stress_packing(const Grid& g, const TwoFluidBoundaries& b, double contact, const Field& a,
                     Field& a2s) {
   // Behind a wall the packing continues linearly (not copied), so that the wall face carries the
   // stress of the packing extrapolated to it: a layer whose packing grows linearly with depth is
   // then in equilibrium with gravity in every cell, the bottom one included, without an odd-even
   // alternation of the packing.
   a2s = a;
-  // Only where both cells hold packed grains: beside a layer one cell deep the wall face copies.
-  auto cont = [packed](double inner, double next) {
-    return inner > packed && next > packed ? std::max(0.0, 2.0 * inner - next) : inner;
+  // Only where both cells are in contact (at least the poured packing, which carries no stress):
+  // there the packing is the compacted skeleton's, and continued it gives the wall face the
+  // stress continued. Beside loose grains the wall face copies: continued across a loose cell
+  // over a compacted one (0.655 under 0.392) the packing would reach 0.92 behind the wall, and
+  // the wall face would press a cell that carries no stress with 1.7 MPa.
+  auto cont = [contact](double inner, double next) {
+    return inner >= contact && next >= contact ? 2.0 * inner - next : inner;
   };
   for (int j = 1; j <= g.ny; ++j) {
     if (b.solid_left_sign[j] < 0.0) a2s(0, j) = cont(a(1, j), a(2, j));

@@ -44,8 +44,9 @@ void fill_gas_velocity(const Grid& g, const TwoFluidBoundaries& b, const Field& 
 void fill_solid_velocity(const Grid& g, const TwoFluidBoundaries& b, Field& u, Field& v);
 // The solid fraction: copied behind walls, none beyond an open side.
 void fill_solid_volume(const Grid& g, const TwoFluidBoundaries& b, Field& alpha);
-// The packing the stress stage reads: alpha, continued linearly behind walls where packed.
-void stress_packing(const Grid& g, const TwoFluidBoundaries& b, double packed, const Field& alpha,
+// The packing the stress stage reads: alpha, continued linearly behind walls where both cells
+// next to the wall are in contact (at least `contact`, the poured packing).
+void stress_packing(const Grid& g, const TwoFluidBoundaries& b, double contact, const Field& alpha,
                     Field& a2s);
 // Open sides at the ambient pressure p_ref (and density rho_ambient where gas enters).
 void open_to_ambient(const Grid& g, const TwoFluidBoundaries& b, double gamma, double p_ref,

@@ -145,7 +145,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   }
   if (continuum_stress) {
     const unsigned char* grains = w.grain_rows.data();
-    stress_packing(g, bounds_, mat.packed, ss.alpha, w.a2s);
+    stress_packing(g, bounds_, mat.alpha_ref, ss.alpha, w.a2s);
     effective_stress(g, mat, ss, gs.p, prob_.p_ref, parm_.effective_stress, w, grains, nt);
     if (parm_.viscosity_solid > 0.0) {
       skeleton_viscosity(g, mat, parm_.viscosity_solid, ss, w, grains, nt);
@@ -295,7 +295,7 @@ double TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) {
   // The face stresses of the current state, averaged to cell centres (in the step's scratch,
   // which the next step overwrites anyway).
   TwoFluidWork& w = work_;
-  stress_packing(grid_, bounds_, parm_.mat.packed, state_.solid.alpha, w.a2s);
+  stress_packing(grid_, bounds_, parm_.mat.alpha_ref, state_.solid.alpha, w.a2s);
   effective_stress(grid_, parm_.mat, state_.solid, state_.gas.p, prob_.p_ref,
                    parm_.effective_stress, w, nullptr, 1);
   for (int j = 1; j <= grid_.ny; ++j) {
