@@ -201,10 +201,16 @@ void TwoFluidSolver::count_solid_crossings() {
   const Grid& g = grid_;
   const TwoFluidWork& w = work_;
   const double solid_kg = parm_.mat.rho_grain * g.cell_volume();
-  double out = 0.0;
+  double out = 0.0, top = 0.0;
   for (int j = 1; j <= g.ny; ++j) out += w.fa_x(g.nx, j) - w.fa_x(0, j);
-  for (int i = 1; i <= g.nx; ++i) out += w.fa_y(i, g.ny) - w.fa_y(i, 0);
+  const double sides = out;
+  for (int i = 1; i <= g.nx; ++i) {
+    out += w.fa_y(i, g.ny) - w.fa_y(i, 0);
+    top += w.fa_y(i, g.ny);
+  }
   totals_.mass_solid_out += out * solid_kg;
+  totals_.mass_solid_out_sides += sides * solid_kg;
+  totals_.mass_solid_out_top += top * solid_kg;
   if (plane_i_ >= 0) {
     double across = 0.0;
     for (int j = 1; j <= g.ny; ++j) across += w.fa_x(plane_i_, j);

@@ -99,9 +99,11 @@ class SolidMover {
 
 // Running totals a run reports in series.csv.
 struct TwoFluidTotals {
-  double mass_gas_injected = 0.0;  // kg
-  double mass_solid_out = 0.0;     // kg, left through the boundaries
-  double transported = 0.0;        // kg crossing the measuring plane in the transport direction
+  double mass_gas_injected = 0.0;     // kg
+  double mass_solid_out = 0.0;        // kg, left through the boundaries
+  double mass_solid_out_sides = 0.0;  // kg, of it through the left and right sides
+  double mass_solid_out_top = 0.0;    // kg, of it through the top
+  double transported = 0.0;           // kg crossing the measuring plane in the transport direction
 };
 
 class TwoFluidSolver {

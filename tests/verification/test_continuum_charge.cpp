@@ -89,5 +89,47 @@ TEST(ContinuumCharge, source_whose_footprint_crosses_the_wall_is_refused) {
                   "x.yaml"));
 }
 
+// Where the solid lost at a strong charge goes: the seed's tray with both charges at 80 J (a
+// footprint as high as the 0.17 m layer), stepped to 0.15 s with the second firing 0.03 s after
+// the first. The solid that leaves the tray leaves through its open top (0.33 m above the layer's
+// surface), thrown up by the gas venting through the cavity that opens at the surface at once; at
+// 20 J it is a few grams over the sides. Measured: at 80 J 0.499 kg lost (7.9 % of the layer),
+// 0.463 kg through the top and 0.035 kg through the sides.
+TEST(ContinuumCharge, solid_lost_at_80_j_leaves_through_the_top) {
+  for (const double energy : {20.0, 80.0}) {
+    Scene s = seed_tray_scene();
+    s.sources.energy_j = energy;
+    const Grid g(s.grid.nx, s.grid.ny, s.domain.length_m, s.domain.height_m, s.domain.thickness_m);
+    TwoFluidSolver solver(g, s, initial_two_fluid_state(s, g, make_material(s.layer)));
+    const double m0 = solver.mass_solid();
+    double t = 0.0;
+    solver.fire_source(s.sources.x_m[0]);
+    bool second = false;
+    while (t < s.time.end_s) {
+      if (!second && t >= s.sources.delay_s) {
+        solver.fire_source(s.sources.x_m[1]);
+        second = true;
+      }
+      const double dt = solver.stable_dt();
+      ASSERT_FALSE(solver.step(dt)) << "at t = " << t << " s";
+      t += dt;
+    }
+    const TwoFluidTotals& T = solver.totals();
+    std::printf(
+        "[solid lost] %.0f J at %.3f s: %.4f kg of %.4f kg (%.2f %%): top %.4f kg, sides "
+        "%.4f kg\n",
+        energy, t, T.mass_solid_out, m0, 100.0 * T.mass_solid_out / m0, T.mass_solid_out_top,
+        T.mass_solid_out_sides);
+    EXPECT_NEAR(T.mass_solid_out_top + T.mass_solid_out_sides, T.mass_solid_out,
+                1e-9 * (m0 + T.mass_solid_out));
+    if (energy > 40.0) {
+      EXPECT_GT(T.mass_solid_out, 0.05 * m0);
+      EXPECT_GT(T.mass_solid_out_top, 0.9 * T.mass_solid_out);
+    } else {
+      EXPECT_LT(T.mass_solid_out, 0.01 * m0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pinblast::verification
