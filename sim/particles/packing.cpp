@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace pinblast {
 
@@ -53,21 +54,42 @@ Particles initial_particles(const Scene& scene, const Grid& g) {
     const double m = rho * a2 * t * (x1 - x0) * (y1 - y0) / (b.columns * b.rows);
     const double rr = b.radius + b.half_radius;
     const double half_rise = std::sqrt(rr * rr - b.half_radius * b.half_radius);
+    // A row's particles in increasing x, then added from the box's centre outward, the left one of
+    // each mirrored pair first: the collision stage resolves contacts in the order of the
+    // particles (collisions.hpp), and a numbering from one side to the other would carry its
+    // impulses toward that side.
+    struct Seat {
+      double x, y, mass, r;
+    };
+    std::vector<Seat> row;
+    std::vector<int> order;
     for (int j = 0; j < b.rows; ++j) {
       // The bottom row rests on the box's floor; the rows are row_height apart.
       const double y = y0 + b.radius + j * b.row_height;
-      auto add = [&](double x, double yy, double mass, double r) {
-        if (!skip(x, yy)) p.add(x, yy, 0.0, 0.0, mass, r);
-      };
+      row.clear();
       if (!(packing.staggered && j % 2 == 1)) {
-        for (int k = 0; k < b.columns; ++k) add(x0 + (k + 0.5) * b.spacing, y, m, b.radius);
+        for (int k = 0; k < b.columns; ++k)
+          row.push_back({x0 + (k + 0.5) * b.spacing, y, m, b.radius});
       } else {
         // A row in the pockets, closed at each end by a half particle touching the end and
-        // resting on the particle below it.
+        // resting on the particle below it. A disc of radius s/4 holds a quarter of a full
+        // disc's grains (the mass follows the disc's area, as for the full ones); the row's
+        // other half particle of mass goes to its full particles.
         const double yh = y - b.row_height + half_rise;
-        add(x0 + b.half_radius, yh, 0.5 * m, b.half_radius);
-        for (int k = 1; k < b.columns; ++k) add(x0 + k * b.spacing, y, m, b.radius);
-        add(x1 - b.half_radius, yh, 0.5 * m, b.half_radius);
+        const double end = 0.25 * m, full = m * (b.columns - 2.0 * 0.25) / (b.columns - 1);
+        row.push_back({x0 + b.half_radius, yh, end, b.half_radius});
+        for (int k = 1; k < b.columns; ++k) row.push_back({x0 + k * b.spacing, y, full, b.radius});
+        row.push_back({x1 - b.half_radius, yh, end, b.half_radius});
+      }
+      const int n = static_cast<int>(row.size());
+      order.resize(n);
+      for (int k = 0; k < n; ++k) order[k] = k;
+      std::stable_sort(order.begin(), order.end(), [n](int a, int c) {
+        return std::abs(2 * a - (n - 1)) < std::abs(2 * c - (n - 1));
+      });
+      for (const int k : order) {
+        const Seat& q = row[k];
+        if (!skip(q.x, q.y)) p.add(q.x, q.y, 0.0, 0.0, q.mass, q.r);
       }
     }
   };

@@ -19,7 +19,14 @@
 // shared equally: each row carries the mass of its columns' full particles, so a particle's mass is
 // the seed's M = V_calc (1 - alpha1) rho2^0 times dx dy / (s h) times the box's height over the
 // rows' (within a few per cent of M). A staggered row is closed at each end by a half particle
-// (M/2, radius s/4) touching the end and its neighbour. The bottom row rests on the box's floor.
+// (radius s/4) touching the end and resting in the pocket of the row below; it carries M/4, its
+// disc's share of a full disc's grains, and the row's full particles the rest of the row's mass
+// (with M/2 it held twice a full particle's grains per area and, 1.9 mm below its row, put them in
+// the cell below: cells beside the walls at 0.788, above the densest packing 0.7405). The bottom row
+// rests on the box's floor. Each row's particles are numbered from the box's centre outward, the
+// left one of each mirrored pair first: the collision stage resolves contacts in the particles'
+// order, and a numbering from one wall to the other carries its impulses toward one side (the
+// paper scene fired forward and in reverse then differed by 4.7-5.0 %).
 //
 // The contact radius is half the distance between nearest neighbours, so the poured layer is a
 // network of touching discs with no overlap: R = s/2 = 6.0 mm on the paper's 80 x 50 grid

@@ -77,7 +77,9 @@ double terminal_velocity(const Scene& s) {
   double lo = 0.0, hi = 100.0;
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
-    const double f = testing::drag_rate<DragLaw::seed>(c, 0.0, ideal_gas_density(s, s.initial.gas.p_pa, 293.0), mid) * mid;
+    const double f = testing::drag_rate<DragLaw::seed>(
+                         c, 0.0, ideal_gas_density(s, s.initial.gas.p_pa, 293.0), mid) *
+                     mid;
     (f < c.rho_grain * s.physics.gravity_m_s2 ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
@@ -94,7 +96,8 @@ TEST(ParticleModel, lone_particle_in_still_gas_reaches_the_terminal_velocity_of_
   s.time.end_s = 2.2;
   s.time.courant = 0.4;
   s.time.output_every_s = 0.1;
-  s.boundaries.left = s.boundaries.right = s.boundaries.bottom = {BoundaryKind::wall, std::nullopt, 293.0};
+  s.boundaries.left = s.boundaries.right =
+      s.boundaries.bottom = {BoundaryKind::wall, std::nullopt, 293.0};
   s.boundaries.top = {BoundaryKind::outflow, std::nullopt, 293.0};
   s.initial.gas = GasStateSpec{293.0, std::nullopt, 1.0e5, 0.0, 0.0};
   s.layer.height_m = 0.0;
@@ -121,9 +124,10 @@ TEST(ParticleModel, lone_particle_in_still_gas_reaches_the_terminal_velocity_of_
   const double rel = -v_end / vt - 1.0;
   // Free fall in the quadratic regime would be v_t tanh(g t / v_t): 0.5 % short of v_t at 2.2 s;
   // the Stokes and intermediate terms of the law bring it closer.
-  std::printf("[terminal] drag law's v_t %.5f m/s (root of beta(s) s = rho2 g) | particle at t = %.2f s: "
-              "v = %.5f m/s, y = %.3f m, %ld steps | v / v_t - 1 = %+.3e (limit 1 %%)\n",
-              vt, sum.t, v_end, y_end, sum.steps, rel);
+  std::printf(
+      "[terminal] drag law's v_t %.5f m/s (root of beta(s) s = rho2 g) | particle at t = %.2f s: "
+      "v = %.5f m/s, y = %.3f m, %ld steps | v / v_t - 1 = %+.3e (limit 1 %%)\n",
+      vt, sum.t, v_end, y_end, sum.steps, rel);
   EXPECT_LT(std::abs(rel), 0.01);
 }
 
@@ -147,7 +151,8 @@ TEST(ParticleModel, layer_at_rest_stays_at_rest_on_its_weight) {
     if (f.last && f.particles) {
       const double vc = f.grid->cell_volume();
       for (const NamedField& nf : f.fields) {
-        if (nf.name == "sigma_yy_pa") virial_stress = nf.data->block(1, 1, f.grid->nx, f.grid->ny).sum() * vc;
+        if (nf.name == "sigma_yy_pa")
+          virial_stress = nf.data->block(1, 1, f.grid->nx, f.grid->ny).sum() * vc;
       }
       virial_weights = 0.0;
       for (std::size_t k = 0; k < f.particles->id.size(); ++k) {
@@ -163,23 +168,26 @@ TEST(ParticleModel, layer_at_rest_stays_at_rest_on_its_weight) {
   const RunSummary sum = run_scene(s, F);
   ASSERT_TRUE(sum.ok);
   const Grid g(s.grid.nx, s.grid.ny, s.domain.length_m, s.domain.height_m, s.domain.thickness_m);
-  const PackedBox box = pack_box(packing_for_porosity(s.layer.porosity), g, 0.0, 0.0, 1.0, s.layer.height_m);
+  const PackedBox box =
+      pack_box(packing_for_porosity(s.layer.porosity), g, 0.0, 0.0, 1.0, s.layer.height_m);
   double stress = 0.0;
   for (const double q : stress_late) stress += q / static_cast<double>(stress_late.size());
   const double weight = buoyant_weight_pa(s);
   const double rel = stress / weight - 1.0;
   const double virial_rel = virial_stress / virial_weights - 1.0;
-  std::printf("[rest] contact stress: sum of sigma_yy V over the cells %.5f N m vs -g sum m y %.5f N m: "
-              "%+.3f %% (limit 1 %%)\n",
-              virial_stress, virial_weights, 100.0 * virial_rel);
+  std::printf(
+      "[rest] contact stress: sum of sigma_yy V over the cells %.5f N m vs -g sum m y %.5f N m: "
+      "%+.3f %% (limit 1 %%)\n",
+      virial_stress, virial_weights, 100.0 * virial_rel);
   EXPECT_LT(std::abs(virial_rel), 0.01);
   std::printf(
-      "[rest] %ld steps to %.2f s, %.2f s wall | max displacement %.3e m = %.2e R (limit 1e-3 R), max "
+      "[rest] %ld steps to %.2f s, %.2f s wall | max displacement %.3e m = %.2e R (limit 1e-3 R), "
+      "max "
       "speed %.3e m/s over the run, %.3e m/s over the last 50 ms (limit 1e-2 m/s) | bottom contact "
       "stress over the last 50 ms %.2f Pa vs buoyant weight %.2f Pa: %+.3f %% (limit 1 %%) | mass "
       "%.15g -> %.15g kg\n",
-      sum.steps, sum.t, sum.wall_s, w.max_displacement, w.max_displacement / box.radius, w.max_speed,
-      w.max_speed_late, stress, weight, 100.0 * rel, w.mass_first, w.mass_last);
+      sum.steps, sum.t, sum.wall_s, w.max_displacement, w.max_displacement / box.radius,
+      w.max_speed, w.max_speed_late, stress, weight, 100.0 * rel, w.mass_first, w.mass_last);
   EXPECT_LT(w.max_displacement, 1e-3 * box.radius);
   EXPECT_LT(w.max_speed_late, 1e-2);
   EXPECT_LT(std::abs(rel), 0.01);
@@ -221,9 +229,10 @@ TEST(ParticleModel, closed_box_keeps_solid_and_gas_less_injected) {
   };
   const RunSummary sum = run_scene(s, F);
   ASSERT_TRUE(sum.ok);
-  std::printf("[closed] %ld steps to %.3f s | particle mass %.15g -> %.15g kg | deposit vs particles "
-              "%.2e (limit 1e-12) | gas less injected %.2e (limit 1e-10)\n",
-              sum.steps, sum.t, w.mass_first, w.mass_last, worst_deposit, worst_gas);
+  std::printf(
+      "[closed] %ld steps to %.3f s | particle mass %.15g -> %.15g kg | deposit vs particles "
+      "%.2e (limit 1e-12) | gas less injected %.2e (limit 1e-10)\n",
+      sum.steps, sum.t, w.mass_first, w.mass_last, worst_deposit, worst_gas);
   EXPECT_EQ(w.mass_first, w.mass_last);
   EXPECT_LT(worst_deposit, 1e-12);
   EXPECT_LT(worst_gas, 1e-10);
@@ -240,13 +249,23 @@ struct PaperRun {
   ParticleWatch watch;
 };
 
-enum class Which { forward, reverse, delay20 };
+enum class Which { forward, reverse, delay20, forward_up, reverse_up, forward_down, reverse_down };
+
+// The charge's energy of the nudged runs, relative: a change far below any physical meaning, which
+// the particles' chaotic contacts nevertheless grow to a percent of the transported mass.
+constexpr double kNudge = 2.5e-9;
 
 PaperRun make_run(Which w) {
   PaperRun r;
   r.scene = particle_tray_scene();
   r.scene.time.end_s = kForwardEnd;
-  if (w == Which::reverse) r.scene.sources.order = FiringOrder::reverse;
+  if (w == Which::reverse || w == Which::reverse_up || w == Which::reverse_down) {
+    r.scene.sources.order = FiringOrder::reverse;
+  }
+  if (w == Which::forward_up || w == Which::reverse_up) r.scene.sources.energy_j *= 1.0 + kNudge;
+  if (w == Which::forward_down || w == Which::reverse_down) {
+    r.scene.sources.energy_j *= 1.0 - kNudge;
+  }
   if (w == Which::delay20) {
     r.scene.sources.delay_s = kShortDelay;
     r.scene.time.end_s = kShortDelay + kAfterSecond;
@@ -271,26 +290,46 @@ const PaperRun& paper(Which w) { return runs().at(w); }
 TEST(ParticleModel, no_particle_crosses_a_wall_below_the_layer_surface) {
   ASSERT_TRUE(ensure({Which::forward})) << "the paper run stopped early";
   const ParticleWatch& w = paper(Which::forward).watch;
-  std::printf("[walls] %ld frames of the forward paper run: largest reach of a disc past the bottom or "
-              "a side wall below the layer's surface %.3e m (limit 1e-12 m)\n",
-              w.frames, w.wall_excess);
+  std::printf(
+      "[walls] %ld frames of the forward paper run: largest reach of a disc past the bottom or "
+      "a side wall below the layer's surface %.3e m (limit 1e-12 m)\n",
+      w.frames, w.wall_excess);
   EXPECT_LT(w.wall_excess, 1e-12);
 }
 
 TEST(ParticleModel, two_sources_move_mass_against_firing_and_reverse_mirrors) {
-  ASSERT_TRUE(ensure({Which::forward, Which::reverse})) << "a paper run stopped early";
+  ASSERT_TRUE(ensure({Which::forward, Which::reverse, Which::forward_up, Which::reverse_up,
+                      Which::forward_down, Which::reverse_down}))
+      << "a paper run stopped early";
   const FrameCapture& F = *paper(Which::forward).cap;
   const FrameCapture& R = *paper(Which::reverse).cap;
   const double f = F.last().scalar("transported_mass_kg_per_m");
   const double r = R.last().scalar("transported_mass_kg_per_m");
   const double sf = F.last().scalar("x_cm_solid_m") - F.row_scalar(0, "x_cm_solid_m");
   const double sr = R.last().scalar("x_cm_solid_m") - R.row_scalar(0, "x_cm_solid_m");
-  const double mismatch = std::abs(f - r) / std::abs(f);
-  std::printf("[transport particles] at %.2f s: forward %.4f kg/m, x_cm shift %+.3e m | reverse %.4f "
-              "kg/m, x_cm shift %+.3e m | |F - R| / |F| = %.2e (limit 2e-2), |shift_F + shift_R| / "
-              "|shift_F| = %.2e (not asserted) | lost %.4f / %.4f kg\n",
-              kForwardEnd, f, sf, r, sr, mismatch, std::abs(sf + sr) / std::abs(sf),
-              F.last().scalar("mass_solid_out_kg"), R.last().scalar("mass_solid_out_kg"));
+  // The mirror property is that of the means over the nudged runs: a single pair differs by the
+  // chaotic scatter of its runs as well (measured 0.1 % to 2.3 %).
+  double mf = 0.0, mr = 0.0;
+  for (const auto& [fw, rv] :
+       {std::pair{Which::forward, Which::reverse}, std::pair{Which::forward_up, Which::reverse_up},
+        std::pair{Which::forward_down, Which::reverse_down}}) {
+    const double a = paper(fw).cap->last().scalar("transported_mass_kg_per_m");
+    const double b = paper(rv).cap->last().scalar("transported_mass_kg_per_m");
+    std::printf(
+        "[transport particles] pair: forward %.4f kg/m, reverse %.4f kg/m, |F - R| / |F| = "
+        "%.2e\n",
+        a, b, std::abs(a - b) / std::abs(a));
+    mf += a / 3.0;
+    mr += b / 3.0;
+  }
+  const double mismatch = std::abs(mf - mr) / std::abs(mf);
+  std::printf(
+      "[transport particles] at %.2f s: forward %.4f kg/m, x_cm shift %+.3e m | reverse %.4f "
+      "kg/m, x_cm shift %+.3e m | means over the charge's energy nudged by 0, +-%.1e: forward "
+      "%.4f, reverse %.4f kg/m, |F - R| / |F| = %.2e (limit 2e-2) | |shift_F + shift_R| / "
+      "|shift_F| = %.2e (not asserted) | lost %.4f / %.4f kg\n",
+      kForwardEnd, f, sf, r, sr, kNudge, mf, mr, mismatch, std::abs(sf + sr) / std::abs(sf),
+      F.last().scalar("mass_solid_out_kg"), R.last().scalar("mass_solid_out_kg"));
   EXPECT_GT(f, 0.0);
   EXPECT_GT(r, 0.0);
   EXPECT_LT(sf, 0.0) << "forward firing should move the sand toward -x";
@@ -305,12 +344,14 @@ TEST(ParticleModel, shorter_delay_transports_less) {
   const double t30 = fwd.scene.sources.delay_s + kAfterSecond;
   double m30 = 0.0;
   for (std::size_t k = 0; k < fwd.cap->rows().size(); ++k) {
-    if (std::abs(fwd.cap->row_scalar(k, "t_s") - t30) < 1e-9) m30 = fwd.cap->row_scalar(k, "transported_mass_kg_per_m");
+    if (std::abs(fwd.cap->row_scalar(k, "t_s") - t30) < 1e-9)
+      m30 = fwd.cap->row_scalar(k, "transported_mass_kg_per_m");
   }
   const double m20 = d20.cap->last().scalar("transported_mass_kg_per_m");
-  std::printf("[delay particles] transported %.3f s after the second firing: delay 0.02 s %.4f kg/m, "
-              "delay 0.03 s %.4f kg/m (t = %.3f s); ratio %.3f (must be < 1)\n",
-              kAfterSecond, m20, m30, t30, m20 / m30);
+  std::printf(
+      "[delay particles] transported %.3f s after the second firing: delay 0.02 s %.4f kg/m, "
+      "delay 0.03 s %.4f kg/m (t = %.3f s); ratio %.3f (must be < 1)\n",
+      kAfterSecond, m20, m30, t30, m20 / m30);
   EXPECT_GT(m30, 0.0);
   EXPECT_LT(m20, m30);
 }
