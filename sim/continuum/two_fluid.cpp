@@ -86,7 +86,7 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
     : grid_(g),
       parm_(two_fluid_parm(scene, solid_signal_speed)),
       prob_{scene.initial.gas.p_pa, state_density(scene.initial.gas, scene.gas),
-            scene_charge(scene, g, scene.initial.gas.p_pa)},
+            scene_charge(scene)},
       bounds_(two_fluid_boundaries(g, scene)),
       state_(std::move(initial)),
       next_(g),
@@ -145,7 +145,7 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   }
   if (continuum_stress) {
     const unsigned char* grains = w.grain_rows.data();
-    stress_packing(g, bounds_, mat.packed, ss.alpha, w.a2s);
+    stress_packing(g, bounds_, mat.alpha_ref, ss.alpha, w.a2s);
     effective_stress(g, mat, ss, gs.p, prob_.p_ref, parm_.effective_stress, w, grains, nt);
     if (parm_.viscosity_solid > 0.0) {
       skeleton_viscosity(g, mat, parm_.viscosity_solid, ss, w, grains, nt);
@@ -201,10 +201,16 @@ void TwoFluidSolver::count_solid_crossings() {
   const Grid& g = grid_;
   const TwoFluidWork& w = work_;
   const double solid_kg = parm_.mat.rho_grain * g.cell_volume();
-  double out = 0.0;
+  double out = 0.0, top = 0.0;
   for (int j = 1; j <= g.ny; ++j) out += w.fa_x(g.nx, j) - w.fa_x(0, j);
-  for (int i = 1; i <= g.nx; ++i) out += w.fa_y(i, g.ny) - w.fa_y(i, 0);
+  const double sides = out;
+  for (int i = 1; i <= g.nx; ++i) {
+    out += w.fa_y(i, g.ny) - w.fa_y(i, 0);
+    top += w.fa_y(i, g.ny);
+  }
   totals_.mass_solid_out += out * solid_kg;
+  totals_.mass_solid_out_sides += sides * solid_kg;
+  totals_.mass_solid_out_top += top * solid_kg;
   if (plane_i_ >= 0) {
     double across = 0.0;
     for (int j = 1; j <= g.ny; ++j) across += w.fa_x(plane_i_, j);
@@ -307,7 +313,7 @@ double TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) {
   // The face stresses of the current state, averaged to cell centres (in the step's scratch,
   // which the next step overwrites anyway).
   TwoFluidWork& w = work_;
-  stress_packing(grid_, bounds_, parm_.mat.packed, state_.solid.alpha, w.a2s);
+  stress_packing(grid_, bounds_, parm_.mat.alpha_ref, state_.solid.alpha, w.a2s);
   effective_stress(grid_, parm_.mat, state_.solid, state_.gas.p, prob_.p_ref,
                    parm_.effective_stress, w, nullptr, 1);
   for (int j = 1; j <= grid_.ny; ++j) {
