@@ -46,6 +46,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(SQLite3 REQUIRED)
 
 # Pipeline: scene -> sim (full solvers) -> reduced -> controller; interfaces is the edge
 # (YAML, files, CLI, DDS) and may include the others, never the other way round.

@@ -7,5 +7,23 @@ add_library(pinblast_output output/writers.cpp output/progress.cpp)
 target_include_directories(pinblast_output PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pinblast_output PUBLIC pinblast_sim)
 
+# Campaigns: designs expanded into runs, run as child processes, stored in SQLite.
+# The code version stored with every campaign and run: the project version and, in a git checkout,
+# the commit at configure time.
+execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE PINBLAST_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+set(PINBLAST_CODE_VERSION "${PROJECT_VERSION}")
+if(PINBLAST_GIT_DESCRIBE)
+  string(APPEND PINBLAST_CODE_VERSION "+${PINBLAST_GIT_DESCRIBE}")
+endif()
+add_library(pinblast_campaign campaign/design.cpp campaign/store.cpp campaign/runner.cpp
+                              campaign/command.cpp)
+target_include_directories(pinblast_campaign PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(pinblast_campaign PRIVATE
+                           PINBLAST_CODE_VERSION="${PINBLAST_CODE_VERSION}")
+target_link_libraries(pinblast_campaign PUBLIC pinblast_scene PRIVATE SQLite::SQLite3 yaml-cpp)
+
 add_executable(pinblast cli/main.cpp)
-target_link_libraries(pinblast PRIVATE pinblast_scene pinblast_output pinblast_sim)
+target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_scene pinblast_output
+                                       pinblast_sim)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "interfaces/campaign/command.hpp"
 #include "interfaces/output/progress.hpp"
 #include "interfaces/output/writers.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
@@ -26,6 +27,7 @@ const char* kUsage = R"(pinblast - transport of granular material by pin-point g
 
 usage:
   pinblast run SCENE [--set KEY=VALUE]... [--out DIR]
+  pinblast campaign DESIGN --db FILE [--jobs N]
   pinblast --help
 
 commands:
@@ -38,10 +40,17 @@ commands:
             fields/      VTK snapshots (*.vtr) and the collection run.pvd for ParaView
           DIR must be absent, empty, or an earlier run's: its files are replaced; a folder
           holding anything else is refused (exit 2) and nothing in it is removed
+  campaign  run every point of a design (YAML: base_scene, model, set, vary, sampling;
+          see README) as its own process, each finished run committed at once to the
+          SQLite database FILE with its parameters, resolved scene and metrics; the same
+          command again resumes a stopped campaign (finished runs are kept, unfinished
+          ones rerun); under mpirun the ranks share the runs and rank 0 writes FILE
 
 options:
   --set KEY=VALUE   override a scene key, validated like the file, e.g. --set grid.nx=400
   --out DIR         output folder (default: out/<scene name>)
+  --db FILE         campaign: the SQLite database (created, or resumed if it exists)
+  --jobs N          campaign: runs at once (default: the core count)
   -h, --help        this text
 
 exit codes: 0 done, 1 I/O error, 2 bad input, 3 numerical failure (the last good state is written)
@@ -200,14 +209,14 @@ int main(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
-  if (cmd == "run") {
+  if (cmd == "run" || cmd == "campaign") {
     for (const auto& a : args) {
       if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
       }
     }
-    return cmd_run(args);
+    return cmd == "run" ? cmd_run(args) : campaign_command(args);
   }
   return usage_error("unknown command '" + cmd + "'");
 }

@@ -32,6 +32,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "interfaces/campaign/design.hpp"
+
 namespace pinblast {
 
 namespace {
@@ -1226,6 +1228,188 @@ std::string emit_scene(const Scene& scene) {
   YAML::Emitter out;
   Writer(out).mapping(copy);
   return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace pinblast
+
+// --- campaign designs --------------------------------------------------------------------------
+//
+// The design's own keys through the same describe()/Reader; the values it gives for scene keys
+// stay text with their position, to be applied as --set overrides and reported where given.
+
+namespace pinblast {
+
+namespace {
+
+// The models a campaign runs (the gas model has no layer to transport).
+constexpr Names<Model> kCampaignModels[] = {{"continuum", Model::continuum},
+                                            {"particles", Model::particles}};
+constexpr Names<Sampling> kSamplings[] = {{"grid", Sampling::grid},
+                                          {"latin_hypercube", Sampling::latin_hypercube}};
+constexpr Range kLevels{2, 1e6};
+constexpr Range kSamples{1, 1e6};
+constexpr Range kSeed{0, 9e18};
+constexpr Range kRunTimeout{0, 1e7, true};
+constexpr std::size_t kMaxPoints = 1'000'000;
+
+// A scalar, or a flat list of scalars (a whole sources.x_m), kept as the text --set would take.
+struct AnyValue {};
+constexpr AnyValue kAnyValue;
+// A scene key path, checked against the scene's schema as --set checks it.
+struct SceneKey {};
+constexpr SceneKey kSceneKey;
+// A mapping of scene key paths to values.
+struct SceneOverrides {};
+constexpr SceneOverrides kSceneOverrides;
+// A file path: any non-empty text.
+struct FilePath {};
+constexpr FilePath kFilePath;
+
+DesignText located(const Tree& t, std::string text) {
+  return {std::move(text), t.pos.line, t.pos.column};
+}
+
+std::string scalar_text(const Tree& t) { return t.quoted ? "\"" + t.text + "\"" : t.text; }
+
+void read(const Tree& t, DesignText& out, AnyValue, const std::string& path) {
+  if (t.kind == Tree::Kind::scalar) {
+    out = located(t, scalar_text(t));
+    return;
+  }
+  const bool flat = t.kind == Tree::Kind::list &&
+                    std::all_of(t.items.begin(), t.items.end(),
+                                [](const Tree& x) { return x.kind == Tree::Kind::scalar; });
+  if (!flat) fail(t.pos, path, "must be a value or a list of values (got " + shown(t) + ")");
+  out = located(t, "[" + joined(t.items, scalar_text) + "]");
+}
+
+void read(const Tree& t, std::vector<DesignText>& out, AnyValue, const std::string& path) {
+  if (t.kind != Tree::Kind::list || t.items.empty())
+    fail(t.pos, path, "must be a non-empty list of values (got " + shown(t) + ")");
+  out.assign(t.items.size(), {});
+  for (std::size_t k = 0; k < out.size(); ++k)
+    read(t.items[k], out[k], kAnyValue, at_item(path, k));
+}
+
+void check_scene_key(const Pos& at, const std::string& text) {
+  if (text == "model")
+    fail(at, text, "the campaign's model is its own key (model: continuum or particles)");
+  const std::vector<Segment> segments = parse_path(text, at);
+  Scene schema;
+  check_path(at, schema, segments, "");
+}
+
+void read(const Tree& t, DesignText& out, SceneKey, const std::string& path) {
+  if (t.kind != Tree::Kind::scalar)
+    fail(t.pos, path, "must be a scene key such as sources.delay_s (got " + shown(t) + ")");
+  check_scene_key(t.pos, t.text);
+  out = located(t, t.text);
+}
+
+void read(const Tree& t, std::vector<std::pair<DesignText, DesignText>>& out, SceneOverrides,
+          const std::string& path) {
+  if (t.kind != Tree::Kind::map)
+    fail(t.pos, path,
+         "must be a mapping of scene keys to values, e.g. grid.nx: 40 (got " + shown(t) + ")");
+  out.clear();
+  for (std::size_t k = 0; k < t.keys.size(); ++k) {
+    const auto& [name, at] = t.keys[k];
+    check_scene_key(at, name);
+    DesignText value;
+    read(t.items[k], value, kAnyValue, at_key(path, name));
+    out.emplace_back(DesignText{name, at.line, at.column}, std::move(value));
+  }
+}
+
+void read(const Tree& t, DesignText& out, FilePath, const std::string& path) {
+  if (t.kind != Tree::Kind::scalar || t.text.empty())
+    fail(t.pos, path, "must be a file path (got " + shown(t) + ")");
+  out = located(t, t.text);
+}
+
+template <class V>
+void describe(V& v, VaryAxis& a, Sampling sampling) {
+  v.field("key", a.key, kSceneKey, Need::required);
+  v.field("values", a.values, kAnyValue);
+  v.field("range", a.range, kCoordinate);
+  v.field("levels", a.levels, kLevels);
+  const bool has_values = !a.values.empty(), has_range = !a.range.empty();
+  v.require("", has_values != has_range, [&] {
+    return std::string(has_values ? "give values or range, not both"
+                                  : "give values: [..] or range: [lo, hi]");
+  });
+  v.require("range", !has_range || (a.range.size() == 2 && a.range[0] < a.range[1]), [&] {
+    return a.range.size() == 2 ? "an empty range: lo must be below hi (got [" +
+                                     number_text(a.range[0]) + ", " + number_text(a.range[1]) + "])"
+                               : std::string("must be [lo, hi]");
+  });
+  const bool grid = sampling == Sampling::grid;
+  v.require("", !grid || !has_range || a.levels > 0, [] {
+    return std::string("a range on a grid needs levels (the points from lo to hi)");
+  });
+  v.require("levels", grid || a.levels == 0, [] {
+    return std::string("a Latin hypercube takes `samples` points of every range; remove levels");
+  });
+  v.require("levels", has_range || a.levels == 0,
+            [] { return std::string("levels go with a range, not with values"); });
+}
+
+template <class V>
+void describe(V& v, CampaignDesign& d) {
+  v.field("base_scene", d.base_scene, kFilePath, Need::required);
+  v.field("model", d.model, kCampaignModels, Need::required);
+  v.field("set", d.set, kSceneOverrides);
+  v.field("sampling", d.sampling, kSamplings);
+  v.section("vary", d.vary, d.sampling);
+  v.unique("vary", d.vary, "key", &VaryAxis::key);
+  v.field("samples", d.samples, kSamples);
+  v.field("seed", d.seed, kSeed);
+  v.field("run_timeout_s", d.run_timeout_s, kRunTimeout);
+
+  const bool lhs = d.sampling == Sampling::latin_hypercube;
+  v.require("samples", !lhs || d.samples > 0,
+            [] { return std::string("a Latin hypercube needs samples (the number of runs)"); });
+  v.require("samples", lhs || d.samples == 0, [] {
+    return std::string("a grid runs every combination; samples go with latin_hypercube");
+  });
+  for (std::size_t k = 0; k < d.vary.size(); ++k)
+    for (const auto& [key, value] : d.set)
+      v.require(at_key(at_item("vary", k), "key"), !(key == d.vary[k].key), [&] {
+        return "is also fixed under set (line " + std::to_string(key.line) + "); give it once";
+      });
+  double points = lhs ? static_cast<double>(d.samples) : 1.0;
+  if (!lhs)
+    for (const VaryAxis& a : d.vary)
+      points *=
+          a.range.empty() ? static_cast<double>(a.values.size()) : static_cast<double>(a.levels);
+  v.require("vary", points <= static_cast<double>(kMaxPoints), [&] {
+    return "the design has " + short_number(points) + " points, more than " +
+           short_number(static_cast<double>(kMaxPoints));
+  });
+}
+
+}  // namespace
+
+CampaignDesign parse_design(const std::string& yaml_text, const std::string& name) {
+  const Tree root = parse_tree(yaml_text, name);
+  CampaignDesign design;
+  read_mapping(root, design, "");
+  design.file = name;
+  return design;
+}
+
+CampaignDesign load_design(const std::string& path) {
+  std::error_code ec;
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (std::filesystem::is_directory(path, ec) || !in)
+    throw SceneError(path, 0, 0, "(file)",
+                     std::string("cannot open file: ") +
+                         (errno != 0 ? std::strerror(errno) : "it is a directory"));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw SceneError(path, 0, 0, "(file)", "cannot read file");
+  return parse_design(text.str(), path);
 }
 
 }  // namespace pinblast

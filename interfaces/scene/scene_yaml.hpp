@@ -40,4 +40,11 @@ Scene parse_scene(const std::string& yaml_text, const std::string& name,
 // distributor, which only the bottom takes, and whose kind is wall).
 std::string emit_scene(const Scene& scene);
 
+// Campaign designs (interfaces/campaign/design.hpp) are read by the same schema machinery: unknown
+// keys with the nearest valid one, file:line:col, and every `vary` and `set` key checked against
+// the scene's keys as --set checks them. Throws SceneError naming the design file.
+struct CampaignDesign;
+CampaignDesign load_design(const std::string& path);
+CampaignDesign parse_design(const std::string& yaml_text, const std::string& name);
+
 }  // namespace pinblast

@@ -1,3 +1,5 @@
 pinblast_tests(unit)
 # The row loops' own test runs them on OpenMP threads.
 target_link_libraries(test_row_shares PRIVATE OpenMP::OpenMP_CXX)
+# The campaign tests read the database they check.
+target_link_libraries(test_campaign PRIVATE pinblast_campaign SQLite::SQLite3)

@@ -1,0 +1,320 @@
+// Campaigns as a user meets them: real designs, the real binary as parent and children, a real
+// SQLite file, and a campaign killed with SIGKILL and started again.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "interfaces/campaign/design.hpp"
+#include "interfaces/campaign/runner.hpp"
+#include "interfaces/scene/scene_yaml.hpp"
+
+namespace fs = std::filesystem;
+using namespace pinblast;
+
+namespace {
+
+using Rows = std::vector<std::vector<std::string>>;
+
+// Every row of `sql` as text (NULL as "NULL"); empty when the file holds no such table.
+Rows query(const fs::path& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  Rows rows;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(h, 5000);
+    sqlite3_exec(
+        h, sql.c_str(),
+        [](void* out, int n, char** values, char**) {
+          auto& r = static_cast<Rows*>(out)->emplace_back();
+          for (int k = 0; k < n; ++k) r.emplace_back(values[k] ? values[k] : "NULL");
+          return 0;
+        },
+        &rows, nullptr);
+  }
+  sqlite3_close(h);
+  return rows;
+}
+
+long count(const fs::path& db, const std::string& where) {
+  const Rows r = query(db, "SELECT count(*) FROM runs WHERE " + where);
+  return r.empty() ? 0 : std::stol(r[0][0]);
+}
+
+// run id -> metric name -> value, leaving out the wall times (they differ from run to run).
+std::map<std::string, std::map<std::string, std::string>> metrics(const fs::path& db) {
+  std::map<std::string, std::map<std::string, std::string>> out;
+  for (const auto& r : query(db,
+                             "SELECT run_id, name, quote(value) FROM metrics "
+                             "WHERE name <> 'summary.wall_s'"))
+    out[r[0]][r[1]] = r[2];
+  return out;
+}
+
+struct Result {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Campaign : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("pinblast_campaign_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  // `pinblast ARGS` with its exit code, stdout and stderr.
+  Result cli(const std::string& args) {
+    const std::string cmd = std::string(PINBLAST_CLI) + " " + args + " > " +
+                            (dir_ / "stdout.txt").string() + " 2> " +
+                            (dir_ / "stderr.txt").string();
+    const int status = std::system(cmd.c_str());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "stdout.txt"),
+            slurp(dir_ / "stderr.txt")};
+  }
+  // The paper-fig2 tray, coarse and short, with the given lines appended (nx = 0: left to them).
+  fs::path design(const std::string& name, const std::string& rest, int nx = 20, int ny = 12,
+                  double end_s = 0.02) {
+    return write(name, "base_scene: " + std::string(PINBLAST_SOURCE_DIR) +
+                           "/scenes/paper-fig2.yaml\nmodel: continuum\nset:\n" +
+                           (nx > 0 ? "  grid.nx: " + std::to_string(nx) + "\n" : "") +
+                           "  grid.ny: " + std::to_string(ny) + "\n  time.end_s: " +
+                           std::to_string(end_s) + "\n  output.probes: []\n" + rest);
+  }
+  fs::path dir_;
+};
+
+const char* kSixPoints = R"(vary:
+  - {key: sources.delay_s, values: [0.005, 0.01, 0.015]}
+  - {key: "sources.x_m[1]", range: [0.55, 0.6], levels: 2}
+)";
+
+}  // namespace
+
+TEST_F(Campaign, every_point_is_one_done_run_holding_the_final_series_row) {
+  const fs::path d = design("d.yaml", kSixPoints), db = dir_ / "c.sqlite";
+  const Result r = cli("campaign " + d.string() + " --db " + db.string() + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(count(db, "status = 'done'"), 6);
+  EXPECT_EQ(query(db, "SELECT count(DISTINCT parameters) FROM runs")[0][0], "6");
+  EXPECT_FALSE(fs::exists(dir_ / "c.sqlite.runs")) << "the runs' folders are removed";
+  // A stored run reruns from its resolved scene to the same final row.
+  const Rows run = query(db, "SELECT run_id, scene_yaml FROM runs WHERE point = 3");
+  ASSERT_EQ(run.size(), 1u);
+  const fs::path scene = write("again.yaml", run[0][1]);
+  ASSERT_EQ(cli("run " + scene.string() + " --out " + (dir_ / "again").string()).code, 0);
+  const auto stored = metrics(db).at(run[0][0]);
+  const auto direct = read_metrics((dir_ / "again").string());
+  int compared = 0;
+  for (const auto& [name, value] : direct) {
+    if (name.rfind("summary.", 0) == 0 || !value) continue;
+    char text[64];
+    std::snprintf(text, sizeof text, "%.17g", *value);
+    ASSERT_TRUE(stored.count(name)) << name;
+    EXPECT_EQ(std::stod(stored.at(name)), *value) << name;
+    ++compared;
+  }
+  std::printf("[campaign] %d series columns equal a direct run's\n", compared);
+  EXPECT_GE(compared, 10);
+  EXPECT_TRUE(stored.count("summary.layer.transported_mass_kg_per_m"));
+}
+
+TEST_F(Campaign, killed_campaign_resumes_without_redoing_or_losing_a_run) {
+  const fs::path d = design("d.yaml", kSixPoints, 40, 25, 0.03);
+  const fs::path whole = dir_ / "whole.sqlite", db = dir_ / "killed.sqlite";
+  ASSERT_EQ(cli("campaign " + d.string() + " --db " + whole.string() + " --jobs 1").code, 0);
+
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    ::execl(PINBLAST_CLI, PINBLAST_CLI, "campaign", d.c_str(), "--db", db.c_str(), "--jobs", "1",
+            nullptr);
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (count(db, "status = 'done'") < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const long done_at_kill = count(db, "status = 'done'");
+  std::printf("[campaign] killed with %ld of 6 runs done, %ld running\n", done_at_kill,
+              count(db, "status = 'running'"));
+  ASSERT_GE(done_at_kill, 2);
+  ASSERT_LT(done_at_kill, 6) << "the campaign ended before it could be killed";
+  const Rows before = query(db,
+                            "SELECT run_id, wall_s, finished_utc FROM runs "
+                            "WHERE status = 'done' ORDER BY run_id");
+
+  const Result r = cli("campaign " + d.string() + " --db " + db.string() + " --jobs 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("6 runs, " + std::to_string(6 - done_at_kill) + " to run"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(count(db, "status = 'done'"), 6);
+  EXPECT_EQ(query(db, "SELECT count(*), count(DISTINCT run_id) FROM runs"), (Rows{{"6", "6"}}));
+  // Runs finished before the kill are kept as they were, not redone.
+  for (const auto& row : before)
+    EXPECT_EQ(
+        query(db, "SELECT run_id, wall_s, finished_utc FROM runs WHERE run_id = '" + row[0] + "'"),
+        Rows{row});
+  EXPECT_EQ(metrics(db), metrics(whole));
+  EXPECT_EQ(query(db, "SELECT run_id, parameters, scene_yaml, status FROM runs ORDER BY point"),
+            query(whole, "SELECT run_id, parameters, scene_yaml, status FROM runs ORDER BY point"));
+}
+
+TEST_F(Campaign, failed_and_timed_out_runs_are_recorded_and_the_others_finish) {
+  const fs::path d = design("d.yaml", R"(run_timeout_s: 0.3
+vary:
+  - {key: time.courant, values: [0.4, 2.0]}
+  - {key: grid.nx, values: [20, 2000]}
+)",
+                            0);
+  const fs::path db = dir_ / "c.sqlite";
+  const Result r = cli("campaign " + d.string() + " --db " + db.string() + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Rows rows =
+      query(db, "SELECT parameters, status, exit_code, error FROM runs ORDER BY point");
+  for (const auto& row : rows)
+    std::printf("[campaign] %s\n", (row[0] + " " + row[1] + " " + row[2] + " " + row[3]).c_str());
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0][1], "done");
+  EXPECT_EQ(rows[1][1], "failed");  // 2000 cells across: past the timeout
+  EXPECT_NE(rows[1][3].find("timed out"), std::string::npos);
+  EXPECT_EQ(rows[2][1], "failed");  // courant 2: a numerical failure, exit 3
+  EXPECT_EQ(rows[2][2], "3");
+  EXPECT_NE(rows[2][3].find("numerical failure at t = "), std::string::npos);
+  EXPECT_NE(r.err.find("failed: pinblast: numerical failure"), std::string::npos) << r.err;
+}
+
+// A bad design: exit 2, one line naming the design file, line and key, and no database.
+TEST_F(Campaign, bad_design_is_refused_at_its_line_before_anything_is_written) {
+  struct Case {
+    const char* rest;
+    const char* where;  // "d.yaml:LINE:" and the key
+    const char* says;
+  };
+  const Case cases[] = {
+      {"vary_:\n  - {key: sources.delay_s, values: [0.01]}\n",
+       "d.yaml:8:1: vary_:", "did you mean 'vary'"},
+      {"vary:\n  - {key: sources.delay_z, values: [0.01]}\n",
+       "d.yaml:9:11: sources.delay_z:", "did you mean 'delay_s'"},
+      {"vary:\n  - {key: sources.delay_s, range: [0.03, 0.01], levels: 3}\n",
+       "d.yaml:9:35: vary[0].range:", "an empty range"},
+      {"vary:\n  - {key: sources.delay_s, values: []}\n",
+       "d.yaml:9:36: vary[0].values:", "non-empty list"},
+      {"vary:\n  - {key: layer.height_m, values: [0.1, 0.6]}\n",
+       "d.yaml:9:41: layer.height_m:", "domain.height_m"},
+      {"vary:\n  - {key: sources.pressure_pa, values: [-5]}\n",
+       "d.yaml:9:41: sources.pressure_pa:", "(got -5)"},
+      {"sampling: latin_hypercube\nvary:\n  - {key: sources.delay_s, range: [0.01, 0.03]}\n",
+       "d.yaml:1:1: samples:", "needs samples"},
+      {"vary:\n  - {key: model, values: [particles]}\n", "d.yaml:9:11: model:", "its own key"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.rest);
+    const fs::path d = design("d.yaml", c.rest), db = dir_ / "c.sqlite";
+    const Result r = cli("campaign " + d.string() + " --db " + db.string());
+    EXPECT_EQ(r.code, 2);
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_NE(r.err.find(c.where), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(db));
+    EXPECT_FALSE(fs::exists(dir_ / "c.sqlite.runs"));
+  }
+}
+
+TEST_F(Campaign, database_of_another_schema_or_design_is_refused_and_left_as_it_was) {
+  const fs::path d = design("d.yaml", kSixPoints), db = dir_ / "c.sqlite";
+  ASSERT_EQ(cli("campaign " + d.string() + " --db " + db.string()).code, 0);
+  const fs::path other =
+      design("other.yaml", "vary:\n  - {key: sources.energy_j, values: [30, 50]}\n");
+  const std::string bytes = slurp(db);
+  Result r = cli("campaign " + other.string() + " --db " + db.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("holds another campaign"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(db), bytes);
+
+  const fs::path junk = write("junk.sqlite", "not a database\n");
+  r = cli("campaign " + d.string() + " --db " + junk.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("not a campaign database"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(junk), "not a database\n");
+
+  ASSERT_EQ(std::system(("sqlite3 " + db.string() + " 'PRAGMA user_version = 99'").c_str()), 0);
+  r = cli("campaign " + d.string() + " --db " + db.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("schema version 99"), std::string::npos) << r.err;
+}
+
+TEST_F(Campaign, latin_hypercube_puts_one_point_in_every_stratum_and_follows_its_seed) {
+  const auto points = [&](int seed) {
+    const fs::path d = design(
+        "lhs.yaml", "sampling: latin_hypercube\nsamples: 8\nseed: " + std::to_string(seed) + R"(
+vary:
+  - {key: sources.delay_s, range: [0.01, 0.05]}
+  - {key: sources.pressure_pa, range: [2.0e5, 8.0e5]}
+)");
+    return resolve_points(load_design(d.string()));
+  };
+  const auto a = points(7), b = points(7), c = points(8);
+  ASSERT_EQ(a.size(), 8u);
+  std::set<int> delay_strata, pressure_strata;
+  for (const auto& p : a) {
+    delay_strata.insert(static_cast<int>((p.scene.sources.delay_s - 0.01) / 0.04 * 8));
+    pressure_strata.insert(static_cast<int>((p.scene.sources.pressure_pa - 2e5) / 6e5 * 8));
+  }
+  EXPECT_EQ(delay_strata.size(), 8u);
+  EXPECT_EQ(pressure_strata.size(), 8u);
+  EXPECT_EQ(campaign_hash(a), campaign_hash(b));
+  EXPECT_NE(campaign_hash(a), campaign_hash(c));
+}
+
+TEST(CampaignProgress, shows_runs_finished_and_the_time_left_on_a_terminal) {
+  using Clock = CampaignProgress::Clock;
+  Clock::time_point now{};
+  std::FILE* f = std::tmpfile();
+  {
+    CampaignProgress p(
+        4, 0, f, [&] { return now; }, true);
+    now += std::chrono::seconds(10);
+    p.on_finished(true);
+  }
+  std::rewind(f);
+  char buf[256] = {};
+  std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  const std::string text = buf;
+  std::printf("[campaign] progress line: %s\n", text.substr(1, text.find("  ETA") + 9).c_str());
+  EXPECT_NE(text.find("runs 1/4"), std::string::npos) << text;
+  EXPECT_NE(text.find("ETA 30 s"), std::string::npos) << text;
+}
