@@ -18,11 +18,17 @@ if(PINBLAST_GIT_DESCRIBE)
   string(APPEND PINBLAST_CODE_VERSION "+${PINBLAST_GIT_DESCRIBE}")
 endif()
 add_library(pinblast_campaign campaign/design.cpp campaign/store.cpp campaign/runner.cpp
-                              campaign/command.cpp)
+                              campaign/mpi.cpp campaign/command.cpp)
 target_include_directories(pinblast_campaign PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pinblast_campaign PRIVATE
                            PINBLAST_CODE_VERSION="${PINBLAST_CODE_VERSION}")
 target_link_libraries(pinblast_campaign PUBLIC pinblast_scene PRIVATE SQLite::SQLite3 yaml-cpp)
+if(PINBLAST_MPI)
+  # The C API only: Open MPI's header would otherwise pull in its deprecated C++ bindings.
+  target_compile_definitions(pinblast_campaign PRIVATE PINBLAST_HAS_MPI OMPI_SKIP_MPICXX
+                                                       MPICH_SKIP_MPICXX)
+  target_link_libraries(pinblast_campaign PRIVATE MPI::MPI_C)
+endif()
 
 add_executable(pinblast cli/main.cpp)
 target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_scene pinblast_output

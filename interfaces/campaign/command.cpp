@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "interfaces/campaign/design.hpp"
+#include "interfaces/campaign/mpi.hpp"
 #include "interfaces/campaign/runner.hpp"
 #include "interfaces/campaign/store.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
@@ -75,7 +76,6 @@ int parse_options(const std::vector<std::string>& args, Options& o) {
   }
   if (o.design.empty()) return usage_error("campaign needs a DESIGN file");
   if (o.db.empty()) return usage_error("campaign needs --db FILE.sqlite");
-  if (o.jobs == 0) o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   return 0;
 }
 
@@ -120,12 +120,9 @@ std::string self_exe() {
   return ec ? "/proc/self/exe" : p.string();
 }
 
-}  // namespace
-
-int campaign_command(const std::vector<std::string>& args) {
-  Options o;
-  if (const int rc = parse_options(args, o)) return rc;
-
+// Rank 0 (or the only process): validates, opens the database, runs or hands out the runs and
+// records them. `dispatched` tells whether the workers, if any, have been released.
+int coordinate(const Options& o, const MpiSession& mpi, bool& dispatched) {
   CampaignDesign design;
   std::vector<CampaignPoint> points;
   try {
@@ -154,34 +151,41 @@ int campaign_command(const std::vector<std::string>& args) {
     for (const CampaignPoint& p : points) by_id[p.run_id] = &p;
     const std::vector<std::string> todo = store.pending();
     const long total = static_cast<long>(points.size());
-    std::printf("pinblast: campaign %s: %ld runs, %zu to run on %d jobs (database %s)\n",
-                o.design.c_str(), total, todo.size(), o.jobs, o.db.c_str());
+    if (mpi.size() > 1)
+      std::printf(
+          "pinblast: campaign %s: %ld runs, %zu to run on %d ranks of %d jobs (database %s)\n",
+          o.design.c_str(), total, todo.size(), mpi.size() - 1, o.jobs, o.db.c_str());
+    else
+      std::printf("pinblast: campaign %s: %ld runs, %zu to run on %d jobs (database %s)\n",
+                  o.design.c_str(), total, todo.size(), o.jobs, o.db.c_str());
     std::fflush(stdout);
 
     CampaignProgress progress(total, total - static_cast<long>(todo.size()), stderr);
     std::size_t next = 0;
-    PoolOptions pool{self_exe(), work.path(), o.jobs, design.run_timeout_s};
     const auto t0 = std::chrono::steady_clock::now();
-    run_pool(
-        pool,
-        [&]() -> std::optional<RunTask> {
-          if (next >= todo.size()) return std::nullopt;
-          const std::string& id = todo[next++];
-          return RunTask{id, by_id.at(id)->scene_yaml};
-        },
-        [&](const std::string& id) { store.mark_running(id); },
-        [&](const RunResult& r) {
-          store.finish(r);
-          progress.on_finished(r.done);
-          if (!r.done) {
-            progress.finish();
-            std::string params;
-            for (const auto& [k, v] : by_id.at(r.run_id)->parameters)
-              params += (params.empty() ? "" : ", ") + k + "=" + v;
-            std::fprintf(stderr, "pinblast: run %s (%s) failed: %s\n", r.run_id.c_str(),
-                         params.c_str(), r.error.c_str());
-          }
-        });
+    const auto take = [&]() -> std::optional<RunTask> {
+      if (next >= todo.size()) return std::nullopt;
+      const std::string& id = todo[next++];
+      return RunTask{id, by_id.at(id)->scene_yaml, design.run_timeout_s};
+    };
+    const auto started = [&](const std::string& id) { store.mark_running(id); };
+    const auto finished = [&](const RunResult& r) {
+      store.finish(r);
+      progress.on_finished(r.done);
+      if (!r.done) {
+        progress.finish();
+        std::string params;
+        for (const auto& [k, v] : by_id.at(r.run_id)->parameters)
+          params += (params.empty() ? "" : ", ") + k + "=" + v;
+        std::fprintf(stderr, "pinblast: run %s (%s) failed: %s\n", r.run_id.c_str(), params.c_str(),
+                     r.error.c_str());
+      }
+    };
+    dispatched = true;
+    if (mpi.size() > 1)
+      mpi_coordinate(mpi, take, started, finished);
+    else
+      run_pool({self_exe(), work.path(), o.jobs}, take, started, finished);
     progress.finish();
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -196,6 +200,40 @@ int campaign_command(const std::vector<std::string>& args) {
     return kExitIo;
   }
   return 0;
+}
+
+}  // namespace
+
+int campaign_command(const std::vector<std::string>& args) {
+  Options o;
+  if (const int rc = parse_options(args, o)) return rc;
+  const MpiSession mpi;
+  if (mpi.launched_without_mpi()) {
+    std::cerr << "pinblast: started by mpirun, but this pinblast is built without MPI "
+                 "(PINBLAST_MPI=OFF): run it without mpirun\n";
+    return kExitBadInput;
+  }
+  // Under MPI a rank is a core's worth of work: one run at a time unless --jobs says otherwise.
+  if (o.jobs == 0)
+    o.jobs =
+        mpi.size() > 1 ? 1 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (mpi.rank() > 0) {
+    // A worker may be on another machine: its runs' folders are its own.
+    const fs::path work =
+        fs::temp_directory_path() / ("pinblast-campaign-" + std::to_string(::getpid()));
+    std::error_code ec;
+    fs::create_directories(work, ec);
+    mpi_work(mpi, {self_exe(), work.string(), o.jobs});
+    fs::remove_all(work, ec);
+    return 0;
+  }
+  bool dispatched = false;
+  const int rc = coordinate(o, mpi, dispatched);
+  if (!dispatched && mpi.size() > 1)
+    mpi_coordinate(
+        mpi, [] { return std::optional<RunTask>(); }, [](const std::string&) {},
+        [](const RunResult&) {});
+  return rc;
 }
 
 }  // namespace pinblast

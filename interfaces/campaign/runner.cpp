@@ -152,8 +152,6 @@ void run_pool(const PoolOptions& options, const std::function<std::optional<RunT
               const std::function<void(const RunResult&)>& finished) {
   std::vector<Child> running;
   bool exhausted = false;
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(options.run_timeout_s));
   while (true) {
     while (!exhausted && static_cast<int>(running.size()) < std::max(1, options.jobs)) {
       std::optional<RunTask> task = next();
@@ -169,7 +167,8 @@ void run_pool(const PoolOptions& options, const std::function<std::optional<RunT
       c.task = std::move(*task);
       started(c.task.run_id);
       c.started = Clock::now();
-      c.deadline = c.started + timeout;
+      c.deadline = c.started + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(c.task.timeout_s));
       c.pid = spawn(options.exe, c.dir);
       if (c.pid < 0) {
         RunResult r;
@@ -197,7 +196,7 @@ void run_pool(const PoolOptions& options, const std::function<std::optional<RunT
         ++k;
         continue;
       }
-      finished(result_of(c, status, timed_out, options.run_timeout_s));
+      finished(result_of(c, status, timed_out, c.task.timeout_s));
       std::error_code ec;
       fs::remove_all(c.dir, ec);
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));

@@ -15,13 +15,13 @@ namespace pinblast {
 struct RunTask {
   std::string run_id;
   std::string scene_yaml;
+  double timeout_s = 3600;  // wall time after which the run is killed and recorded failed
 };
 
 struct PoolOptions {
   std::string exe;       // the pinblast binary
   std::string work_dir;  // a folder per running run, removed once its result is taken
   int jobs = 1;
-  double run_timeout_s = 3600;
 };
 
 // Takes tasks from `next` (nullopt: none left) while fewer than `jobs` run, calls `started` as each

@@ -3,3 +3,6 @@ pinblast_tests(unit)
 target_link_libraries(test_row_shares PRIVATE OpenMP::OpenMP_CXX)
 # The campaign tests read the database they check.
 target_link_libraries(test_campaign PRIVATE pinblast_campaign SQLite::SQLite3)
+if(PINBLAST_MPI)
+  target_compile_definitions(test_campaign PRIVATE PINBLAST_MPIRUN="${MPIEXEC_EXECUTABLE}")
+endif()

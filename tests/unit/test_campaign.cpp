@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "interfaces/campaign/design.hpp"
+#include "interfaces/campaign/mpi.hpp"
 #include "interfaces/campaign/runner.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
 
@@ -317,4 +318,63 @@ TEST(CampaignProgress, shows_runs_finished_and_the_time_left_on_a_terminal) {
   std::printf("[campaign] progress line: %s\n", text.substr(1, text.find("  ETA") + 9).c_str());
   EXPECT_NE(text.find("runs 1/4"), std::string::npos) << text;
   EXPECT_NE(text.find("ETA 30 s"), std::string::npos) << text;
+}
+
+TEST(CampaignMessages, a_result_crosses_as_text_unchanged) {
+  RunResult r;
+  r.run_id = "0123456789abcdef";
+  r.exit_code = 3;
+  r.wall_s = 0.1234567890123456789;
+  r.error = "pinblast: numerical failure at t = 1e-05 s";
+  r.metrics = {{"t_s", 0.02},
+               {"transport_rate_kg_per_s_per_m", std::nullopt},
+               {"summary.layer.lost_kg", 1.0 / 3.0}};
+  const RunResult back = decode_result(encode(r));
+  EXPECT_EQ(back.run_id, r.run_id);
+  EXPECT_EQ(back.done, r.done);
+  EXPECT_EQ(back.exit_code, r.exit_code);
+  EXPECT_EQ(back.wall_s, r.wall_s);
+  EXPECT_EQ(back.error, r.error);
+  EXPECT_EQ(back.metrics, r.metrics);
+}
+
+#ifdef PINBLAST_MPIRUN
+// Rank 0 writes what the other ranks ran: the same database as one process writes.
+TEST_F(Campaign, mpirun_ranks_fill_the_same_database_as_one_process) {
+  const fs::path d = design("d.yaml", kSixPoints), one = dir_ / "one.sqlite";
+  ASSERT_EQ(cli("campaign " + d.string() + " --db " + one.string() + " --jobs 2").code, 0);
+  const char* runs =
+      "SELECT run_id, point, parameters, scene_yaml, model, nx, ny, status, error, "
+      "exit_code FROM runs ORDER BY point";
+  for (const int ranks : {2, 3}) {
+    const fs::path db = dir_ / ("ranks" + std::to_string(ranks) + ".sqlite");
+    const std::string cmd = std::string(PINBLAST_MPIRUN) +
+                            " --allow-run-as-root --oversubscribe -n " + std::to_string(ranks) +
+                            " " + PINBLAST_CLI + " campaign " + d.string() + " --db " +
+                            db.string() + " > " + (dir_ / "mpi.txt").string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / "mpi.txt");
+    EXPECT_NE(slurp(dir_ / "mpi.txt").find("on " + std::to_string(ranks - 1) + " ranks"),
+              std::string::npos);
+    EXPECT_EQ(query(db, runs), query(one, runs));
+    EXPECT_EQ(metrics(db), metrics(one));
+    EXPECT_EQ(query(db, "SELECT design_hash FROM campaign"),
+              query(one, "SELECT design_hash FROM campaign"));
+    std::printf("[campaign] %d ranks: %zu runs, %zu with metrics, equal to one process's\n", ranks,
+                query(db, runs).size(), metrics(db).size());
+  }
+}
+#endif
+
+TEST(CampaignFiles, every_shipped_design_loads_and_resolves) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(PINBLAST_SOURCE_DIR) / "scenes/campaigns")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    std::vector<CampaignPoint> points;
+    ASSERT_NO_THROW(points = resolve_points(load_design(e.path().string())));
+    std::printf("[campaign] %s: %zu runs\n", e.path().filename().c_str(), points.size());
+    EXPECT_GT(points.size(), 1u);
+    ++n;
+  }
+  EXPECT_GE(n, 1);
 }
