@@ -117,6 +117,8 @@ RunResult result_of(const Child& c, int status, bool timed_out, double timeout_s
     r.done = r.exit_code == 0;
     if (!r.done) {
       r.error = reason(c.dir / "stderr.txt");
+      // The run's folder is gone once its result is taken: do not point at it.
+      if (const auto at = r.error.find(" written to "); at != std::string::npos) r.error.erase(at);
       if (r.error.empty()) r.error = "exit code " + std::to_string(r.exit_code);
     }
   }

@@ -2,9 +2,10 @@
 
 #include <sqlite3.h>
 
+#include <array>
 #include <charconv>
+#include <cmath>
 #include <ctime>
-#include <filesystem>
 
 namespace pinblast {
 
@@ -95,6 +96,13 @@ std::optional<double> number(const std::string& s) {
   return x;
 }
 
+// The shortest text that reads back to x: valid JSON, unlike a value as given (".5").
+std::string shortest(double x) {
+  std::array<char, 32> buf{};
+  const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), x);
+  return std::string(buf.data(), r.ptr);
+}
+
 std::string json_string(const std::string& s) {
   std::string out = "\"";
   for (const char c : s) {
@@ -109,7 +117,8 @@ std::string parameters_json(const CampaignPoint& p) {
   std::string out = "{";
   for (const auto& [key, value] : p.parameters) {
     if (out.size() > 1) out += ", ";
-    out += json_string(key) + ": " + (number(value) ? value : json_string(value));
+    const std::optional<double> x = number(value);
+    out += json_string(key) + ": " + (x && std::isfinite(*x) ? shortest(*x) : json_string(value));
   }
   return out + "}";
 }
@@ -119,9 +128,6 @@ std::string parameters_json(const CampaignPoint& p) {
 CampaignStore::CampaignStore(const std::string& path, const CampaignInfo& info,
                              const std::vector<CampaignPoint>& points)
     : path_(path) {
-  std::error_code ec;
-  const bool fresh =
-      !std::filesystem::exists(path, ec) || std::filesystem::file_size(path, ec) == 0;
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
       SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
@@ -130,7 +136,15 @@ CampaignStore::CampaignStore(const std::string& path, const CampaignInfo& info,
   }
   sqlite3_busy_timeout(db_, 10000);
   try {
-    if (fresh) {
+    // A file without tables is new, whatever its size: the first commit may still be in the WAL.
+    long long tables = 0;
+    try {
+      Statement t(db_, "SELECT count(*) FROM sqlite_master");
+      if (t.step()) tables = t.integer(0);
+    } catch (const std::runtime_error& e) {
+      throw StoreRefused(path_ + ": not a campaign database (" + e.what() + ")");
+    }
+    if (tables == 0) {
       exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=FULL;");
       create(info, points);
     } else {
@@ -193,11 +207,9 @@ void CampaignStore::create(const CampaignInfo& info, const std::vector<CampaignP
 
 void CampaignStore::check(const CampaignInfo& info) {
   long long version = -1;
-  try {
+  {
     Statement v(db_, "PRAGMA user_version");
     if (v.step()) version = v.integer(0);
-  } catch (const std::runtime_error& e) {
-    throw StoreRefused(path_ + ": not a campaign database (" + e.what() + ")");
   }
   if (version != kStoreSchemaVersion)
     throw StoreRefused(path_ + ": the database has schema version " + std::to_string(version) +

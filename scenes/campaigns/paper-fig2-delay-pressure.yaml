@@ -1,7 +1,7 @@
 # The seed's Fig. 2 tray over the delay between the two pulses and their charge pressure: a full
 # grid of 6 x 4 = 24 continuum runs on the scene's 80 x 50 cells, to the first 0.1 s.
 #   pinblast campaign scenes/campaigns/paper-fig2-delay-pressure.yaml --db fig2.sqlite
-# About 3 minutes on 2 cores; rerun the same command to resume after a stop.
+# About 2.5 minutes on 2 cores; rerun the same command to resume after a stop.
 base_scene: ../paper-fig2.yaml
 model: continuum
 set:
