@@ -138,8 +138,6 @@ TEST_F(Campaign, every_point_is_one_done_run_holding_the_final_series_row) {
   int compared = 0;
   for (const auto& [name, value] : direct) {
     if (name.rfind("summary.", 0) == 0 || !value) continue;
-    char text[64];
-    std::snprintf(text, sizeof text, "%.17g", *value);
     ASSERT_TRUE(stored.count(name)) << name;
     EXPECT_EQ(std::stod(stored.at(name)), *value) << name;
     ++compared;
@@ -154,27 +152,41 @@ TEST_F(Campaign, killed_campaign_resumes_without_redoing_or_losing_a_run) {
   const fs::path whole = dir_ / "whole.sqlite", db = dir_ / "killed.sqlite";
   ASSERT_EQ(cli("campaign " + d.string() + " --db " + whole.string() + " --jobs 1").code, 0);
 
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    ::execl(PINBLAST_CLI, PINBLAST_CLI, "campaign", d.c_str(), "--db", db.c_str(), "--jobs", "1",
-            nullptr);
-    ::_exit(127);
+  // Killed twice with SIGKILL: as the second run is committed, and again inside the run after
+  // the fourth, which is left `running` and must be rerun.
+  long done_at_kill = 0;
+  Rows before;
+  for (const long kill_at : {2L, 4L}) {
+    std::fflush(stdout);  // else the child would write the buffered lines a second time
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      std::freopen("/dev/null", "w", stdout);
+      ::execl(PINBLAST_CLI, PINBLAST_CLI, "campaign", d.c_str(), "--db", db.c_str(), "--jobs", "1",
+              nullptr);
+      ::_exit(127);
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (count(db, "status = 'done'") < kill_at && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    // The second time, a while into the next run (a run here takes some 100 ms or more).
+    if (kill_at == 4) std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    done_at_kill = count(db, "status = 'done'");
+    std::printf("[campaign] killed with %ld of 6 runs done, %ld running\n", done_at_kill,
+                count(db, "status = 'running'"));
+    ASSERT_GE(done_at_kill, kill_at);
+    ASSERT_LT(done_at_kill, 6) << "the campaign ended before it could be killed";
+    // Runs finished before a kill are kept as they were.
+    for (const auto& row : before)
+      EXPECT_EQ(query(db, "SELECT run_id, wall_s, finished_utc FROM runs WHERE run_id = '" +
+                              row[0] + "'"),
+                Rows{row});
+    before = query(db,
+                   "SELECT run_id, wall_s, finished_utc FROM runs "
+                   "WHERE status = 'done' ORDER BY run_id");
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (count(db, "status = 'done'") < 2 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  const long done_at_kill = count(db, "status = 'done'");
-  std::printf("[campaign] killed with %ld of 6 runs done, %ld running\n", done_at_kill,
-              count(db, "status = 'running'"));
-  ASSERT_GE(done_at_kill, 2);
-  ASSERT_LT(done_at_kill, 6) << "the campaign ended before it could be killed";
-  const Rows before = query(db,
-                            "SELECT run_id, wall_s, finished_utc FROM runs "
-                            "WHERE status = 'done' ORDER BY run_id");
 
   const Result r = cli("campaign " + d.string() + " --db " + db.string() + " --jobs 1");
   ASSERT_EQ(r.code, 0) << r.err;
