@@ -127,7 +127,7 @@ std::string parameters_json(const CampaignPoint& p) {
 
 CampaignStore::CampaignStore(const std::string& path, const CampaignInfo& info,
                              const std::vector<CampaignPoint>& points)
-    : path_(path) {
+    : path_(path), code_version_(info.code_version) {
   if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
       SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
@@ -247,13 +247,14 @@ void CampaignStore::finish(const RunResult& result) {
   try {
     Statement r(db_,
                 "UPDATE runs SET status = ?, error = ?, exit_code = ?, wall_s = ?, "
-                "finished_utc = ? WHERE run_id = ?");
+                "finished_utc = ?, code_version = ? WHERE run_id = ?");
     r.bind(1, std::string(result.done ? "done" : "failed"))
         .bind(2, result.error)
         .bind(3, static_cast<long long>(result.exit_code))
         .bind(4, std::optional<double>(result.wall_s))
         .bind(5, utc_now())
-        .bind(6, result.run_id)
+        .bind(6, code_version_)
+        .bind(7, result.run_id)
         .run();
     Statement d(db_, "DELETE FROM metrics WHERE run_id = ?");
     d.bind(1, result.run_id).run();

@@ -72,6 +72,8 @@ class CampaignStore {
   void check(const CampaignInfo& info);
 
   std::string path_;
+  std::string
+      code_version_;  // of this process: a resumed campaign's runs name the code that ran them
   sqlite3* db_ = nullptr;
 };
 
