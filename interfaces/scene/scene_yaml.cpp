@@ -290,6 +290,7 @@ constexpr Range kThermalExpansion{0, 1e-3};
 constexpr Range kChargePressure{0, 1e9, true};
 constexpr Range kGravity{0, 100};
 constexpr Range kFrictionAngle{0, 60};
+constexpr Range kFrictionalExponent{0, 20};
 
 struct Flag {};
 constexpr Flag kFlag;
@@ -323,6 +324,8 @@ constexpr Names<FaceInterpolation> kFaceInterpolations[] = {{"donor", FaceInterp
 constexpr Names<FiringOrder> kFiringOrders[] = {{"forward", FiringOrder::forward},
                                                 {"reverse", FiringOrder::reverse}};
 constexpr Names<DragLaw> kDragLaws[] = {{"seed", DragLaw::seed}, {"ergun", DragLaw::ergun}};
+constexpr Names<Friction> kFrictions[] = {{"none", Friction::none},
+                                          {"mohr_coulomb", Friction::mohr_coulomb}};
 
 enum class Need { optional, required };
 
@@ -447,6 +450,16 @@ void describe(V& v, LayerSpec& l) {
   v.field("temperature_k", l.temperature_k, kPositive);
   v.field("friction_angle_deg", l.friction_angle_deg, kFrictionAngle);
   v.field("restitution", l.restitution, kUnit);
+
+  v.field("frictional_packing_min", l.frictional_packing_min, kOpenUnit);
+  v.field("frictional_pressure_pa", l.frictional_pressure_pa, kNonNegative);
+  v.field("frictional_exponent_n", l.frictional_exponent_n, kFrictionalExponent);
+  v.field("frictional_exponent_p", l.frictional_exponent_p, kFrictionalExponent);
+  v.field("wall_friction_angle_deg", l.wall_friction_angle_deg, kFrictionAngle);
+  v.require("frictional_packing_min", l.frictional_packing_min < 1.0 - l.porosity, [&] {
+    return "must lie below the poured packing 1 - porosity = " + number_text(1.0 - l.porosity) +
+           " (got " + number_text(l.frictional_packing_min) + ")";
+  });
 }
 
 template <class V>
@@ -468,6 +481,9 @@ void describe(V& v, PhysicsSpec& p) {
   v.field("drag", p.drag, kDragLaws);
   v.field("gravity_m_s2", p.gravity_m_s2, kGravity);
   v.field("added_mass_coefficient", p.added_mass_coefficient, kUnit);
+
+  v.field("friction", p.friction, kFrictions);
+  v.field("wall_friction", p.wall_friction, kFlag);
 }
 
 template <class V>

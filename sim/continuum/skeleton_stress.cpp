@@ -26,10 +26,31 @@ void for_skeleton_face_rows(const Grid& g, const unsigned char* grains, int thre
   });
 }
 
-template <bool Deviatoric>
+// The compact strains across the face between k and n of the displacement-like pair (qx, qy):
+// e_xx - e_yy and gamma_xy.
+inline void face_strain(const double* qx, const double* qy, double idx, double idy, int sy, int k,
+                        int n, bool xface, double& dxy_diff, double& gxy) {
+  double exx, eyy;
+  if (xface) {
+    exx = (qx[n] - qx[k]) * idx;
+    eyy = 0.25 * ((qy[k + sy] - qy[k - sy]) + (qy[n + sy] - qy[n - sy])) * idy;
+    gxy = (qy[n] - qy[k]) * idx +
+          0.25 * ((qx[k + sy] - qx[k - sy]) + (qx[n + sy] - qx[n - sy])) * idy;
+  } else {
+    eyy = (qy[n] - qy[k]) * idy;
+    exx = 0.25 * ((qx[k + 1] - qx[k - 1]) + (qx[n + 1] - qx[n - 1])) * idx;
+    gxy = (qx[n] - qx[k]) * idy + 0.25 * ((qy[k + 1] - qy[k - 1]) + (qy[n + 1] - qy[n - 1])) * idx;
+  }
+  dxy_diff = exx - eyy;
+}
+
+// Deviatoric: whether the deviatoric part is formed. Frictional: physics.friction mohr_coulomb,
+// the mean stress at least the Johnson-Jackson pressure and the deviator the stored plastic one
+// (fr), instead of the seed's elastic stress on h2 with its cap.
+template <bool Deviatoric, bool Frictional>
 void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s, const Field& p,
-                           double p_ref, TwoFluidWork& w, const unsigned char* grains,
-                           int threads) {
+                           double p_ref, TwoFluidWork& w, const unsigned char* grains, int threads,
+                           const FrictionStep* fr) {
   const int sy = g.nx + 2;
   const double *a2 = w.a2s.data(), *hx = s.hx.data(), *hy = s.hy.data(), *T2 = s.T.data();
   const double* P = p.data();
@@ -37,6 +58,14 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
   const double kvol = m.lambda_f + m.mu_f;  // plane-strain bulk modulus
   const double mu = m.mu_f, th = m.theta_f, thermal = m.theta_f * m.bulk_f * m.beta_T;
   const double a_ref = m.alpha_ref, friction = m.sin_friction;
+  const FrictionalPressure fp = Frictional ? fr->pressure : FrictionalPressure{};
+  // The seed's mean stress (1.24) at packing a and the face's gas pressure and temperature
+  // differences, with the frictional pressure as its floor of compression.
+  auto mean_stress = [&](double a, double a_eff, double dp, double dT) {
+    const double hooke = a * std::min(0.0, kvol * (a_ref / a_eff - 1.0) + th * dp - thermal * dT);
+    if constexpr (Frictional) return std::min(hooke, -frictional_pressure(fp, a));
+    return hooke;
+  };
   // Beyond the densest packing of equal spheres the grains themselves would have to deform: each
   // cell then resists its own compaction, so a one-cell spike of packing (which face averages
   // do not see) is pushed apart.
@@ -49,40 +78,58 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
       // The same mean stress from the cell's own packing: the compact differences of the
       // solid's face velocity correction (solid_face_velocities) read it.
       const double a = std::max(a2[k], kNoGrains);
-      s2[k] = a2[k] * std::min(0.0, kvol * (a_ref / a - 1.0) + th * (P[k] - p_ref) -
-                                        thermal * (T2[k] - m.T0)) +
-              rep[k];
+      s2[k] = mean_stress(a2[k], a, P[k] - p_ref, T2[k] - m.T0) + rep[k];
     }
   });
+  // The stored plastic deviator and the increment's field (Frictional only).
+  double *pdx = nullptr, *psx = nullptr, *pdy = nullptr, *psy = nullptr;
+  const double *qx = hx, *qy = hy;
+  double q_scale = 1.0;
+  bool commit = false;
+  if constexpr (Deviatoric && Frictional) {
+    pdx = fr->stress->dev_x.data();
+    psx = fr->stress->shear_x.data();
+    pdy = fr->stress->dev_y.data();
+    psy = fr->stress->shear_y.data();
+    qx = fr->qx->data();
+    qy = fr->qy->data();
+    q_scale = fr->scale;
+    commit = fr->commit;
+  }
   // Stress at the face between k and n, branch-free so that a row of faces runs on vectors.
   auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy) {
     const double a2f = 0.5 * (a2[k] + a2[n]);
     const bool none = a2f <= 0.0;
     const double pf = 0.5 * (P[k] + P[n]) - p_ref;
     const double dT = 0.5 * (T2[k] + T2[n]) - m.T0;
-    const double mean = a2f * std::min(0.0, kvol * (a_ref / a2f - 1.0) + th * pf - thermal * dT) +
-                        0.5 * (rep[k] + rep[n]);
+    const double mean = mean_stress(a2f, a2f, pf, dT) + 0.5 * (rep[k] + rep[n]);
     double dxx = 0.0, dxy = 0.0;
     if constexpr (Deviatoric) {
-      double exx, eyy, gxy;
-      if (xface) {
-        exx = (hx[n] - hx[k]) * idx;
-        eyy = 0.25 * ((hy[k + sy] - hy[k - sy]) + (hy[n + sy] - hy[n - sy])) * idy;
-        gxy = (hy[n] - hy[k]) * idx +
-              0.25 * ((hx[k + sy] - hx[k - sy]) + (hx[n + sy] - hx[n - sy])) * idy;
+      double diff, gxy;
+      face_strain(qx, qy, idx, idy, sy, k, n, xface, diff, gxy);
+      double ex = a2f * mu * diff;  // s_xx - s_mean = 2 mu (e_xx - e_mm / 2)
+      double ey = a2f * mu * gxy;
+      if constexpr (Frictional) {
+        double* sd = xface ? pdx : pdy;
+        double* ss = xface ? psx : psy;
+        ex = sd[k] + q_scale * ex;
+        ey = ss[k] + q_scale * ey;
+        radial_return(ex, ey, -friction * mean);
+        ex = none ? 0.0 : ex;
+        ey = none ? 0.0 : ey;
+        if (commit) {
+          sd[k] = ex;
+          ss[k] = ey;
+        }
+        dxx = ex;
+        dxy = ey;
       } else {
-        eyy = (hy[n] - hy[k]) * idy;
-        exx = 0.25 * ((hx[k + 1] - hx[k - 1]) + (hx[n + 1] - hx[n - 1])) * idx;
-        gxy = (hx[n] - hx[k]) * idy +
-              0.25 * ((hy[k + 1] - hy[k - 1]) + (hy[n + 1] - hy[n - 1])) * idx;
+        const double dev = std::sqrt(ex * ex + ey * ey), cap = -friction * mean;
+        const double scale = dev > 0.0 ? cap / dev : 0.0;
+        const bool capped = dev > cap;
+        dxx = capped ? ex * scale : ex;
+        dxy = capped ? ey * scale : ey;
       }
-      const double ex = a2f * mu * (exx - eyy);  // s_xx - s_mean = 2 mu (e_xx - e_mm / 2)
-      const double ey = a2f * mu * gxy;
-      const double dev = std::sqrt(ex * ex + ey * ey), cap = -friction * mean;
-      const double scale = dev > 0.0 ? cap / dev : 0.0;
-      const bool capped = dev > cap;
-      dxx = capped ? ex * scale : ex;
-      dxy = capped ? ey * scale : ey;
     }
     sxx = none ? 0.0 : mean + dxx;
     syy = none ? 0.0 : mean - dxx;
@@ -116,11 +163,17 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
 
 void effective_stress(const Grid& g, const Material& m, const SolidState& s, const Field& p,
                       double p_ref, bool deviatoric, TwoFluidWork& w, const unsigned char* grains,
-                      int threads) {
-  if (deviatoric) {
-    effective_stress_impl<true>(g, m, s, p, p_ref, w, grains, threads);
+                      int threads, const FrictionStep* friction) {
+  if (friction) {
+    if (deviatoric) {
+      effective_stress_impl<true, true>(g, m, s, p, p_ref, w, grains, threads, friction);
+    } else {
+      effective_stress_impl<false, true>(g, m, s, p, p_ref, w, grains, threads, friction);
+    }
+  } else if (deviatoric) {
+    effective_stress_impl<true, false>(g, m, s, p, p_ref, w, grains, threads, nullptr);
   } else {
-    effective_stress_impl<false>(g, m, s, p, p_ref, w, grains, threads);
+    effective_stress_impl<false, false>(g, m, s, p, p_ref, w, grains, threads, nullptr);
   }
 }
 

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "sim/continuum/material.hpp"
+#include "sim/continuum/mohr_coulomb_plastic.hpp"
 #include "sim/continuum/two_fluid_state.hpp"
 
 namespace pinblast {
@@ -40,10 +41,13 @@ inline double odd_even_part(const double* q, const double* a, double packed, int
 // only on the faces of cells with grains. deviatoric: whether the deviatoric part is formed
 // (physics.effective_stress); without it the stress is the volumetric part alone. Reads w.a2s
 // (stress_packing); writes w.sxx_x, w.sxy_x, w.sxy_y, w.syy_y, w.rep and the cells' mean stress
-// w.s2.
+// w.s2. friction (physics.friction: mohr_coulomb; null: none): the mean compression is at least
+// the Johnson-Jackson frictional pressure (johnson_jackson_pressure.hpp) and the deviator is the
+// stored elastic-perfectly-plastic one (mohr_coulomb_plastic.hpp), advanced and, if
+// friction->commit, stored.
 void effective_stress(const Grid& g, const Material& m, const SolidState& s, const Field& p,
                       double p_ref, bool deviatoric, TwoFluidWork& w, const unsigned char* grains,
-                      int threads);
+                      int threads, const FrictionStep* friction = nullptr);
 
 // Artificial viscosity of the skeleton against odd-even modes, added to the face stresses. On
 // every interior face the compact velocity difference across it, less the mean of the two cells'

@@ -12,6 +12,7 @@
 #include "sim/continuum/skeleton_stress.hpp"
 #include "sim/continuum/time_step.hpp"
 #include "sim/continuum/velocity_stage.hpp"
+#include "sim/continuum/wall_friction.hpp"
 #include "sim/core/cell_check.hpp"
 #include "sim/core/kernels.hpp"
 #include "sim/gas/initial.hpp"
@@ -70,6 +71,9 @@ TwoFluidParm two_fluid_parm(const Scene& scene, std::optional<double> solid_sign
   p.added_mass = ph.added_mass ? ph.added_mass_coefficient : 0.0;
   p.drag = ph.drag;
   p.effective_stress = ph.effective_stress;
+  p.friction = ph.friction;
+  p.frictional = make_frictional_pressure(scene.layer, kDensestPacking);
+  p.wall_friction = wall_friction_per_stress(scene);
   p.heat_exchange = ph.heat_exchange;
   p.heat = heat_parm(scene.gas, p.mat);
   p.viscosity_solid = num.viscosity_solid;
@@ -92,6 +96,30 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
       next_(g),
       work_(g) {
   apply_boundaries(state_);
+  if (parm_.friction == Friction::mohr_coulomb && parm_.effective_stress) {
+    // The stored shear stress starts as the seed's elastic one of the initial displacement h2
+    // (the layer's K0 state), so the layer at rest starts in the same equilibrium.
+    plastic_.emplace(g);
+    stress_packing(g, bounds_, parm_.mat.packed, state_.solid.alpha, work_.a2s);
+    FrictionStep fs{parm_.frictional, &*plastic_, &state_.solid.hx, &state_.solid.hy, 1.0, true};
+    effective_stress(g, parm_.mat, state_.solid, state_.gas.p, prob_.p_ref, true, work_, nullptr,
+                     parm_.threads, &fs);
+  }
+}
+
+void TwoFluidSolver::skeleton_stress(const unsigned char* grains, double scale, bool commit,
+                                     int threads) {
+  const SolidState& ss = state_.solid;
+  TwoFluidWork& w = work_;
+  stress_packing(grid_, bounds_, parm_.mat.packed, ss.alpha, w.a2s);
+  if (parm_.friction == Friction::none) {
+    effective_stress(grid_, parm_.mat, ss, state_.gas.p, prob_.p_ref, parm_.effective_stress, w,
+                     grains, threads);
+    return;
+  }
+  FrictionStep fs{parm_.frictional, plastic_ ? &*plastic_ : nullptr, &ss.u, &ss.v, scale, commit};
+  effective_stress(grid_, parm_.mat, ss, state_.gas.p, prob_.p_ref, parm_.effective_stress, w,
+                   grains, threads, &fs);
 }
 
 double TwoFluidSolver::inflow_now() const {
@@ -145,15 +173,20 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   }
   if (continuum_stress) {
     const unsigned char* grains = w.grain_rows.data();
-    stress_packing(g, bounds_, mat.packed, ss.alpha, w.a2s);
-    effective_stress(g, mat, ss, gs.p, prob_.p_ref, parm_.effective_stress, w, grains, nt);
+    skeleton_stress(grains, dt, true, nt);
     if (parm_.viscosity_solid > 0.0) {
       skeleton_viscosity(g, mat, parm_.viscosity_solid, ss, w, grains, nt);
     }
     surface_impact(g, mat, ss, dt, w, grains, nt);
   }
-  const VelocityParams vp{dt,    parm_.gravity, parm_.added_mass, parm_.gas.mu_pa_s,
-                          mat.d, mat.rho_grain};
+  // The walls' friction acts on the continuum's skeleton (its mean stress w.s2), not on a mover's.
+  const VelocityParams vp{dt,
+                          parm_.gravity,
+                          parm_.added_mass,
+                          parm_.gas.mu_pa_s,
+                          mat.d,
+                          mat.rho_grain,
+                          continuum_stress ? parm_.wall_friction : 0.0};
   gas_face_pressures(g, gs, ss, mat.packed, bounds_.inflow_superficial.has_value(), w, nt);
   velocity_stage(g, vp, parm_.drag, gs, ss, w, nt);
   fill_gas_velocity(g, bounds_, ss.alpha, inflow_now(), w.u1, w.v1);
@@ -295,9 +328,7 @@ double TwoFluidSolver::cell_stress(Field& sxx, Field& syy, Field& sxy) {
   // The face stresses of the current state, averaged to cell centres (in the step's scratch,
   // which the next step overwrites anyway).
   TwoFluidWork& w = work_;
-  stress_packing(grid_, bounds_, parm_.mat.packed, state_.solid.alpha, w.a2s);
-  effective_stress(grid_, parm_.mat, state_.solid, state_.gas.p, prob_.p_ref,
-                   parm_.effective_stress, w, nullptr, 1);
+  skeleton_stress(nullptr, 0.0, false, 1);
   for (int j = 1; j <= grid_.ny; ++j) {
     for (int i = 1; i <= grid_.nx; ++i) {
       sxx(i, j) = 0.5 * (w.sxx_x(i - 1, j) + w.sxx_x(i, j));

@@ -46,6 +46,7 @@
 #include "sim/continuum/heat_exchange.hpp"
 #include "sim/continuum/initial_state.hpp"
 #include "sim/continuum/material.hpp"
+#include "sim/continuum/mohr_coulomb_plastic.hpp"
 #include "sim/continuum/sources.hpp"
 #include "sim/continuum/two_fluid_state.hpp"
 #include "sim/core/frame.hpp"
@@ -57,11 +58,14 @@ namespace pinblast {
 struct TwoFluidParm {
   GasProperties gas;
   Material mat;
-  double gravity = 9.81;         // m/s2
-  double added_mass = 0.0;       // chi of (1.5); 0: no added mass
-  DragLaw drag = DragLaw::seed;  // (1.6)-(1.9)
-  bool effective_stress = true;  // deviatoric skeleton stress, h2 tracked (1.23)
-  bool heat_exchange = true;     // (1.17)-(1.22), T2 tracked
+  double gravity = 9.81;               // m/s2
+  double added_mass = 0.0;             // chi of (1.5); 0: no added mass
+  DragLaw drag = DragLaw::seed;        // (1.6)-(1.9)
+  bool effective_stress = true;        // deviatoric skeleton stress, h2 tracked (1.23)
+  Friction friction = Friction::none;  // the skeleton's friction (mohr_coulomb_plastic.hpp)
+  FrictionalPressure frictional{};     // its Johnson-Jackson pressure
+  double wall_friction = 0.0;          // 1/m, wall_friction.hpp; 0: none
+  bool heat_exchange = true;           // (1.17)-(1.22), T2 tracked
   HeatParm heat{};
   double viscosity_solid = 0.0;          // coefficient of skeleton_viscosity; 0: none
   double stress_correction_solid = 1.0;  // of solid_face_velocities
@@ -145,6 +149,9 @@ class TwoFluidSolver {
   void count_solid_crossings();
   void finish_step(double dt);
   std::optional<NumericalFailure> check_next() const;
+  // The effective stress of state_ with the run's friction: scale the increment's time (dt in a
+  // step, 0 to read the stored stress), commit whether it is stored.
+  void skeleton_stress(const unsigned char* grains, double scale, bool commit, int threads);
 
   Grid grid_;
   TwoFluidParm parm_;
@@ -153,6 +160,8 @@ class TwoFluidSolver {
   TwoFluidState state_;
   TwoFluidState next_;
   TwoFluidWork work_;
+  // The stored plastic shear stress (physics.friction: mohr_coulomb with the deviatoric stress).
+  std::optional<PlasticStress> plastic_;
   TwoFluidTotals totals_;
   int plane_i_ = -1;
   // The fastest signal of state_, when the step that produced it found it (stable_dt).

@@ -3,13 +3,14 @@
 #include <cmath>
 
 #include "sim/continuum/drag.hpp"
+#include "sim/continuum/wall_friction.hpp"
 #include "sim/core/row_loops.hpp"
 
 namespace pinblast {
 
 namespace {
 
-template <DragLaw Law>
+template <DragLaw Law, bool WallFriction>
 void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState& gs,
                          const SolidState& ss, TwoFluidWork& w, int threads) {
   const int sy = g.nx + 2;
@@ -24,6 +25,8 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
   double *d1p = w.d1.data(), *gpxp = w.gpx.data(), *gpyp = w.gpy.data(), *d2p = w.d2.data();
   const double *pfx = w.pfx.data(), *pfy = w.pfy.data();
   double* cbp = w.cb.data();
+  const double* s2 = w.s2.data();
+  const double wall = vp.wall_friction;
   const unsigned char* grains = w.grain_rows.data();
   for_each_row_balanced(
       1, g.ny, threads, [grains](int j) { return grains[j] != 0; },
@@ -87,10 +90,18 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
           const double r1x = -dt * (a1 * gpx + K * wx), r1y = -dt * (a1 * gpy + K * wy);
           const double r2x = dt * (-a2 * gpx + dsx + K * wx);
           const double r2y = dt * (-a2 * gpy + dsy + K * wy - r2 * vp.gravity);
-          const double d1x = ((r2 + M) * r1x + M * r2x) / det,
-                       d1y = ((r2 + M) * r1y + M * r2y) / det;
-          const double d2x = (M * r1x + (r1 + M) * r2x) / det,
-                       d2y = (M * r1y + (r1 + M) * r2y) / det;
+          double d1x = ((r2 + M) * r1x + M * r2x) / det, d1y = ((r2 + M) * r1y + M * r2y) / det;
+          double d2x = (M * r1x + (r1 + M) * r2x) / det, d2y = (M * r1y + (r1 + M) * r2y) / det;
+          if constexpr (WallFriction) {
+            // The walls' impulse on the solid, shared with the gas as any force on the solid is.
+            double ix, iy;
+            wall_friction_impulse(dt * wall * std::max(0.0, -s2[k]), (r1 + M) / det, u2[k] + d2x,
+                                  v2[k] + d2y, ix, iy);
+            d1x += M * ix / det;
+            d1y += M * iy / det;
+            d2x += (r1 + M) * ix / det;
+            d2y += (r1 + M) * iy / det;
+          }
           // The gas velocity's response to a unit pressure gradient acting on both phases.
           const double d1 = dt * ((r2 + M) * a1 + M * a2) / det;
           const double U1 = u1[k] + d1x, V1 = v1[k] + d1y, U2 = u2[k] + d2x, V2 = v2[k] + d2y;
@@ -117,10 +128,17 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
 
 void velocity_stage(const Grid& g, const VelocityParams& vp, DragLaw law, const GasState& gs,
                     const SolidState& ss, TwoFluidWork& w, int threads) {
+  auto run = [&]<DragLaw Law>() {
+    if (vp.wall_friction > 0.0) {
+      velocity_stage_impl<Law, true>(g, vp, gs, ss, w, threads);
+    } else {
+      velocity_stage_impl<Law, false>(g, vp, gs, ss, w, threads);
+    }
+  };
   if (law == DragLaw::ergun) {
-    velocity_stage_impl<DragLaw::ergun>(g, vp, gs, ss, w, threads);
+    run.template operator()<DragLaw::ergun>();
   } else {
-    velocity_stage_impl<DragLaw::seed>(g, vp, gs, ss, w, threads);
+    run.template operator()<DragLaw::seed>();
   }
 }
 

@@ -17,15 +17,19 @@ struct VelocityParams {
   double mu_gas;     // Pa s, the gas's viscosity (drag law)
   double d;          // m, grain diameter
   double rho_grain;  // kg/m3, rho2^0
+  // 1/m: the side walls' Coulomb friction per unit of mean compressive stress (wall_friction.hpp);
+  // 0: none. Reads the cells' mean stress w.s2.
+  double wall_friction;
 };
 
 // Eulerian stage of both phases in one cell loop. With r the explicit impulses over dt (pressure,
 // stress, gravity), m = chi alpha2 rho1 the added mass and M = m + dt K (drag implicit):
 //   (rho1 + M) d1 - M d2 = r1 - dt K w,   -M d1 + (rho2 + M) d2 = r2 + dt K w,
 // solved exactly; rho1 d1 + rho2 d2 = r1 + r2, so the exchange conserves momentum to round-off.
-// Reads the face pressures w.pfx, w.pfy and the face stresses, w.grain_rows; writes w.u1, w.v1,
-// w.u2, w.v2, w.hx, w.hy, w.src, the response coefficients w.d1, w.d2 and the gradients w.gpx,
-// w.gpy (and w.cb).
+// With wall friction the solid's new velocity is then braked by the walls' bounded impulse, which
+// the gas shares through the same solve (wall_friction.hpp). Reads the face pressures w.pfx, w.pfy
+// and the face stresses, w.grain_rows; writes w.u1, w.v1, w.u2, w.v2, w.hx, w.hy, w.src, the
+// response coefficients w.d1, w.d2 and the gradients w.gpx, w.gpy (and w.cb).
 void velocity_stage(const Grid& g, const VelocityParams& vp, DragLaw law, const GasState& gs,
                     const SolidState& ss, TwoFluidWork& w, int threads);
 

@@ -153,6 +153,17 @@ struct LayerSpec {
   double friction_angle_deg = 30.0;  // internal friction of the dry sand: caps shear stress
   double restitution = 0.6;          // particle model: normal restitution, quartz sand
 
+  // Friction of the continuum's skeleton (physics.friction, physics.wall_friction;
+  // docs/model-continuum.md "Friction"): the Johnson-Jackson frictional pressure
+  //   p_f = p_poured ((a - a_min) / (a_ref - a_min))^n ((a_max - a_ref) / (a_max - a))^p
+  // of touching grains looser than the poured packing a_ref, and the Coulomb friction of the
+  // tray's front and back walls.
+  double frictional_packing_min = 0.55;   // a_min: loosest touching packing, quartz sand e_max 0.8
+  double frictional_pressure_pa = 10.0;   // p_f at the poured packing: one grain layer's weight
+  double frictional_exponent_n = 2.0;     // Johnson & Jackson (1987)
+  double frictional_exponent_p = 5.0;     // Johnson & Jackson (1987)
+  double wall_friction_angle_deg = 22.0;  // sand on smooth steel (EN 1991-4 Table E.1: 0.38-0.45)
+
   bool operator==(const LayerSpec&) const = default;
 };
 
@@ -178,6 +189,11 @@ enum class DragLaw {
 };
 
 // Physics switches: each removes its work from the step when false.
+// The skeleton's friction (sim/continuum/mohr_coulomb_plastic.hpp): none, the seed's elastic
+// stress alone; mohr_coulomb, the Johnson-Jackson frictional pressure below the poured packing and
+// an elastic-perfectly-plastic shear stress on the Mohr-Coulomb cap.
+enum class Friction { none, mohr_coulomb };
+
 struct PhysicsSpec {
   bool added_mass = true;        // (1.5)
   bool heat_exchange = true;     // (1.16)-(1.22)
@@ -185,6 +201,10 @@ struct PhysicsSpec {
   DragLaw drag = DragLaw::seed;
   double gravity_m_s2 = 9.81;
   double added_mass_coefficient = 0.5;  // chi_m
+
+  // Friction of the continuum's skeleton (docs/model-continuum.md "Friction").
+  Friction friction = Friction::mohr_coulomb;
+  bool wall_friction = true;  // Coulomb friction of the front and back walls (Janssen)
 
   bool operator==(const PhysicsSpec&) const = default;
 };

@@ -85,7 +85,7 @@ void expect_velocity_stage_conserves_momentum(DragLaw law, const char* name) {
   std::fill(w.grain_rows.begin(), w.grain_rows.end(), 1);
   gas_face_pressures(g, s.gas, s.solid, m.packed, false, w, 1);
   const double dt = 1.0e-4;
-  const VelocityParams vp{dt, 0.0, 0.5, gas.mu_pa_s, m.d, m.rho_grain};
+  const VelocityParams vp{dt, 0.0, 0.5, gas.mu_pa_s, m.d, m.rho_grain, 0.0};
   velocity_stage(g, vp, law, s.gas, s.solid, w, 1);
   double px0 = 0.0, py0 = 0.0, px1 = 0.0, py1 = 0.0, scale = 0.0, slip0 = 0.0, slip1 = 0.0;
   for (int j = 1; j <= g.ny; ++j) {
