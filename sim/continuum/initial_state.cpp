@@ -1,5 +1,6 @@
 #include "sim/continuum/initial_state.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "sim/gas/initial.hpp"
@@ -35,6 +36,12 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
   const PhysicsSpec& ph = scene.physics;
   const double modulus = ph.effective_stress ? m.lambda_f + 2.0 * m.mu_f : m.lambda_f + m.mu_f;
   const double gdy = ph.gravity_m_s2 * g.dy * m.rho_grain;
+  // With friction (physics.friction) the contacts carry the frictional pressure at the poured
+  // packing on top of Hooke's stress (johnson_jackson_pressure.hpp): the compaction carries the
+  // rest of the weight.
+  const double p_poured = scene.model == Model::continuum && ph.friction != Friction::none
+                              ? scene.layer.frictional_pressure_pa
+                              : 0.0;
   const Field poured = s.solid.alpha;
   for (int i = 1; i <= g.nx; ++i) {
     // The weight depends on the compacted packing it produces: a fixed point, reached to round-off
@@ -47,7 +54,8 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
       for (int j = 0; j < g.ny; ++j) {
         if (!(poured(i, j + 1) > 0.0 && weight[j] > 0.0)) break;
         double e = 0.0;
-        for (int it = 0; it < 6; ++it) e = -weight[j] * (1.0 + e) / (m.alpha_ref * modulus);
+        const double load = p_poured > 0.0 ? std::max(0.0, weight[j] - p_poured) : weight[j];
+        for (int it = 0; it < 6; ++it) e = -load * (1.0 + e) / (m.alpha_ref * modulus);
         af.push_back(m.alpha_ref / (1.0 + e));
         hy += (j == 0 ? 0.5 : 1.0) * g.dy * e;
         s.solid.hy(i, j + 1) = hy;

@@ -60,10 +60,11 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
   const double a_ref = m.alpha_ref, friction = m.sin_friction;
   const FrictionalPressure fp = Frictional ? fr->pressure : FrictionalPressure{};
   // The seed's mean stress (1.24) at packing a and the face's gas pressure and temperature
-  // differences, with the frictional pressure as its floor of compression.
+  // differences, and the frictional pressure of the contacts on top of it (constant above the
+  // poured packing, so that Hooke's law alone sets the stiffness there).
   auto mean_stress = [&](double a, double a_eff, double dp, double dT) {
     const double hooke = a * std::min(0.0, kvol * (a_ref / a_eff - 1.0) + th * dp - thermal * dT);
-    if constexpr (Frictional) return std::min(hooke, -frictional_pressure(fp, a));
+    if constexpr (Frictional) return hooke - frictional_pressure(fp, a);
     return hooke;
   };
   // Beyond the densest packing of equal spheres the grains themselves would have to deform: each

@@ -159,7 +159,7 @@ struct LayerSpec {
   // of touching grains looser than the poured packing a_ref, and the Coulomb friction of the
   // tray's front and back walls.
   double frictional_packing_min = 0.55;   // a_min: loosest touching packing, quartz sand e_max 0.8
-  double frictional_pressure_pa = 10.0;   // p_f at the poured packing: one grain layer's weight
+  double frictional_pressure_pa = 1.0;    // p_f at the poured packing (docs: why so small)
   double frictional_exponent_n = 2.0;     // Johnson & Jackson (1987)
   double frictional_exponent_p = 5.0;     // Johnson & Jackson (1987)
   double wall_friction_angle_deg = 22.0;  // sand on smooth steel (EN 1991-4 Table E.1: 0.38-0.45)

@@ -91,8 +91,9 @@ struct ColumnRun {
 };
 
 ColumnRun run_column(double U, double end_s, double every_s, double window_s = 0.0,
-                     double ramp_s = 0.0) {
+                     double ramp_s = 0.0, bool wall_friction = true) {
   Scene scene = blown_column_scene(U, end_s);
+  scene.physics.wall_friction = wall_friction;
   scene.boundaries.bottom.inflow_ramp_s = ramp_s;
   scene.time.output_every_s = every_s;
   ColumnRun r;
@@ -181,7 +182,10 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
               weight, U_star, rho);
   for (const double factor : {0.95, 1.05}) {
     const double U = factor * U_star;
-    const ColumnRun r = run_column(U, end, every, window, ramp);
+    // Without the side walls' friction: a bed held by its walls does not hand its weight back to
+    // the tray as the stream unloads it (Janssen; docs/model-continuum.md "Side-wall friction",
+    // Srivastava & Sundaresan 2002), which is what this balance of drag and weight checks.
+    const ColumnRun r = run_column(U, end, every, window, ramp, false);
     ASSERT_TRUE(r.sum.ok) << factor;
     ASSERT_GE(r.alpha.size(), 2u);
     const Grid& g = r.grid;
