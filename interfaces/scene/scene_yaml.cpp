@@ -456,10 +456,6 @@ void describe(V& v, LayerSpec& l) {
   v.field("frictional_exponent_n", l.frictional_exponent_n, kFrictionalExponent);
   v.field("frictional_exponent_p", l.frictional_exponent_p, kFrictionalExponent);
   v.field("wall_friction_angle_deg", l.wall_friction_angle_deg, kFrictionAngle);
-  v.require("frictional_packing_min", l.frictional_packing_min < 1.0 - l.porosity, [&] {
-    return "must lie below the poured packing 1 - porosity = " + number_text(1.0 - l.porosity) +
-           " (got " + number_text(l.frictional_packing_min) + ")";
-  });
 }
 
 template <class V>
@@ -561,6 +557,13 @@ void describe(V& v, Scene& s) {
   const Range below_top{0, d.height_m, false, true};
   v.require("layer.height_m", below_top.contains(s.layer.height_m),
             [&] { return outside(below_top, "[0, domain.height_m)", s.layer.height_m); });
+  const LayerSpec& l = s.layer;
+  v.require(
+      "layer.frictional_packing_min",
+      s.physics.friction == Friction::none || l.frictional_packing_min < 1.0 - l.porosity, [&] {
+        return "must lie below the poured packing 1 - porosity = " + number_text(1.0 - l.porosity) +
+               " (got " + number_text(l.frictional_packing_min) + ")";
+      });
   const Range in_tray{0, d.length_m, true, true};
   for (std::size_t k = 0; k < s.sources.x_m.size(); ++k)
     v.require(at_item("sources.x_m", k), in_tray.contains(s.sources.x_m[k]), [&] {

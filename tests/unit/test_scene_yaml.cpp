@@ -65,9 +65,9 @@ static_assert(member_count<SolidStateSpec>() == 1);
 static_assert(member_count<Numerics>() == 6);
 static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
-static_assert(member_count<LayerSpec>() == 15);
+static_assert(member_count<LayerSpec>() == 20);
 static_assert(member_count<SourcesSpec>() == 7);
-static_assert(member_count<PhysicsSpec>() == 6);
+static_assert(member_count<PhysicsSpec>() == 8);
 
 // A scene in which every key differs from its default.
 constexpr const char* kFull = R"(model: particles
@@ -103,6 +103,11 @@ layer:
   temperature_k: 300.0
   friction_angle_deg: 33.0
   restitution: 0.8
+  frictional_packing_min: 0.5
+  frictional_pressure_pa: 2.0
+  frictional_exponent_n: 3.0
+  frictional_exponent_p: 4.0
+  wall_friction_angle_deg: 20.0
 sources:
   {x_m: [0.425, 0.575], pressure_pa: 6.0e5, energy_j: 50.0, delay_s: 0.02, first_fire_s: 0.01,
    order: reverse, T_k: 400.0}
@@ -113,6 +118,8 @@ physics:
   drag: ergun
   gravity_m_s2: 0.0
   added_mass_coefficient: 0.25
+  friction: none
+  wall_friction: false
 output:
   fields: false
   probe_every_s: 1.0e-4
@@ -182,7 +189,12 @@ Scene full_scene() {
              .nusselt_solid = 12.0,
              .temperature_k = 300.0,
              .friction_angle_deg = 33.0,
-             .restitution = 0.8};
+             .restitution = 0.8,
+             .frictional_packing_min = 0.5,
+             .frictional_pressure_pa = 2.0,
+             .frictional_exponent_n = 3.0,
+             .frictional_exponent_p = 4.0,
+             .wall_friction_angle_deg = 20.0};
   s.sources = {.x_m = {0.425, 0.575},
                .pressure_pa = 6.0e5,
                .energy_j = 50.0,
@@ -195,7 +207,9 @@ Scene full_scene() {
                .effective_stress = false,
                .drag = DragLaw::ergun,
                .gravity_m_s2 = 0.0,
-               .added_mass_coefficient = 0.25};
+               .added_mass_coefficient = 0.25,
+               .friction = Friction::none,
+               .wall_friction = false};
   // The second probe sits on the domain's corner: allowed.
   s.output = {.fields = false,
               .probe_every_s = 1.0e-4,
@@ -560,12 +574,25 @@ TEST(SceneYaml, layer_taller_than_domain_is_rejected) {
   EXPECT_EQ(error_of("layer: {height_m: 0}\n"), kParsed);
 }
 
+TEST(SceneYaml, frictional_packing_min_at_or_above_the_poured_packing_is_rejected) {
+  EXPECT_EQ(error_of("model: continuum\nlayer: {porosity: 0.3, frictional_packing_min: 0.7}\n"),
+            "x.yaml:2:48: layer.frictional_packing_min: must lie below the poured packing 1 - "
+            "porosity = 0.7 (got 0.7)");
+  EXPECT_EQ(error_of("model: continuum\nlayer: {porosity: 0.3, frictional_packing_min: 0.7}\n"
+                     "physics: {friction: none}\n"),
+            kParsed);
+  EXPECT_NE(
+      error_of("layer: {wall_friction_angle_deg: -1}\n").find("layer.wall_friction_angle_deg"),
+      std::string::npos);
+}
+
 TEST(SceneYaml, porosity_outside_unit_interval_is_rejected) {
   for (const char* bad : {"0", "1", "1.5", "-0.1"})
     EXPECT_EQ(
         error_of(std::string("layer: {porosity: ") + bad + "}\n"),
         std::string("x.yaml:1:19: layer.porosity: must be a number in (0, 1) (got ") + bad + ")");
-  EXPECT_EQ(error_of("layer: {porosity: 0.999}\n"), kParsed);
+  // (a poured packing of 0.001 lies below the frictional one: without friction)
+  EXPECT_EQ(error_of("layer: {porosity: 0.999}\nphysics: {friction: none}\n"), kParsed);
   EXPECT_EQ(error_of("layer: {porosity: 1e-3}\n"), kParsed);
 }
 
