@@ -39,10 +39,26 @@ inline FrictionalPressure make_frictional_pressure(const LayerSpec& l, double a_
   return c;
 }
 
-// p_f at solid fraction a, Pa (compressive positive).
+// Whether the exponents are Johnson & Jackson's n = 2, p = 5, which frictional_pressure<true>
+// evaluates by multiplications (chosen once per run).
+inline bool johnson_jackson_exponents(const FrictionalPressure& c) {
+  return c.n == 2.0 && c.p == 5.0;
+}
+
+// p_f at solid fraction a, Pa (compressive positive). Integer: n = 2, p = 5
+// (johnson_jackson_exponents), without pow.
+template <bool Integer>
 inline double frictional_pressure(const FrictionalPressure& c, double a) {
   const double x = std::min(a, c.a_ref);
-  return x > c.a_min ? c.fr * std::pow(x - c.a_min, c.n) / std::pow(c.a_max - x, c.p) : 0.0;
+  const double up = x - c.a_min, down = c.a_max - x;
+  double f;
+  if constexpr (Integer) {
+    const double d2 = down * down;
+    f = c.fr * (up * up) / (d2 * d2 * down);
+  } else {
+    f = c.fr * std::pow(up, c.n) / std::pow(down, c.p);
+  }
+  return x > c.a_min ? f : 0.0;
 }
 
 }  // namespace pinblast

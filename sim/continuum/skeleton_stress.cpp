@@ -46,8 +46,9 @@ inline void face_strain(const double* qx, const double* qy, double idx, double i
 
 // Deviatoric: whether the deviatoric part is formed. Frictional: physics.friction mohr_coulomb,
 // the mean stress at least the Johnson-Jackson pressure and the deviator the stored plastic one
-// (fr), instead of the seed's elastic stress on h2 with its cap.
-template <bool Deviatoric, bool Frictional>
+// (fr), instead of the seed's elastic stress on h2 with its cap. IntegerExponents: the
+// Johnson-Jackson exponents are n = 2, p = 5 (frictional_pressure<true>).
+template <bool Deviatoric, bool Frictional, bool IntegerExponents = false>
 void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s, const Field& p,
                            double p_ref, TwoFluidWork& w, const unsigned char* grains, int threads,
                            const FrictionStep* fr) {
@@ -64,7 +65,7 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
   // poured packing, so that Hooke's law alone sets the stiffness there).
   auto mean_stress = [&](double a, double a_eff, double dp, double dT) {
     const double hooke = a * std::min(0.0, kvol * (a_ref / a_eff - 1.0) + th * dp - thermal * dT);
-    if constexpr (Frictional) return hooke - frictional_pressure(fp, a);
+    if constexpr (Frictional) return hooke - frictional_pressure<IntegerExponents>(fp, a);
     return hooke;
   };
   // Beyond the densest packing of equal spheres the grains themselves would have to deform: each
@@ -166,10 +167,18 @@ void effective_stress(const Grid& g, const Material& m, const SolidState& s, con
                       double p_ref, bool deviatoric, TwoFluidWork& w, const unsigned char* grains,
                       int threads, const FrictionStep* friction) {
   if (friction) {
-    if (deviatoric) {
-      effective_stress_impl<true, true>(g, m, s, p, p_ref, w, grains, threads, friction);
+    auto run = [&]<bool Integer>() {
+      if (deviatoric) {
+        effective_stress_impl<true, true, Integer>(g, m, s, p, p_ref, w, grains, threads, friction);
+      } else {
+        effective_stress_impl<false, true, Integer>(g, m, s, p, p_ref, w, grains, threads,
+                                                    friction);
+      }
+    };
+    if (johnson_jackson_exponents(friction->pressure)) {
+      run.template operator()<true>();
     } else {
-      effective_stress_impl<false, true>(g, m, s, p, p_ref, w, grains, threads, friction);
+      run.template operator()<false>();
     }
   } else if (deviatoric) {
     effective_stress_impl<true, false>(g, m, s, p, p_ref, w, grains, threads, nullptr);
