@@ -96,15 +96,16 @@ void fill_gas_velocity(const Grid& g, const TwoFluidBoundaries& b, const Field& 
 }
 
 void stress_packing(const Grid& g, const TwoFluidBoundaries& b, double packed, const Field& a,
-                    Field& a2s) {
+                    Field& a2s, bool limited) {
   // Behind a wall the packing continues linearly (not copied), so that the wall face carries the
   // stress of the packing extrapolated to it: a layer whose packing grows linearly with depth is
   // then in equilibrium with gravity in every cell, the bottom one included, without an odd-even
   // alternation of the packing.
   a2s = a;
   // Only where both cells hold packed grains: beside a layer one cell deep the wall face copies.
-  auto cont = [packed](double inner, double next) {
-    return inner > packed && next > packed ? std::max(0.0, 2.0 * inner - next) : inner;
+  auto cont = [packed, limited](double inner, double next) {
+    const double step = limited ? std::min(inner - next, next - packed) : inner - next;
+    return inner > packed && next > packed ? std::max(0.0, inner + step) : inner;
   };
   for (int j = 1; j <= g.ny; ++j) {
     if (b.solid_left_sign[j] < 0.0) a2s(0, j) = cont(a(1, j), a(2, j));

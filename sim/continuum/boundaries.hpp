@@ -45,8 +45,12 @@ void fill_solid_velocity(const Grid& g, const TwoFluidBoundaries& b, Field& u, F
 // The solid fraction: copied behind walls, none beyond an open side.
 void fill_solid_volume(const Grid& g, const TwoFluidBoundaries& b, Field& alpha);
 // The packing the stress stage reads: alpha, continued linearly behind walls where packed.
+// limited (physics.friction): the continuation's step inner - next is at most next - packed, so
+// that it fades out continuously as the next cell loosens to `packed` (unlimited, a thin sheet
+// of 0.61 on 0.352 continues to 0.87 behind the wall, beyond the densest packing, and the wall
+// face pushes the sheet off at MPa).
 void stress_packing(const Grid& g, const TwoFluidBoundaries& b, double packed, const Field& alpha,
-                    Field& a2s);
+                    Field& a2s, bool limited = false);
 // Open sides at the ambient pressure p_ref (and density rho_ambient where gas enters).
 void open_to_ambient(const Grid& g, const TwoFluidBoundaries& b, double gamma, double p_ref,
                      double rho_ambient, TwoFluidState& s);

@@ -100,7 +100,7 @@ TwoFluidSolver::TwoFluidSolver(const Grid& g, const Scene& scene, TwoFluidState 
     // The stored shear stress starts as the seed's elastic one of the initial displacement h2
     // (the layer's K0 state), so the layer at rest starts in the same equilibrium.
     plastic_.emplace(g);
-    stress_packing(g, bounds_, parm_.mat.packed, state_.solid.alpha, work_.a2s);
+    stress_packing(g, bounds_, parm_.mat.packed, state_.solid.alpha, work_.a2s, true);
     FrictionStep fs{parm_.frictional, &*plastic_, &state_.solid.hx, &state_.solid.hy, 1.0, true};
     effective_stress(g, parm_.mat, state_.solid, state_.gas.p, prob_.p_ref, true, work_, nullptr,
                      parm_.threads, &fs);
@@ -111,7 +111,8 @@ void TwoFluidSolver::skeleton_stress(const unsigned char* grains, double scale, 
                                      int threads) {
   const SolidState& ss = state_.solid;
   TwoFluidWork& w = work_;
-  stress_packing(grid_, bounds_, parm_.mat.packed, ss.alpha, w.a2s);
+  stress_packing(grid_, bounds_, parm_.mat.packed, ss.alpha, w.a2s,
+                 parm_.friction != Friction::none);
   if (parm_.friction == Friction::none) {
     effective_stress(grid_, parm_.mat, ss, state_.gas.p, prob_.p_ref, parm_.effective_stress, w,
                      grains, threads);
