@@ -203,8 +203,9 @@ struct PhysicsSpec {
   double added_mass_coefficient = 0.5;  // chi_m
 
   // Friction of the continuum's skeleton (docs/model-continuum.md "Friction").
-  Friction friction = Friction::mohr_coulomb;
-  bool wall_friction = true;  // Coulomb friction of the front and back walls (Janssen)
+  // Off by default until the heap comes to rest (docs/model-continuum.md "Friction": what fails).
+  Friction friction = Friction::none;
+  bool wall_friction = false;  // Coulomb friction of the front and back walls (Janssen)
 
   bool operator==(const PhysicsSpec&) const = default;
 };

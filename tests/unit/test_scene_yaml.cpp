@@ -118,8 +118,8 @@ physics:
   drag: ergun
   gravity_m_s2: 0.0
   added_mass_coefficient: 0.25
-  friction: none
-  wall_friction: false
+  friction: mohr_coulomb
+  wall_friction: true
 output:
   fields: false
   probe_every_s: 1.0e-4
@@ -208,8 +208,8 @@ Scene full_scene() {
                .drag = DragLaw::ergun,
                .gravity_m_s2 = 0.0,
                .added_mass_coefficient = 0.25,
-               .friction = Friction::none,
-               .wall_friction = false};
+               .friction = Friction::mohr_coulomb,
+               .wall_friction = true};
   // The second probe sits on the domain's corner: allowed.
   s.output = {.fields = false,
               .probe_every_s = 1.0e-4,
@@ -575,7 +575,8 @@ TEST(SceneYaml, layer_taller_than_domain_is_rejected) {
 }
 
 TEST(SceneYaml, frictional_packing_min_at_or_above_the_poured_packing_is_rejected) {
-  EXPECT_EQ(error_of("model: continuum\nlayer: {porosity: 0.3, frictional_packing_min: 0.7}\n"),
+  EXPECT_EQ(error_of("model: continuum\nlayer: {porosity: 0.3, frictional_packing_min: 0.7}\n"
+                     "physics: {friction: mohr_coulomb}\n"),
             "x.yaml:2:48: layer.frictional_packing_min: must lie below the poured packing 1 - "
             "porosity = 0.7 (got 0.7)");
   EXPECT_EQ(error_of("model: continuum\nlayer: {porosity: 0.3, frictional_packing_min: 0.7}\n"

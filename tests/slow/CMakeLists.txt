@@ -1,0 +1,1 @@
+pinblast_tests(slow)
