@@ -46,15 +46,8 @@ HeapRun run_heap(Scene scene) {
   const double end = scene.time.end_s, a_ref = 1.0 - scene.layer.porosity;
   FrameCapture cap;
   cap.hook = [&](const Frame& f) {
-    const Field *a = nullptr, *u = nullptr, *v = nullptr;
-    for (const NamedField& nf : f.fields) {
-      if (nf.name == "alpha_solid") a = nf.data;
-      if (nf.name == "u_solid_m_s") u = nf.data;
-      if (nf.name == "v_solid_m_s") v = nf.data;
-    }
-    ASSERT_TRUE(a && u && v);
     if (f.t >= end - 0.1 - 1e-9)
-      r.max_speed_late = std::max(r.max_speed_late, max_solid_speed(*a, *u, *v, *f.grid, 0.1));
+      r.max_speed_late = std::max(r.max_speed_late, frame_max_solid_speed(f, 0.1));
   };
   r.sum = run_scene(scene, cap);
   r.grid = cap.grid();

@@ -94,7 +94,8 @@ inline double ideal_gas_density(const Scene& s, double p_pa, double T_k) {
 // at the scene's background state.
 inline double buoyant_weight_pa(const Scene& s) {
   const double a2 = 1.0 - s.layer.porosity;
-  const double rho_gas = ideal_gas_density(s, s.initial.gas.p_pa, s.initial.gas.T_k.value_or(293.0));
+  const double rho_gas =
+      ideal_gas_density(s, s.initial.gas.p_pa, s.initial.gas.T_k.value_or(293.0));
   return a2 * (s.layer.grain_density_kg_m3 - rho_gas) * s.physics.gravity_m_s2 * s.layer.height_m;
 }
 
@@ -119,7 +120,8 @@ inline double expanded_porosity(const Scene& s, double U, double rho) {
   const double w = (s.layer.grain_density_kg_m3 - rho) * s.physics.gravity_m_s2;
   auto excess = [&](double eps) {  // per unit solid volume fraction: drag - weight
     const double a2 = 1.0 - eps;
-    return 150.0 * mu * U * a2 / (eps * eps * eps * d * d) + 1.75 * rho * U * U / (eps * eps * eps * d) - w;
+    return 150.0 * mu * U * a2 / (eps * eps * eps * d * d) +
+           1.75 * rho * U * U / (eps * eps * eps * d) - w;
   };
   double lo = s.layer.porosity, hi = 0.99;
   if (excess(lo) <= 0.0) return lo;  // below the lifting velocity: the bed keeps its packing
@@ -195,7 +197,9 @@ class FrameCapture : public RunObserver {
       throw std::out_of_range("FrameCapture: no scalar '" + std::string(name) + "'");
     return it->second;
   }
-  bool has_scalar(std::string_view name) const { return !rows_.empty() && rows_[0].count(name) > 0; }
+  bool has_scalar(std::string_view name) const {
+    return !rows_.empty() && rows_[0].count(name) > 0;
+  }
 
   // The snapshot taken at output time t (throws if none was taken).
   const Snapshot& at(double t) const {
@@ -251,6 +255,18 @@ inline double max_solid_speed(const Field& alpha, const Field& u, const Field& v
     }
   }
   return s;
+}
+
+// Largest solid speed of a frame's fields over cells that hold grains (alpha_solid > threshold).
+inline double frame_max_solid_speed(const Frame& f, double threshold = 1e-6) {
+  const Field *a = nullptr, *u = nullptr, *v = nullptr;
+  for (const NamedField& nf : f.fields) {
+    if (nf.name == "alpha_solid") a = nf.data;
+    if (nf.name == "u_solid_m_s") u = nf.data;
+    if (nf.name == "v_solid_m_s") v = nf.data;
+  }
+  if (!(a && u && v)) throw std::out_of_range("frame_max_solid_speed: no solid fields");
+  return max_solid_speed(*a, *u, *v, *f.grid, threshold);
 }
 
 // Mass-weighted mean of a velocity component of the solid.

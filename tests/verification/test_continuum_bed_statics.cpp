@@ -32,16 +32,7 @@ TEST(ContinuumBedStatics, layer_without_sources_stays_at_rest) {
   scene.time.output_every_s = 0.005;
   FrameCapture cap;
   double max_speed = 0.0;
-  cap.hook = [&](const Frame& f) {
-    const Field *a = nullptr, *u = nullptr, *v = nullptr;
-    for (const NamedField& nf : f.fields) {
-      if (nf.name == "alpha_solid") a = nf.data;
-      if (nf.name == "u_solid_m_s") u = nf.data;
-      if (nf.name == "v_solid_m_s") v = nf.data;
-    }
-    ASSERT_TRUE(a && u && v);
-    max_speed = std::max(max_speed, max_solid_speed(*a, *u, *v, *f.grid));
-  };
+  cap.hook = [&](const Frame& f) { max_speed = std::max(max_speed, frame_max_solid_speed(f)); };
   const RunSummary sum = run_scene(scene, cap);
   ASSERT_TRUE(sum.ok);
   const auto& end = cap.last();
