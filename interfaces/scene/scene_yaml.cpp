@@ -295,7 +295,8 @@ constexpr Range kThermalExpansion{0, 1e-3};
 constexpr Range kChargePressure{0, 1e9, true};
 constexpr Range kGravity{0, 100};
 constexpr Range kFrictionAngle{0, 60};
-constexpr Range kCycles{1, 1e6};
+constexpr Range kCycles{1, 1e6,
+constexpr Range kFrictionalExponent{0, 20};
 
 struct Flag {};
 constexpr Flag kFlag;
@@ -329,6 +330,8 @@ constexpr Names<FaceInterpolation> kFaceInterpolations[] = {{"donor", FaceInterp
 constexpr Names<FiringOrder> kFiringOrders[] = {{"forward", FiringOrder::forward},
                                                 {"reverse", FiringOrder::reverse}};
 constexpr Names<DragLaw> kDragLaws[] = {{"seed", DragLaw::seed}, {"ergun", DragLaw::ergun}};
+constexpr Names<Friction> kFrictions[] = {{"none", Friction::none},
+                                          {"mohr_coulomb", Friction::mohr_coulomb}};
 
 enum class Need { optional, required };
 
@@ -459,6 +462,12 @@ void describe(V& v, LayerSpec& l) {
   v.field("restitution", l.restitution, kUnit);
   v.field("particle_friction", l.particle_friction, kFrictionCoefficient);
   v.field("particle_tangential_restitution", l.particle_tangential_restitution, kSignedUnit);
+
+  v.field("frictional_packing_min", l.frictional_packing_min, kOpenUnit);
+  v.field("frictional_pressure_pa", l.frictional_pressure_pa, kNonNegative);
+  v.field("frictional_exponent_n", l.frictional_exponent_n, kFrictionalExponent);
+  v.field("frictional_exponent_p", l.frictional_exponent_p, kFrictionalExponent);
+  v.field("wall_friction_angle_deg", l.wall_friction_angle_deg, kFrictionAngle);
 }
 
 template <class V>
@@ -482,6 +491,9 @@ void describe(V& v, PhysicsSpec& p) {
   v.field("drag", p.drag, kDragLaws);
   v.field("gravity_m_s2", p.gravity_m_s2, kGravity);
   v.field("added_mass_coefficient", p.added_mass_coefficient, kUnit);
+
+  v.field("friction", p.friction, kFrictions);
+  v.field("wall_friction", p.wall_friction, kFlag);
 }
 
 template <class V>
@@ -559,6 +571,13 @@ void describe(V& v, Scene& s) {
   const Range below_top{0, d.height_m, false, true};
   v.require("layer.height_m", below_top.contains(s.layer.height_m),
             [&] { return outside(below_top, "[0, domain.height_m)", s.layer.height_m); });
+  const LayerSpec& l = s.layer;
+  v.require(
+      "layer.frictional_packing_min",
+      s.physics.friction == Friction::none || l.frictional_packing_min < 1.0 - l.porosity, [&] {
+        return "must lie below the poured packing 1 - porosity = " + number_text(1.0 - l.porosity) +
+               " (got " + number_text(l.frictional_packing_min) + ")";
+      });
   const Range in_tray{0, d.length_m, true, true};
   for (std::size_t k = 0; k < s.sources.x_m.size(); ++k)
     v.require(at_item("sources.x_m", k), in_tray.contains(s.sources.x_m[k]), [&] {

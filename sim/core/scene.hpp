@@ -166,6 +166,16 @@ struct LayerSpec {
   // beta0 in [-1, 1] of sticking contacts: -1 smooth, 0 the contact points stop, 1 they reverse;
   // 0.35 after Foerster et al., Phys. Fluids 6 (1994) 1108 (glass 0.33, cellulose acetate 0.43).
   double particle_tangential_restitution = 0.35;
+  // Friction of the continuum's skeleton (physics.friction, physics.wall_friction;
+  // docs/model-continuum.md "Friction"): the Johnson-Jackson frictional pressure
+  //   p_f = p_poured ((a - a_min) / (a_ref - a_min))^n ((a_max - a_ref) / (a_max - a))^p
+  // of touching grains looser than the poured packing a_ref, and the Coulomb friction of the
+  // tray's front and back walls.
+  double frictional_packing_min = 0.55;   // a_min: loosest touching packing, quartz sand e_max 0.8
+  double frictional_pressure_pa = 1.0;    // p_f at the poured packing (docs: why so small)
+  double frictional_exponent_n = 2.0;     // Johnson & Jackson (1987)
+  double frictional_exponent_p = 5.0;     // Johnson & Jackson (1987)
+  double wall_friction_angle_deg = 22.0;  // sand on smooth steel (EN 1991-4 Table E.1: 0.38-0.45)
 
   bool operator==(const LayerSpec&) const = default;
 };
@@ -196,6 +206,11 @@ enum class DragLaw {
 };
 
 // Physics switches: each removes its work from the step when false.
+// The skeleton's friction (sim/continuum/mohr_coulomb_plastic.hpp): none, the seed's elastic
+// stress alone; mohr_coulomb, the Johnson-Jackson frictional pressure below the poured packing and
+// an elastic-perfectly-plastic shear stress on the Mohr-Coulomb cap.
+enum class Friction { none, mohr_coulomb };
+
 struct PhysicsSpec {
   bool added_mass = true;        // (1.5)
   bool heat_exchange = true;     // (1.16)-(1.22)
@@ -203,6 +218,11 @@ struct PhysicsSpec {
   DragLaw drag = DragLaw::seed;
   double gravity_m_s2 = 9.81;
   double added_mass_coefficient = 0.5;  // chi_m
+
+  // Friction of the continuum's skeleton (docs/model-continuum.md "Friction").
+  // Off by default until the heap comes to rest (docs/model-continuum.md "Friction": what fails).
+  Friction friction = Friction::none;
+  bool wall_friction = false;  // Coulomb friction of the front and back walls (Janssen)
 
   bool operator==(const PhysicsSpec&) const = default;
 };

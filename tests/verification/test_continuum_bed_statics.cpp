@@ -32,16 +32,7 @@ TEST(ContinuumBedStatics, layer_without_sources_stays_at_rest) {
   scene.time.output_every_s = 0.005;
   FrameCapture cap;
   double max_speed = 0.0;
-  cap.hook = [&](const Frame& f) {
-    const Field *a = nullptr, *u = nullptr, *v = nullptr;
-    for (const NamedField& nf : f.fields) {
-      if (nf.name == "alpha_solid") a = nf.data;
-      if (nf.name == "u_solid_m_s") u = nf.data;
-      if (nf.name == "v_solid_m_s") v = nf.data;
-    }
-    ASSERT_TRUE(a && u && v);
-    max_speed = std::max(max_speed, max_solid_speed(*a, *u, *v, *f.grid));
-  };
+  cap.hook = [&](const Frame& f) { max_speed = std::max(max_speed, frame_max_solid_speed(f)); };
   const RunSummary sum = run_scene(scene, cap);
   ASSERT_TRUE(sum.ok);
   const auto& end = cap.last();
@@ -91,8 +82,9 @@ struct ColumnRun {
 };
 
 ColumnRun run_column(double U, double end_s, double every_s, double window_s = 0.0,
-                     double ramp_s = 0.0) {
+                     double ramp_s = 0.0, bool wall_friction = true) {
   Scene scene = blown_column_scene(U, end_s);
+  scene.physics.wall_friction = wall_friction;
   scene.boundaries.bottom.inflow_ramp_s = ramp_s;
   scene.time.output_every_s = every_s;
   ColumnRun r;
@@ -181,7 +173,10 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
               weight, U_star, rho);
   for (const double factor : {0.95, 1.05}) {
     const double U = factor * U_star;
-    const ColumnRun r = run_column(U, end, every, window, ramp);
+    // Without the side walls' friction: a bed held by its walls does not hand its weight back to
+    // the tray as the stream unloads it (Janssen; docs/model-continuum.md "Side-wall friction",
+    // Srivastava & Sundaresan 2002), which is what this balance of drag and weight checks.
+    const ColumnRun r = run_column(U, end, every, window, ramp, false);
     ASSERT_TRUE(r.sum.ok) << factor;
     ASSERT_GE(r.alpha.size(), 2u);
     const Grid& g = r.grid;
