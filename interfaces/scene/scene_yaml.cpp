@@ -295,7 +295,7 @@ constexpr Range kThermalExpansion{0, 1e-3};
 constexpr Range kChargePressure{0, 1e9, true};
 constexpr Range kGravity{0, 100};
 constexpr Range kFrictionAngle{0, 60};
-constexpr Range kCycles{1, 1e6,
+constexpr Range kCycles{1, 1e6};
 constexpr Range kFrictionalExponent{0, 20};
 
 struct Flag {};
