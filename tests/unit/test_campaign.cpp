@@ -22,6 +22,7 @@
 #include "interfaces/campaign/mpi.hpp"
 #include "interfaces/campaign/runner.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
+#include "tests/temp_dir_test.hpp"
 
 namespace fs = std::filesystem;
 using namespace pinblast;
@@ -77,22 +78,10 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-class Campaign : public ::testing::Test {
+class Campaign : public pinblast::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pinblast_campaign_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
+  Campaign() : TempDirTest("pinblast_campaign_") {}
 
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
   // `pinblast ARGS` with its exit code, stdout and stderr.
   Result cli(const std::string& args) {
     const std::string cmd = std::string(PINBLAST_CLI) + " " + args + " > " +
@@ -111,7 +100,6 @@ class Campaign : public ::testing::Test {
                            "  grid.ny: " + std::to_string(ny) + "\n  time.end_s: " +
                            std::to_string(end_s) + "\n  output.probes: []\n" + rest);
   }
-  fs::path dir_;
 };
 
 const char* kSixPoints = R"(vary:

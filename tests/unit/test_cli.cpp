@@ -11,6 +11,7 @@
 #include <string>
 
 #include "interfaces/scene/scene_yaml.hpp"
+#include "tests/temp_dir_test.hpp"
 
 namespace fs = std::filesystem;
 
@@ -36,22 +37,9 @@ Result run_cli(const std::string& args, const fs::path& dir) {
   return r;
 }
 
-class Cli : public ::testing::Test {
+class Cli : public pinblast::testing::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("pinblast_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-  fs::path dir_;
+  Cli() : TempDirTest("pinblast_cli_") {}
 };
 
 const char* kSmallSod = R"(model: gas
