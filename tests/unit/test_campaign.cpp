@@ -194,7 +194,9 @@ TEST_F(Campaign, killed_campaign_resumes_without_redoing_or_losing_a_run) {
 }
 
 TEST_F(Campaign, failed_and_timed_out_runs_are_recorded_and_the_others_finish) {
-  const fs::path d = design("d.yaml", R"(run_timeout_s: 0.3
+  // 20 cells across finish in well under a second (a sanitizer build included); 2000 across take
+  // about 100 s: past the timeout by far.
+  const fs::path d = design("d.yaml", R"(run_timeout_s: 5
 vary:
   - {key: time.courant, values: [0.4, 2.0]}
   - {key: grid.nx, values: [20, 2000]}
@@ -348,10 +350,12 @@ TEST_F(Campaign, mpirun_ranks_fill_the_same_database_as_one_process) {
       "exit_code FROM runs ORDER BY point";
   for (const int ranks : {2, 3}) {
     const fs::path db = dir_ / ("ranks" + std::to_string(ranks) + ".sqlite");
-    const std::string cmd = std::string(PINBLAST_MPIRUN) +
-                            " --allow-run-as-root --oversubscribe -n " + std::to_string(ranks) +
-                            " " + PINBLAST_CLI + " campaign " + d.string() + " --db " +
-                            db.string() + " > " + (dir_ / "mpi.txt").string() + " 2>&1";
+    // Open MPI's own libraries leave allocations at exit that a sanitizer build's leak check
+    // reports as a failure of every rank; the leak check is off for these processes only.
+    const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 " + std::string(PINBLAST_MPIRUN) +
+                            " -x ASAN_OPTIONS --allow-run-as-root --oversubscribe -n " +
+                            std::to_string(ranks) + " " + PINBLAST_CLI + " campaign " + d.string() +
+                            " --db " + db.string() + " > " + (dir_ / "mpi.txt").string() + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(dir_ / "mpi.txt");
     EXPECT_NE(slurp(dir_ / "mpi.txt").find("on " + std::to_string(ranks - 1) + " ranks"),
               std::string::npos);
