@@ -372,6 +372,7 @@ void describe(V& v, TimeSpec& t) {
   v.field("stop_when_settled", t.stop_when_settled, kFlag);
   v.field("settle_fraction", t.settle_fraction, kOpenUnit);
   v.field("settle_hold_s", t.settle_hold_s, kPositive);
+  v.field("end_after_last_firing_s", t.end_after_last_firing_s, kNonNegative);
 }
 
 template <class V>
@@ -481,6 +482,8 @@ void describe(V& v, SourcesSpec& s) {
   v.field("T_k", s.T_k, kPositive);
   // Continuous operation.
   v.field("cycles", s.cycles, kCycles);
+  // A fixed chamber: the energy follows the pressure (a rule across sections: the ambient).
+  v.field("chamber_volume_m3", s.chamber_volume_m3, kPositive);
 }
 
 template <class V>
@@ -588,6 +591,23 @@ void describe(V& v, Scene& s) {
     return "sources sit at the bottom of the layer: layer.height_m must be > 0 (got " +
            number_text(s.layer.height_m) + ")";
   });
+  // A fixed chamber gives the charge's energy; a fixed read time gives the end time.
+  if (s.sources.chamber_volume_m3) {
+    v.require("sources.chamber_volume_m3", s.sources.pressure_pa > s.initial.gas.p_pa, [&] {
+      return "a chamber's charge must be above the ambient pressure: sources.pressure_pa = " +
+             number_text(s.sources.pressure_pa) + " <= initial.gas.p_pa = " +
+             number_text(s.initial.gas.p_pa);
+    });
+    s.sources.energy_j = chamber_energy_j(*s.sources.chamber_volume_m3, s.sources.pressure_pa,
+                                          s.initial.gas.p_pa, s.gas.gamma);
+  }
+  if (s.time.end_after_last_firing_s > 0) {
+    v.require("time.end_after_last_firing_s", !s.sources.x_m.empty(), [&] {
+      return std::string("a read time after the last firing needs sources (set it 0, or add "
+                         "sources.x_m)");
+    });
+    s.time.end_s = last_firing_s(s.sources) + s.time.end_after_last_firing_s;
+  }
   // A charge's footprint (its volume in the layer's pores) must lie inside the tray, or part of
   // its gas would be lost at the wall.
   if (s.layer.height_m > 0 && s.sources.pressure_pa > s.initial.gas.p_pa) {

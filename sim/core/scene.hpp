@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,11 @@ struct TimeSpec {
   bool stop_when_settled = false;
   double settle_fraction = 1e-4;
   double settle_hold_s = 0.05;
+
+  // A fixed read time for a layer that does not come to rest: when > 0 the loader sets end_s to
+  // the last firing's time plus this (a scene with sources only), so runs of different delays
+  // are read at the same time after their last pulse.
+  double end_after_last_firing_s = 0.0;
 
   bool operator==(const TimeSpec&) const = default;
 };
@@ -196,8 +202,26 @@ struct SourcesSpec {
   // len(x_m) * delay_s.
   int cycles = 1;
 
+  // A plant's charge chamber has a fixed volume, so its energy follows its pressure: when given,
+  // the loader sets energy_j to the isentropic work of this volume's expansion from pressure_pa
+  // to the ambient, (P V / (gamma - 1)) [1 - (p0 / P)^((gamma - 1) / gamma)] (docs/model-continuum.md
+  // "Sources"; 87 cm3 at 5 bar is the paper's 40 J).
+  std::optional<double> chamber_volume_m3;
+
   bool operator==(const SourcesSpec&) const = default;
 };
+
+// The time of the last firing of a scene's sources (first_fire_s without sources).
+inline double last_firing_s(const SourcesSpec& s) {
+  const double n = static_cast<double>(s.x_m.size()) * s.cycles;
+  return s.first_fire_s + (n > 0 ? (n - 1.0) * s.delay_s : 0.0);
+}
+
+// The energy of a charge of `volume` at `pressure` expanded isentropically to the ambient p0.
+inline double chamber_energy_j(double volume, double pressure, double p0, double gamma) {
+  return pressure * volume / (gamma - 1.0) *
+         (1.0 - std::pow(p0 / pressure, (gamma - 1.0) / gamma));
+}
 
 enum class DragLaw {
   seed,   // (1.6)-(1.10), blended regimes, Re* of (1.9) in the dilute regime

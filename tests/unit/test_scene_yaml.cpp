@@ -54,7 +54,7 @@ consteval std::size_t member_count() {
 static_assert(member_count<Scene>() == 12);
 static_assert(member_count<Domain>() == 3);
 static_assert(member_count<GridSpec>() == 2);
-static_assert(member_count<TimeSpec>() == 7);
+static_assert(member_count<TimeSpec>() == 8);
 static_assert(member_count<GasProperties>() == 4);
 static_assert(member_count<Boundaries>() == 4);
 static_assert(member_count<BoundarySpec>() == 4);
@@ -66,7 +66,7 @@ static_assert(member_count<Numerics>() == 6);
 static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
 static_assert(member_count<LayerSpec>() == 22);
-static_assert(member_count<SourcesSpec>() == 8);
+static_assert(member_count<SourcesSpec>() == 9);
 static_assert(member_count<PhysicsSpec>() == 8);
 
 // A scene in which every key differs from its default.
@@ -74,7 +74,7 @@ constexpr const char* kFull = R"(model: particles
 domain: {length_m: 2.5, height_m: 0.75, thickness_m: 0.03}
 grid: {nx: 120, ny: 40}
 time: {end_s: 0.5, courant: 0.3, output_every_s: 0.01, max_steps: 1000, stop_when_settled: true,
-       settle_fraction: 5.0e-5, settle_hold_s: 0.1}
+       settle_fraction: 5.0e-5, settle_hold_s: 0.1, end_after_last_firing_s: 0.39}
 gas: {gamma: 1.3, R_j_per_kg_k: 296.8, mu_pa_s: 1.8e-5, conductivity_w_per_m_k: 0.03}
 boundaries: {left: wall, right: wall, bottom: {inflow_superficial_m_s: 0.1, T_k: 310.0, ramp_s: 0.05}, top: wall}
 initial:
@@ -113,7 +113,7 @@ layer:
   wall_friction_angle_deg: 20.0
 sources:
   {x_m: [0.425, 0.575], pressure_pa: 6.0e5, energy_j: 50.0, delay_s: 0.02, first_fire_s: 0.01,
-   order: reverse, T_k: 400.0, cycles: 3}
+   order: reverse, T_k: 400.0, cycles: 3, chamber_volume_m3: 1.0e-4}
 physics:
   added_mass: false
   heat_exchange: false
@@ -163,7 +163,8 @@ Scene full_scene() {
             .max_steps = 1000,
             .stop_when_settled = true,
             .settle_fraction = 5.0e-5,
-            .settle_hold_s = 0.1};
+            .settle_hold_s = 0.1,
+            .end_after_last_firing_s = 0.39};
   s.gas = {.gamma = 1.3, .R_j_per_kg_k = 296.8, .mu_pa_s = 1.8e-5, .conductivity_w_per_m_k = 0.03};
   s.boundaries.left = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
   s.boundaries.right = {BoundaryKind::wall, std::nullopt, 293.0, 0.0};
@@ -213,7 +214,12 @@ Scene full_scene() {
                .first_fire_s = 0.01,
                .order = FiringOrder::reverse,
                .T_k = 400.0,
-               .cycles = 3};
+               .cycles = 3,
+               .chamber_volume_m3 = 1.0e-4};
+  // Both are resolved by the loader: the chamber's energy at 6 bar over the 2 bar ambient, and
+  // the end 0.39 s after the last of the 3 x 2 firings (0.01 + 5 x 0.02 s).
+  s.sources.energy_j = chamber_energy_j(1.0e-4, 6.0e5, 2.0e5, 1.3);
+  s.time.end_s = last_firing_s(s.sources) + 0.39;
   s.physics = {.added_mass = false,
                .heat_exchange = false,
                .effective_stress = false,
@@ -647,6 +653,42 @@ TEST(SceneYaml, cycles_below_one_are_rejected) {
   EXPECT_EQ(error_of(with + "12}\n"), kParsed);
 }
 
+// A fixed read time after the last firing: runs of different delays are read alike.
+TEST(SceneYaml, end_after_last_firing_sets_the_end_time_from_the_firings) {
+  const std::string base = "model: continuum\nlayer: {height_m: 0.1}\n";
+  const Scene s = parse_scene(base +
+                                  "time: {end_s: 9, end_after_last_firing_s: 0.12}\n"
+                                  "sources: {x_m: [0.4, 0.6], delay_s: 0.05, first_fire_s: 0.01, "
+                                  "cycles: 2}\n",
+                              "x.yaml");
+  // Four firings, the last at 0.01 + 3 x 0.05 s.
+  EXPECT_DOUBLE_EQ(s.time.end_s, 0.01 + 3 * 0.05 + 0.12);
+  EXPECT_EQ(error_of(base + "time: {end_after_last_firing_s: 0.1}\n"),
+            "x.yaml:3:33: time.end_after_last_firing_s: a read time after the last firing needs "
+            "sources (set it 0, or add sources.x_m)");
+  EXPECT_EQ(error_of(base + "time: {end_after_last_firing_s: -0.1}\n"),
+            "x.yaml:3:33: time.end_after_last_firing_s: must be a finite number >= 0 (got -0.1)");
+}
+
+// A fixed chamber: 87 cm3 at 5 bar holds the paper's 40 J; the energy grows with the pressure.
+TEST(SceneYaml, chamber_volume_sets_the_energy_from_the_pressure) {
+  const std::string base = "model: continuum\nlayer: {height_m: 0.17}\nsources: {x_m: [0.5], ";
+  const auto energy = [&](double p) {
+    return parse_scene(base + "chamber_volume_m3: 8.7e-5, pressure_pa: " + std::to_string(p) +
+                           "}\n",
+                       "x.yaml")
+        .sources.energy_j;
+  };
+  EXPECT_NEAR(energy(5e5), 40.0, 0.2);
+  // (P V / 0.4) (1 - (1e5 / P)^(2/7)) at 2 and 8 bar.
+  EXPECT_NEAR(energy(2e5), 2e5 * 8.7e-5 / 0.4 * (1 - std::pow(0.5, 2.0 / 7.0)), 1e-12);
+  EXPECT_NEAR(energy(8e5), 8e5 * 8.7e-5 / 0.4 * (1 - std::pow(0.125, 2.0 / 7.0)), 1e-12);
+  EXPECT_LT(energy(2e5), energy(5e5));
+  EXPECT_EQ(error_of(base + "chamber_volume_m3: 8.7e-5, pressure_pa: 9e4}\n"),
+            "x.yaml:3:42: sources.chamber_volume_m3: a chamber's charge must be above the ambient "
+            "pressure: sources.pressure_pa = 90000 <= initial.gas.p_pa = 100000");
+}
+
 // Nothing would move: the run would stop at once with the state it started from as its answer.
 TEST(SceneYaml, stop_when_settled_needs_something_that_moves) {
   const std::string still =
@@ -929,7 +971,11 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
                .first_fire_s = 2.5e-3,
                .order = FiringOrder::reverse,
                .T_k = 1e-3,
-               .cycles = 1000000};
+               .cycles = 1000000,
+               .chamber_volume_m3 = 1e-9 / 7.0};
+  s.sources.energy_j = chamber_energy_j(1e-9 / 7.0, 1e9, 101325.0, 5.0 / 3.0);
+  s.time.end_after_last_firing_s = 1.0 / 7.0;
+  s.time.end_s = last_firing_s(s.sources) + 1.0 / 7.0;
   s.physics = {.added_mass = false,
                .heat_exchange = true,
                .effective_stress = false,
