@@ -47,6 +47,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(SQLite3 REQUIRED)
+find_package(NLopt REQUIRED)
 # Campaigns past one machine (mpirun -n N pinblast campaign ...): on when an MPI is found.
 find_package(MPI COMPONENTS C)
 option(PINBLAST_MPI "Share campaign runs among MPI ranks" ${MPI_C_FOUND})
@@ -57,6 +58,7 @@ endif()
 # Pipeline: scene -> sim (full solvers) -> reduced -> controller; interfaces is the edge
 # (YAML, files, CLI, DDS) and may include the others, never the other way round.
 add_subdirectory(sim)
+add_subdirectory(reduced)
 add_subdirectory(interfaces)
 
 include(CTest)

@@ -30,6 +30,16 @@ if(PINBLAST_MPI)
   target_link_libraries(pinblast_campaign PRIVATE MPI::MPI_C)
 endif()
 
+# The reduced model's edge: campaign runs as its training set, calibration files, the commands.
+add_library(pinblast_reduced_io reduced/training_set.cpp reduced/calibration_file.cpp
+                                reduced/commands.cpp)
+target_include_directories(pinblast_reduced_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(pinblast_reduced_io PRIVATE
+  PINBLAST_CODE_VERSION="${PINBLAST_CODE_VERSION}"
+  PINBLAST_DEFAULT_CALIBRATION="${PROJECT_SOURCE_DIR}/reduced/calibration/continuum.yaml")
+target_link_libraries(pinblast_reduced_io PUBLIC pinblast_reduced_fit pinblast_scene
+                      PRIVATE pinblast_output SQLite::SQLite3 yaml-cpp)
+
 add_executable(pinblast cli/main.cpp)
-target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_scene pinblast_output
+target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_reduced_io pinblast_scene pinblast_output
                                        pinblast_sim)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "interfaces/campaign/command.hpp"
+#include "interfaces/reduced/commands.hpp"
 #include "interfaces/output/progress.hpp"
 #include "interfaces/output/writers.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
@@ -222,13 +223,15 @@ int main(int argc, char** argv) {
     std::cout << kUsage;
     return 0;
   }
-  if (cmd == "run" || cmd == "campaign") {
+  if (cmd == "run" || cmd == "campaign" || cmd == "calibrate" || cmd == "predict") {
     for (const auto& a : args) {
       if (a == "-h" || a == "--help") {
         std::cout << kUsage;
         return 0;
       }
     }
+    if (cmd == "calibrate") return reduced::calibrate_command(args);
+    if (cmd == "predict") return reduced::predict_command(args);
     return cmd == "run" ? cmd_run(args) : campaign_command(args);
   }
   return usage_error("unknown command '" + cmd + "'");

@@ -1,0 +1,337 @@
+#include "interfaces/reduced/commands.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+
+#include "interfaces/output/writers.hpp"
+#include "interfaces/reduced/calibration_file.hpp"
+#include "interfaces/reduced/training_set.hpp"
+#include "interfaces/scene/scene_yaml.hpp"
+#include "reduced/fit.hpp"
+#include "reduced/from_scene.hpp"
+
+namespace pinblast::reduced {
+
+namespace {
+
+constexpr int kExitIo = 1, kExitBadInput = 2;
+
+int usage(const std::string& what) {
+  std::cerr << "pinblast: " << what << "\n(see pinblast --help)\n";
+  return kExitBadInput;
+}
+
+// The value after option args[k], or nullopt when it is the last.
+std::optional<std::string> value_of(const std::vector<std::string>& args, std::size_t& k) {
+  if (k + 1 >= args.size()) return std::nullopt;
+  return args[++k];
+}
+
+bool parse_int(const std::string& s, int lo, int hi, int& out) {
+  try {
+    std::size_t used = 0;
+    const long v = std::stol(s, &used);
+    if (used != s.size() || v < lo || v > hi) return false;
+    out = static_cast<int>(v);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void print_errors(const char* name, const Errors& e) {
+  if (e.points == 0) return;
+  std::printf("  %-17s %3d points: median %.2f %%, max %.2f %% (relative); RMSE %.3g kg/m, max %.3g kg/m\n",
+              name, e.points, 100 * e.median_relative, 100 * e.max_relative, e.rmse_kg_per_m,
+              e.max_abs_kg_per_m);
+}
+
+}  // namespace
+
+int calibrate_command(const std::vector<std::string>& args) {
+  std::vector<std::string> train_dbs, holdout_dbs;
+  std::string out;
+  FitOptions options;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a == "--db" || a == "--holdout" || a == "--out" || a == "--folds" || a == "--cells") {
+      const auto v = value_of(args, k);
+      if (!v) return usage(a + " needs a value");
+      if (a == "--db") train_dbs.push_back(*v);
+      else if (a == "--holdout") holdout_dbs.push_back(*v);
+      else if (a == "--out") out = *v;
+      else if (a == "--folds" && !parse_int(*v, 0, 100, options.folds))
+        return usage("--folds: must be an integer in [0, 100] (got '" + *v + "')");
+      else if (a == "--cells" && !parse_int(*v, 4, 4096, options.cells))
+        return usage("--cells: must be an integer in [4, 4096] (got '" + *v + "')");
+    } else {
+      return usage("calibrate: unknown argument '" + a + "'");
+    }
+  }
+  if (train_dbs.empty()) return usage("calibrate needs --db FILE.sqlite");
+  if (out.empty()) return usage("calibrate needs --out CALIBRATION.yaml");
+  TrainingSet train, held;
+  try {
+    train = read_training_set(train_dbs);
+    if (!holdout_dbs.empty()) held = read_training_set(holdout_dbs);
+  } catch (const std::exception& e) {
+    std::cerr << "pinblast: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!holdout_dbs.empty() && held.source_model != train.source_model) {
+    std::cerr << "pinblast: --holdout: its runs are of model " << held.source_model
+              << ", the training runs of " << train.source_model << "\n";
+    return kExitBadInput;
+  }
+  std::fprintf(stderr, "pinblast: calibrating on %zu %s runs (%d failed runs left out)%s\n",
+               train.samples.size(), train.source_model.c_str(), train.failed,
+               holdout_dbs.empty() ? "" : ", scoring on held-out runs");
+  const auto t0 = std::chrono::steady_clock::now();
+  Calibration cal = calibrate(train, holdout_dbs.empty() ? nullptr : &held, options);
+  cal.code_version = PINBLAST_CODE_VERSION;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!holdout_dbs.empty()) {
+    const Model model(cal.tray, cal.coefficients, cal.settings);
+    std::vector<double> p;
+    score(model, held.samples, &p);
+    std::printf("held-out run        delay_s  pressure_pa  energy_j   full_kg_per_m  reduced_kg_per_m\n");
+    for (std::size_t i = 0; i < held.samples.size(); ++i) {
+      const Sample& s = held.samples[i];
+      std::printf("%-18s %8.4f %12.4g %9.3f %15.4f %17.4f\n", s.run_id.c_str(), s.op.delay_s,
+                  s.op.pressure_pa, s.op.energy_j, s.full_kg_per_m, p[i]);
+    }
+  }
+  std::printf("calibration of the reduced model on the %s model (%s), %.1f s:\n",
+              cal.source_model.c_str(), cal.target.c_str(), wall);
+  print_errors("training", cal.training);
+  print_errors("cross-validation", cal.cross_validation);
+  print_errors("held out", cal.holdout);
+  try {
+    write_file_atomic(out, emit_calibration(cal));
+  } catch (const std::exception& e) {
+    std::cerr << "pinblast: --out " << e.what() << "\n";
+    return kExitIo;
+  }
+  std::printf("  written: %s\n", out.c_str());
+  return 0;
+}
+
+namespace {
+
+// One swept parameter: lo:hi:n.
+struct Sweep {
+  std::string key;
+  double lo = 0, hi = 0;
+  int n = 1;
+};
+
+std::string parse_sweeps(const std::string& text, std::vector<Sweep>& sweeps) {
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos)
+      return "--sweep: '" + item + "' is not KEY=LOW:HIGH:N (keys: delay_s, pressure_pa)";
+    Sweep s;
+    s.key = item.substr(0, eq);
+    if (s.key != "delay_s" && s.key != "pressure_pa")
+      return "--sweep: unknown key '" + s.key + "' (keys: delay_s, pressure_pa)";
+    const std::string r = item.substr(eq + 1);
+    const std::size_t c1 = r.find(':'), c2 = c1 == std::string::npos ? c1 : r.find(':', c1 + 1);
+    try {
+      if (c2 == std::string::npos) throw std::invalid_argument("form");
+      std::size_t u1 = 0, u2 = 0;
+      const std::string a = r.substr(0, c1), b = r.substr(c1 + 1, c2 - c1 - 1);
+      s.lo = std::stod(a, &u1);
+      s.hi = std::stod(b, &u2);
+      if (u1 != a.size() || u2 != b.size()) throw std::invalid_argument("number");
+    } catch (const std::exception&) {
+      return "--sweep: " + s.key + ": '" + r + "' is not LOW:HIGH:N";
+    }
+    if (!parse_int(r.substr(c2 + 1), 1, 100000, s.n))
+      return "--sweep: " + s.key + ": N must be an integer in [1, 100000] (got '" +
+             r.substr(c2 + 1) + "')";
+    if (!(std::isfinite(s.lo) && std::isfinite(s.hi) && s.lo <= s.hi) || (s.n > 1 && s.lo == s.hi))
+      return "--sweep: " + s.key + ": needs LOW < HIGH for N > 1 (got " + r + ")";
+    for (const Sweep& o : sweeps)
+      if (o.key == s.key) return "--sweep: " + s.key + " given twice";
+    sweeps.push_back(s);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return "";
+}
+
+double spacing(const Operating& op) {
+  if (op.sources < 2) return std::nan("");
+  double lo = op.x_m[0], next = 1e300;
+  for (int k = 1; k < op.sources; ++k) lo = std::min(lo, op.x_m[k]);
+  for (int k = 0; k < op.sources; ++k)
+    if (op.x_m[k] > lo) next = std::min(next, op.x_m[k]);
+  return next - lo;
+}
+
+std::string cell(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+}  // namespace
+
+int predict_command(const std::vector<std::string>& args) {
+  std::string scene_path, calibration_path = PINBLAST_DEFAULT_CALIBRATION, format = "text";
+  std::vector<std::string> overrides;
+  std::vector<Sweep> sweeps;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a == "--set" || a == "--calibration" || a == "--format" || a == "--sweep") {
+      const auto v = value_of(args, k);
+      if (!v) return usage(a + " needs a value");
+      if (a == "--set") overrides.push_back(*v);
+      else if (a == "--calibration") calibration_path = *v;
+      else if (a == "--format") format = *v;
+      else if (const std::string why = parse_sweeps(*v, sweeps); !why.empty()) return usage(why);
+    } else if (!a.empty() && a[0] == '-') {
+      return usage("predict: unknown option '" + a + "'");
+    } else if (scene_path.empty()) {
+      scene_path = a;
+    } else {
+      return usage("one scene file only (got '" + scene_path + "' and '" + a + "')");
+    }
+  }
+  if (scene_path.empty()) return usage("predict needs a SCENE file");
+  if (format != "text" && format != "csv")
+    return usage("--format: must be text or csv (got '" + format + "')");
+  Scene scene;
+  Calibration cal;
+  try {
+    scene = load_scene(scene_path, overrides);
+    cal = load_calibration(calibration_path);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (scene.layer.height_m <= 0 || scene.sources.x_m.empty()) {
+    std::cerr << scene_path << ": sources.x_m: the reduced model predicts the transport of a "
+              << "layer fired by sources (the scene has " << (scene.layer.height_m > 0 ? "no sources" : "no layer") << ")\n";
+    return kExitBadInput;
+  }
+  Operating base;
+  try {
+    base = operating_of(scene);
+  } catch (const std::exception& e) {
+    std::cerr << scene_path << ": sources.x_m: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  // The tray the calibration holds is the tray predicted for (its material and length).
+  const Tray tray = tray_of(scene);
+  if (tray.length_m != cal.tray.length_m || tray.porosity != cal.tray.porosity ||
+      tray.grain_density_kg_m3 != cal.tray.grain_density_kg_m3 ||
+      tray.thickness_m != cal.tray.thickness_m) {
+    std::cerr << calibration_path << ": tray: calibrated for a tray " << cal.tray.length_m
+              << " m long, " << cal.tray.thickness_m << " m wide, porosity " << cal.tray.porosity
+              << ", grains of " << cal.tray.grain_density_kg_m3 << " kg/m3; the scene's differs"
+              << " (calibrate on runs of this tray)\n";
+    return kExitBadInput;
+  }
+  // A plant's chamber is fixed: over a pressure sweep the energy follows the pressure, in the
+  // scene's chamber (sources.chamber_volume_m3) or the one that holds its charge.
+  const double chamber =
+      scene.sources.chamber_volume_m3.value_or(base.energy_j * (tray.gamma - 1.0) /
+                                               (base.pressure_pa *
+                                                (1.0 - std::pow(tray.ambient_pa / base.pressure_pa,
+                                                                (tray.gamma - 1.0) / tray.gamma))));
+  std::vector<Operating> points;
+  const Sweep none{"", 0, 0, 1};
+  const Sweep& sd = [&]() -> const Sweep& {
+    for (const Sweep& s : sweeps)
+      if (s.key == "delay_s") return s;
+    return none;
+  }();
+  const Sweep& sp = [&]() -> const Sweep& {
+    for (const Sweep& s : sweeps)
+      if (s.key == "pressure_pa") return s;
+    return none;
+  }();
+  for (int i = 0; i < sd.n; ++i) {
+    for (int j = 0; j < sp.n; ++j) {
+      Operating op = base;
+      if (!sd.key.empty()) op.delay_s = sd.n > 1 ? sd.lo + (sd.hi - sd.lo) * i / (sd.n - 1) : sd.lo;
+      if (!sp.key.empty()) {
+        op.pressure_pa = sp.n > 1 ? sp.lo + (sp.hi - sp.lo) * j / (sp.n - 1) : sp.lo;
+        op.energy_j = chamber_energy_j(chamber, op.pressure_pa, tray.ambient_pa, tray.gamma);
+      }
+      points.push_back(op);
+    }
+  }
+  // Refused beyond the box's margin (nothing printed); warned inside the margin.
+  const Model model(cal.tray, cal.coefficients, cal.settings);
+  bool warned = false;
+  for (const Operating& op : points) {
+    if (const Status st = model.check(op); st != Status::ok) {
+      std::cerr << scene_path << ": the reduced model cannot take this point: " << status_text(st)
+                << " (delay_s " << op.delay_s << ", pressure_pa " << op.pressure_pa << ")\n";
+      return kExitBadInput;
+    }
+    if (const std::string why = outside_box(cal.box, op); !why.empty()) {
+      std::cerr << calibration_path << ": box: refused, too far outside the calibration: " << why
+                << "\n";
+      return kExitBadInput;
+    }
+    const Box& b = cal.box;
+    const bool inside = op.delay_s >= b.delay_s[0] && op.delay_s <= b.delay_s[1] &&
+                        op.pressure_pa >= b.pressure_pa[0] && op.pressure_pa <= b.pressure_pa[1] &&
+                        op.energy_j >= b.energy_j[0] && op.energy_j <= b.energy_j[1] &&
+                        op.layer_height_m >= b.layer_height_m[0] &&
+                        op.layer_height_m <= b.layer_height_m[1];
+    if (!inside && !warned) {
+      std::cerr << "pinblast: warning: a point lies outside the calibration's box (within its "
+                   "margin): an extrapolation\n";
+      warned = true;
+    }
+  }
+  Workspace ws(cal.settings.cells);
+  std::string text;
+  if (format == "csv")
+    text = "delay_s,pressure_pa,energy_j,layer_height_m,spacing_m,transported_mass_kg_per_m,"
+           "transport_rate_kg_per_s_per_m,steady_rate_kg_per_s_per_m,ejection_height_m,"
+           "lost_kg_per_m,settled\n";
+  for (const Operating& op : points) {
+    Prediction p;
+    const Status st = model.predict(op, ws, p);
+    if (st != Status::ok && st != Status::not_settled) {
+      std::cerr << "pinblast: " << status_text(st) << "\n";
+      return kExitBadInput;
+    }
+    const bool settled = st == Status::ok && cal.settings.read_after_last_firing_s <= 0;
+    if (format == "csv") {
+      text += cell(op.delay_s) + "," + cell(op.pressure_pa) + "," + cell(op.energy_j) + "," +
+              cell(op.layer_height_m) + "," + cell(spacing(op)) + "," +
+              cell(p.transported_mass_kg_per_m) + "," + cell(p.transport_rate_kg_per_s_per_m) +
+              "," + cell(p.steady_rate_kg_per_s_per_m) + "," + cell(p.ejection_height_m) + "," +
+              cell(p.lost_kg_per_m) + "," + (settled ? "1" : "0") + "\n";
+    } else {
+      char buf[512];
+      std::snprintf(buf, sizeof buf,
+                    "delay %.4g s, pressure %.4g Pa, energy %.4g J, layer %.4g m: transported "
+                    "%.4g kg/m (%s), rate %s kg/(s m), ejection height %.3g m, lost %.3g kg/m\n",
+                    op.delay_s, op.pressure_pa, op.energy_j, op.layer_height_m,
+                    p.transported_mass_kg_per_m, cal.target.c_str(),
+                    cell(p.transport_rate_kg_per_s_per_m).c_str(), p.ejection_height_m,
+                    p.lost_kg_per_m);
+      text += buf;
+    }
+  }
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  return std::fflush(stdout) == 0 ? 0 : kExitIo;
+}
+
+}  // namespace pinblast::reduced

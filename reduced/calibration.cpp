@@ -1,0 +1,40 @@
+#include "reduced/calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace pinblast::reduced {
+
+namespace {
+
+double spacing_of(const Operating& op) {
+  if (op.sources < 2) return 0.0;
+  std::array<double, kMaxSources> xs{};
+  std::copy(op.x_m.begin(), op.x_m.begin() + op.sources, xs.begin());
+  std::sort(xs.begin(), xs.begin() + op.sources);
+  return xs[1] - xs[0];
+}
+
+}  // namespace
+
+std::string outside_box(const Box& box, const Operating& op) {
+  std::ostringstream why;
+  const auto test = [&](const char* name, const double (&range)[2], double v) {
+    const double margin = kBoxMargin * (range[1] - range[0]);
+    if (v < range[0] - margin || v > range[1] + margin) {
+      if (why.tellp() > 0) why << "; ";
+      why << name << " = " << v << " lies outside [" << range[0] - margin << ", "
+          << range[1] + margin << "] (the calibration's [" << range[0] << ", " << range[1]
+          << "] widened by " << kBoxMargin << " of its width on either side)";
+    }
+  };
+  test("delay_s", box.delay_s, op.delay_s);
+  test("pressure_pa", box.pressure_pa, op.pressure_pa);
+  test("energy_j", box.energy_j, op.energy_j);
+  test("layer_height_m", box.layer_height_m, op.layer_height_m);
+  if (op.sources >= 2) test("spacing_m", box.spacing_m, spacing_of(op));
+  return why.str();
+}
+
+}  // namespace pinblast::reduced

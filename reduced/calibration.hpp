@@ -1,0 +1,51 @@
+// A calibration: the reduced model's coefficients, the settings they were fitted with, where they
+// come from and how well they do. Read and written as YAML (calibration_file.cpp); made by
+// `pinblast calibrate` (calibrate.cpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "reduced/predictor.hpp"
+
+namespace pinblast::reduced {
+
+// Errors of the settled (or read) transported mass against a full model, kg/m.
+struct Errors {
+  int points = 0;
+  double median_relative = 0.0;  // |predicted - full| / |full|
+  double max_relative = 0.0;
+  double rmse_kg_per_m = 0.0;
+  double max_abs_kg_per_m = 0.0;
+};
+
+// The box of operating parameters the calibration's runs span.
+struct Box {
+  double delay_s[2] = {0, 0};
+  double pressure_pa[2] = {0, 0};
+  double energy_j[2] = {0, 0};
+  double layer_height_m[2] = {0, 0};
+  double spacing_m[2] = {0, 0};  // between the first two sources to fire
+};
+
+struct Calibration {
+  int model_version = kModelVersion;
+  std::string code_version;
+  std::string source_model;  // continuum | particles
+  std::string campaign_hash;  // the design hashes of the campaigns it was fitted on
+  std::string target;         // what was fitted: "settled" or "read 0.12 s after the last firing"
+  Tray tray;
+  Settings settings;
+  Coefficients coefficients;
+  Box box;
+  Errors training, cross_validation, holdout;
+  int folds = 0;
+};
+
+// How far outside its box a prediction is still given: each parameter may lie up to this
+// fraction of its box's width beyond it (docs/reduced-model.md "Outside the box").
+inline constexpr double kBoxMargin = 0.5;
+// Empty when op lies within the box's margin, else which parameter lies how far out.
+std::string outside_box(const Box& box, const Operating& op);
+
+}  // namespace pinblast::reduced

@@ -1,0 +1,44 @@
+// The reduced model's coefficients fitted with NLopt to full runs, with k-fold cross-validation,
+// and scored on held-out runs (`pinblast calibrate`).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "reduced/calibration.hpp"
+
+namespace pinblast::reduced {
+
+// One finished full run: its inputs and the transported mass it ended with.
+struct Sample {
+  std::string run_id;
+  Operating op;
+  double full_kg_per_m = 0.0;
+};
+
+struct TrainingSet {
+  std::string source_model;
+  std::string campaign_hash;  // the campaigns' design hashes, joined by '+'
+  Tray tray;
+  double read_after_last_firing_s = 0.0;  // 0: settled
+  std::vector<Sample> samples;
+  int failed = 0;  // runs recorded failed, left out
+};
+
+struct FitOptions {
+  int folds = 5;
+  int global_evaluations = 20000;
+  int local_evaluations = 5000;
+  int cells = 40;
+};
+
+// The errors of a model on samples; per_point receives the predictions when given.
+Errors score(const Model& model, const std::vector<Sample>& samples,
+             std::vector<double>* predictions = nullptr);
+
+// Fits the coefficients on `train` (global search then a local polish), cross-validates by
+// `folds` folds, and scores `holdout` when given.
+Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
+                      const FitOptions& options);
+
+}  // namespace pinblast::reduced
