@@ -21,7 +21,9 @@ double spacing_of(const Operating& op) {
 std::string outside_box(const Box& box, const Operating& op) {
   std::ostringstream why;
   const auto test = [&](const char* name, const double (&range)[2], double v) {
-    const double margin = kBoxMargin * (range[1] - range[0]);
+    // A parameter the calibration held fixed is taken at that value (to a millionth of it).
+    const double margin = std::max(kBoxMargin * (range[1] - range[0]),
+                                   1e-6 * std::max(std::abs(range[0]), std::abs(range[1])));
     if (v < range[0] - margin || v > range[1] + margin) {
       if (why.tellp() > 0) why << "; ";
       why << name << " = " << v << " lies outside [" << range[0] - margin << ", "

@@ -43,7 +43,8 @@ struct Calibration {
 };
 
 // How far outside its box a prediction is still given: each parameter may lie up to this
-// fraction of its box's width beyond it (docs/reduced-model.md "Outside the box").
+// fraction of its box's width beyond it (docs/reduced-model.md "Outside the box"); one the
+// calibration held fixed only at that value.
 inline constexpr double kBoxMargin = 0.5;
 // Empty when op lies within the box's margin, else which parameter lies how far out.
 std::string outside_box(const Box& box, const Operating& op);

@@ -27,8 +27,8 @@ struct TrainingSet {
 
 struct FitOptions {
   int folds = 5;
-  int global_evaluations = 20000;
-  int local_evaluations = 5000;
+  int global_evaluations = 8000;
+  int local_evaluations = 3000;
   int cells = 40;
 };
 

@@ -268,8 +268,10 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     double fastest = 0.0;
     for (int f = 1; f < n; ++f) {
       const double s = (h[f] - h[f - 1]) / dx;
+      // At the angle of repose to within a thousandth of it the slope holds (a slump's flux
+      // decays exponentially: this ends it in finite time).
       const double e = std::abs(s) - tan_repose;
-      q[f] = e > 0.0 ? (s > 0.0 ? -diffusivity * e : diffusivity * e) : 0.0;
+      q[f] = e > 1e-3 * tan_repose ? (s > 0.0 ? -diffusivity * e : diffusivity * e) : 0.0;
       fastest = std::max(fastest, std::abs(q[f]));
     }
     double t_event = std::min(next_fire < firings ? fire_time(next_fire) : t_limit,
@@ -277,7 +279,7 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     if (op.cycles > 1 && next_cycle_end <= op.cycles)
       t_event = std::min(t_event, cycle_end(next_cycle_end));
     t_event = std::min(t_event, t_limit);
-    if (fastest <= 1e-12 * diffusivity) {
+    if (fastest == 0.0) {
       if (next_fire >= firings && np == 0 && time >= last_fire) {
         settled = true;
         break;

@@ -6,3 +6,5 @@ target_link_libraries(test_campaign PRIVATE pinblast_campaign SQLite::SQLite3)
 if(PINBLAST_MPI)
   target_compile_definitions(test_campaign PRIVATE PINBLAST_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
+# The reduced model's tests use its core, its calibration files and the CLI.
+target_link_libraries(test_reduced PRIVATE pinblast_reduced_io)

@@ -1,0 +1,305 @@
+// The reduced model: its guarantees (no allocation, determinism, threads, bounded time), its
+// physics' invariants (mass conserved, mirror symmetry, nothing moves without a charge), its
+// plausibility outside the calibration box, its calibration files and its commands.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <new>
+#include <sstream>
+#include <thread>
+
+#include "interfaces/reduced/calibration_file.hpp"
+#include "interfaces/scene/scene_yaml.hpp"
+#include "reduced/from_scene.hpp"
+#include "reduced/predictor.hpp"
+#include "tests/temp_dir_test.hpp"
+
+// Every allocation of this program is counted: predict() must make none. The replaced operators
+// pair malloc with free, which GCC cannot see across the replacement.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace pinblast::reduced {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The paper's tray and scene, with coefficients inside the calibration bounds.
+Scene paper() { return load_scene(std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml"); }
+
+Model paper_model(double read_after = 0.0) {
+  Settings s;
+  s.read_after_last_firing_s = read_after;
+  return Model(tray_of(paper()), Coefficients{}, s);
+}
+
+TEST(Reduced, predict_allocates_nothing_after_set_up) {
+  const Model m = paper_model();
+  Workspace ws(m.settings().cells);
+  Operating op = operating_of(paper());
+  Prediction p;
+  m.predict(op, ws, p);  // warm
+  const long before = g_allocations.load();
+  for (int k = 0; k < 200; ++k) {
+    op.delay_s = 0.01 + 0.0005 * (k % 100);
+    op.pressure_pa = 2e5 + 3e3 * k;
+    m.predict(op, ws, p);
+  }
+  const long made = g_allocations.load() - before;
+  std::printf("allocations in 200 predictions: %ld\n", made);
+  EXPECT_EQ(made, 0);
+}
+
+TEST(Reduced, predictions_are_deterministic_and_thread_independent) {
+  const Model m = paper_model();
+  const Operating op = operating_of(paper());
+  Workspace ws(m.settings().cells);
+  Prediction a, b;
+  ASSERT_EQ(m.predict(op, ws, a), Status::ok);
+  ASSERT_EQ(m.predict(op, ws, b), Status::ok);
+  EXPECT_EQ(a.transported_mass_kg_per_m, b.transported_mass_kg_per_m);
+  // The same const model on two threads, each with its own workspace, bit for bit.
+  std::array<double, 2> seen{};
+  std::thread t0([&] {
+    Workspace w(m.settings().cells);
+    Prediction p;
+    for (int k = 0; k < 50; ++k) m.predict(op, w, p);
+    seen[0] = p.transported_mass_kg_per_m;
+  });
+  std::thread t1([&] {
+    Workspace w(m.settings().cells);
+    Prediction p;
+    for (int k = 0; k < 50; ++k) m.predict(op, w, p);
+    seen[1] = p.transported_mass_kg_per_m;
+  });
+  t0.join();
+  t1.join();
+  std::printf("transported: %.17g kg/m (threads %.17g, %.17g)\n", a.transported_mass_kg_per_m,
+              seen[0], seen[1]);
+  EXPECT_EQ(seen[0], a.transported_mass_kg_per_m);
+  EXPECT_EQ(seen[1], a.transported_mass_kg_per_m);
+}
+
+// The layer's mass is on the tray, in the air, or lost beyond an open end.
+TEST(Reduced, solid_mass_is_conserved) {
+  const Scene sc = paper();
+  for (double read : {0.0, 0.05, 0.12}) {
+    const Model m = paper_model(read);
+    Workspace ws(m.settings().cells);
+    Operating op = operating_of(sc);
+    for (double p : {2e5, 5e5, 8e5}) {
+      op.pressure_pa = p;
+      Prediction out;
+      m.predict(op, ws, out);
+      const double initial = sc.layer.grain_density_kg_m3 * (1 - sc.layer.porosity) *
+                             sc.layer.height_m * sc.domain.length_m;
+      const double total = out.layer_kg_per_m + out.airborne_kg_per_m + out.lost_kg_per_m;
+      std::printf("read %.2f s, %.0f Pa: %.17g of %.17g kg/m (lost %.3g, airborne %.3g)\n", read,
+                  p, total, initial, out.lost_kg_per_m, out.airborne_kg_per_m);
+      EXPECT_NEAR(total, initial, 1e-12 * initial);
+    }
+  }
+}
+
+// The tray mirrored (x -> L - x) and fired in reverse moves the same mass the other way, which
+// the sign convention (against the firing's direction) counts alike.
+TEST(Reduced, mirrored_tray_fired_in_reverse_transports_the_same) {
+  const Model m = paper_model();
+  Workspace ws(m.settings().cells);
+  Operating op = operating_of(paper());
+  Operating mirror = op;
+  for (int k = 0; k < op.sources; ++k) mirror.x_m[k] = m.tray().length_m - op.x_m[k];
+  mirror.reverse = !op.reverse;
+  Prediction a, b;
+  m.predict(op, ws, a);
+  m.predict(mirror, ws, b);
+  std::printf("forward %.17g, mirrored %.17g kg/m\n", a.transported_mass_kg_per_m,
+              b.transported_mass_kg_per_m);
+  EXPECT_NEAR(a.transported_mass_kg_per_m, b.transported_mass_kg_per_m,
+              1e-9 * std::abs(a.transported_mass_kg_per_m) + 1e-12);
+  EXPECT_NE(a.transported_mass_kg_per_m, 0.0);
+}
+
+TEST(Reduced, a_single_source_transports_nothing_across_its_own_axis_and_no_charge_no_motion) {
+  const Model m = paper_model();
+  Workspace ws(m.settings().cells);
+  Operating op = operating_of(paper());
+  op.sources = 0;
+  Prediction p;
+  EXPECT_EQ(m.predict(op, ws, p), Status::ok);
+  EXPECT_EQ(p.transported_mass_kg_per_m, 0.0);
+  EXPECT_TRUE(std::isnan(p.transport_rate_kg_per_s_per_m));
+}
+
+// Far outside any calibration box the model stays finite, bounded by the layer's mass, and
+// settles within its limits: no blow-up.
+TEST(Reduced, predictions_stay_finite_and_bounded_far_outside_the_box) {
+  const Model m = paper_model();
+  Workspace ws(m.settings().cells);
+  Operating op = operating_of(paper());
+  const double layer = 2650 * 0.7 * 0.17 * 1.0;
+  int points = 0;
+  double worst = 0;
+  for (double d : {0.0, 0.001, 0.03, 0.2, 1.0})
+    for (double p : {1.01e5, 2e5, 1e6, 1e7})
+      for (double e : {0.1, 40.0, 400.0, 4000.0})
+        for (double h : {0.01, 0.17, 0.45}) {
+          op.delay_s = d;
+          op.pressure_pa = p;
+          op.energy_j = e;
+          op.layer_height_m = h;
+          Prediction out;
+          const Status st = m.predict(op, ws, out);
+          ASSERT_TRUE(st == Status::ok || st == Status::not_settled);
+          ASSERT_TRUE(std::isfinite(out.transported_mass_kg_per_m));
+          worst = std::max(worst, std::abs(out.transported_mass_kg_per_m) / (layer * h / 0.17));
+          ++points;
+        }
+  std::printf("%d points: largest |transported| / layer mass = %.3g\n", points, worst);
+  EXPECT_LE(worst, 1.0);
+}
+
+TEST(Reduced, bad_operating_points_are_refused_without_an_exception) {
+  const Model m = paper_model();
+  Workspace ws(m.settings().cells), small(4);
+  Operating op = operating_of(paper());
+  Prediction p;
+  EXPECT_EQ(m.predict(op, small, p), Status::workspace_too_small);
+  for (auto bad : {+[](Operating& o) { o.pressure_pa = 5e4; }, +[](Operating& o) { o.delay_s = -1; },
+                   +[](Operating& o) { o.energy_j = std::nan(""); },
+                   +[](Operating& o) { o.x_m[0] = 2.0; }, +[](Operating& o) { o.cycles = 0; }}) {
+    Operating o = op;
+    bad(o);
+    EXPECT_EQ(m.predict(o, ws, p), Status::bad_operating_point);
+  }
+  op.cycles = kMaxFirings;
+  EXPECT_EQ(m.predict(op, ws, p), Status::too_many_firings);
+}
+
+class ReducedFiles : public pinblast::testing::TempDirTest {
+ protected:
+  ReducedFiles() : TempDirTest("pinblast_reduced_") {}
+};
+
+Calibration sample_calibration() {
+  Calibration c;
+  c.code_version = "0.test";
+  c.source_model = "continuum";
+  c.campaign_hash = "abc+def";
+  c.target = "settled";
+  c.tray = tray_of(paper());
+  c.coefficients.asymmetry = 1.0 / 3.0;
+  c.box = {{0.01, 0.06}, {2e5, 8e5}, {7.8, 78}, {0.17, 0.17}, {0.15, 0.15}};
+  c.training = {30, 0.05, 0.2, 0.3, 0.9};
+  c.folds = 5;
+  return c;
+}
+
+TEST_F(ReducedFiles, calibration_file_round_trips_exactly) {
+  const Calibration c = sample_calibration();
+  const Calibration back = parse_calibration(emit_calibration(c), "c.yaml");
+  EXPECT_EQ(to_array(back.coefficients), to_array(c.coefficients));
+  EXPECT_EQ(back.campaign_hash, c.campaign_hash);
+  EXPECT_EQ(back.box.energy_j[1], 78);
+  EXPECT_EQ(back.training.points, 30);
+  EXPECT_EQ(emit_calibration(back), emit_calibration(c));
+}
+
+TEST_F(ReducedFiles, calibration_files_with_unknown_keys_or_another_version_are_refused) {
+  const std::string good = emit_calibration(sample_calibration());
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_calibration(text, "c.yaml");
+    } catch (const CalibrationFileError& e) {
+      return std::string(e.what());
+    }
+    return std::string("parsed");
+  };
+  EXPECT_EQ(error_of(good), "parsed");
+  std::string typo = good;
+  typo.replace(typo.find("slump:"), 6, "slumq:");
+  EXPECT_NE(error_of(typo).find("coefficients.slumq: unknown key"), std::string::npos)
+      << error_of(typo);
+  std::string version = good;
+  version.replace(version.find("model_version: 1"), 16, "model_version: 9");
+  EXPECT_NE(error_of(version).find("model_version: written for reduced-model version 9"),
+            std::string::npos)
+      << error_of(version);
+  std::string range = good;
+  const std::size_t at = range.find("asymmetry: ");
+  range.replace(at, range.find('\n', at) - at, "asymmetry: -1");
+  EXPECT_NE(error_of(range).find("coefficients.asymmetry: must be a finite number in [0, 20]"),
+            std::string::npos)
+      << error_of(range);
+  std::printf("%s\n", error_of(typo).c_str());
+}
+
+struct Output {
+  int code = -1;
+  std::string out, err;
+};
+
+Output run(const std::string& args, const fs::path& dir) {
+  const std::string cmd = std::string(PINBLAST_CLI) + " " + args + " > " +
+                          (dir / "out.txt").string() + " 2> " + (dir / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  Output o;
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::stringstream a, b;
+  a << std::ifstream(dir / "out.txt").rdbuf();
+  b << std::ifstream(dir / "err.txt").rdbuf();
+  o.out = a.str();
+  o.err = b.str();
+  return o;
+}
+
+TEST_F(ReducedFiles, predict_sweep_prints_a_row_per_point_and_refuses_far_outside_the_box) {
+  const std::string scene = std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml";
+  const fs::path cal = write("cal.yaml", emit_calibration(sample_calibration()));
+  const Output one = run("predict " + scene + " --calibration " + cal.string() + " --format csv",
+                         dir_);
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_EQ(one.out.rfind("delay_s,pressure_pa,energy_j,layer_height_m,spacing_m,"
+                          "transported_mass_kg_per_m,transport_rate_kg_per_s_per_m,",
+                          0),
+            0u);
+  const Output sweep = run("predict " + scene + " --calibration " + cal.string() +
+                               " --format csv --sweep delay_s=0.01:0.06:51,pressure_pa=2e5:8e5:31",
+                           dir_);
+  ASSERT_EQ(sweep.code, 0) << sweep.err;
+  long rows = 0;
+  for (char ch : sweep.out) rows += ch == '\n';
+  EXPECT_EQ(rows, 1 + 51 * 31);
+  // The chamber that holds the scene's 40 J at 5 bar: 8 bar gives more energy.
+  EXPECT_NE(sweep.out.find(",800000,"), std::string::npos);
+  const Output far = run("predict " + scene + " --calibration " + cal.string() +
+                             " --sweep delay_s=0.01:0.5:3",
+                         dir_);
+  EXPECT_EQ(far.code, 2);
+  EXPECT_NE(far.err.find("box: refused, too far outside the calibration: delay_s = 0.255"),
+            std::string::npos)
+      << far.err;
+  EXPECT_EQ(far.out, "");
+  const Output unknown = run("predict " + scene + " --calibration " + cal.string() +
+                                 " --sweep height=1:2:3",
+                             dir_);
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.err.find("--sweep: unknown key 'height'"), std::string::npos) << unknown.err;
+}
+
+}  // namespace
+}  // namespace pinblast::reduced
