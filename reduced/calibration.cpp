@@ -18,6 +18,16 @@ double spacing_of(const Operating& op) {
 
 }  // namespace
 
+bool inside_box(const Box& box, const Operating& op) {
+  const auto in = [](const double (&r)[2], double v) {
+    const double tol = 1e-6 * std::max(std::abs(r[0]), std::abs(r[1]));
+    return v >= r[0] - tol && v <= r[1] + tol;
+  };
+  return in(box.delay_s, op.delay_s) && in(box.pressure_pa, op.pressure_pa) &&
+         in(box.energy_j, op.energy_j) && in(box.layer_height_m, op.layer_height_m) &&
+         (op.sources < 2 || in(box.spacing_m, spacing_of(op)));
+}
+
 std::string outside_box(const Box& box, const Operating& op) {
   std::ostringstream why;
   const auto test = [&](const char* name, const double (&range)[2], double v) {

@@ -13,11 +13,15 @@ namespace pinblast::reduced {
 // Errors of the settled (or read) transported mass against a full model, kg/m.
 struct Errors {
   int points = 0;
-  double median_relative = 0.0;  // |predicted - full| / |full|
+  double median_relative = 0.0;  // |predicted - full| / max(|full|, kRelativeFloor max |full|)
   double max_relative = 0.0;
   double rmse_kg_per_m = 0.0;
   double max_abs_kg_per_m = 0.0;
 };
+
+// A relative error is taken against a tenth of the set's largest |full| where the full value is
+// smaller: near a transport of zero (a charge that cannot lift its crater) it would be unbounded.
+inline constexpr double kRelativeFloor = 0.1;
 
 // The box of operating parameters the calibration's runs span.
 struct Box {
@@ -48,5 +52,7 @@ struct Calibration {
 inline constexpr double kBoxMargin = 0.5;
 // Empty when op lies within the box's margin, else which parameter lies how far out.
 std::string outside_box(const Box& box, const Operating& op);
+// Within the box itself (to a millionth of each bound).
+bool inside_box(const Box& box, const Operating& op);
 
 }  // namespace pinblast::reduced

@@ -117,14 +117,16 @@ Errors score(const Model& model, const std::vector<Sample>& samples,
   Errors e;
   Workspace ws(model.settings().cells);
   std::vector<double> rel;
-  double sum = 0.0;
+  double sum = 0.0, largest = 0.0;
+  for (const Sample& s : samples) largest = std::max(largest, std::abs(s.full_kg_per_m));
+  const double floor = std::max(kRelativeFloor * largest, 1e-12);
   if (predictions) predictions->clear();
   for (const Sample& s : samples) {
     Prediction p;
     model.predict(s.op, ws, p);
     const double d = std::abs(p.transported_mass_kg_per_m - s.full_kg_per_m);
     if (predictions) predictions->push_back(p.transported_mass_kg_per_m);
-    rel.push_back(d / std::max(std::abs(s.full_kg_per_m), 1e-12));
+    rel.push_back(d / std::max(std::abs(s.full_kg_per_m), floor));
     sum += d * d;
     e.max_abs_kg_per_m = std::max(e.max_abs_kg_per_m, d);
   }
@@ -182,11 +184,13 @@ Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
     }
     // Score the out-of-fold predictions together.
     std::vector<double> rel;
-    double sum = 0.0;
+    double sum = 0.0, largest = 0.0;
+    for (const Sample& s : all_unseen) largest = std::max(largest, std::abs(s.full_kg_per_m));
+    const double floor = std::max(kRelativeFloor * largest, 1e-12);
     Errors e;
     for (std::size_t i = 0; i < all_unseen.size(); ++i) {
       const double d = std::abs(predicted_unseen[i] - all_unseen[i].full_kg_per_m);
-      rel.push_back(d / std::max(std::abs(all_unseen[i].full_kg_per_m), 1e-12));
+      rel.push_back(d / std::max(std::abs(all_unseen[i].full_kg_per_m), floor));
       sum += d * d;
       e.max_abs_kg_per_m = std::max(e.max_abs_kg_per_m, d);
     }

@@ -29,6 +29,10 @@ const char* kUsage = R"(pinblast - transport of granular material by pin-point g
 usage:
   pinblast run SCENE [--set KEY=VALUE]... [--out DIR]
   pinblast campaign DESIGN --db FILE [--jobs N]
+  pinblast calibrate --db FILE [--db FILE]... [--holdout FILE]... --out CALIBRATION.yaml
+                     [--folds K] [--cells N]
+  pinblast predict SCENE [--calibration FILE] [--set KEY=VALUE]... [--format text|csv]
+                   [--sweep delay_s=LO:HI:N,pressure_pa=LO:HI:N]
   pinblast --help
 
 commands:
@@ -46,6 +50,14 @@ commands:
           SQLite database FILE with its parameters, resolved scene and metrics; the same
           command again resumes a stopped campaign (finished runs are kept, unfinished
           ones rerun); under mpirun the ranks share the runs and rank 0 writes FILE
+  calibrate fit the reduced model's coefficients to the done runs of campaign databases
+          (NLopt: a global search, then a local polish), with K-fold cross-validation (5),
+          scored on the held-out campaigns' runs; writes CALIBRATION.yaml with provenance
+  predict the reduced model's transported mass, transport rate and ejection height for a
+          scene in about a millisecond (default calibration: reduced/calibration/
+          continuum.yaml); --sweep predicts a grid of delay and pressure, the energy following
+          the pressure in the scene's charge chamber; a point beyond the calibration's box by
+          more than half its width is refused (exit 2)
 
 options:
   --set KEY=VALUE   override a scene key, validated like the file, e.g. --set grid.nx=400

@@ -286,12 +286,7 @@ int predict_command(const std::vector<std::string>& args) {
                 << "\n";
       return kExitBadInput;
     }
-    const Box& b = cal.box;
-    const bool inside = op.delay_s >= b.delay_s[0] && op.delay_s <= b.delay_s[1] &&
-                        op.pressure_pa >= b.pressure_pa[0] && op.pressure_pa <= b.pressure_pa[1] &&
-                        op.energy_j >= b.energy_j[0] && op.energy_j <= b.energy_j[1] &&
-                        op.layer_height_m >= b.layer_height_m[0] &&
-                        op.layer_height_m <= b.layer_height_m[1];
+    const bool inside = inside_box(cal.box, op);
     if (!inside && !warned) {
       std::cerr << "pinblast: warning: a point lies outside the calibration's box (within its "
                    "margin): an extrapolation\n";
