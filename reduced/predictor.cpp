@@ -150,37 +150,42 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     const double a = std::max(c_.crater_width * h0 + 0.5 * footprint +
                                   op.energy_j / b / (c_.breakout * rho_b * g * h0 * h0),
                               dx);
-    double hk = 0.0, hl = 0.0, hr = 0.0;
-    int nk = 0, nl = 0, nr = 0;
+    // Every sum over the crater weighs a cell by its exact overlap, so the answer varies
+    // smoothly with the crater's position and width (no cell enters or leaves at once).
     const int i0 = std::max(0, static_cast<int>(std::floor((x_k - a) / dx))),
               i1 = std::min(n - 1, static_cast<int>(std::floor((x_k + a) / dx)));
+    const auto overlap = [&](int i, double lo, double hi) {
+      return std::max(0.0, std::min(hi, (i + 1) * dx) - std::max(lo, i * dx));
+    };
+    double hk = 0.0, hl = 0.0, hr = 0.0, wk = 0.0, wl = 0.0, wr = 0.0;
     for (int i = i0; i <= i1; ++i) {
-      const double xc = (i + 0.5) * dx;
-      if (std::abs(xc - x_k) > a) continue;
-      hk += h[i];
-      ++nk;
-      if (xc < x_k) hl += h[i], ++nl;
-      if (xc > x_k) hr += h[i], ++nr;
+      const double ol = overlap(i, x_k - a, x_k), or_ = overlap(i, x_k, x_k + a);
+      hl += ol * h[i];
+      wl += ol;
+      hr += or_ * h[i];
+      wr += or_;
     }
-    if (nk == 0) return;
-    hk /= nk;
-    hl = nl > 0 ? hl / nl : hk;
-    hr = nr > 0 ? hr / nr : hk;
-    // The crater's mass: a cone of depth h_k (no deeper than the layer anywhere).
+    wk = wl + wr;
+    if (!(wk > 0.0)) return;
+    hk = (hl + hr) / wk;
+    hl = wl > 0.0 ? hl / wl : hk;
+    hr = wr > 0.0 ? hr / wr : hk;
+    // The cone's mean depth over a cell: the integral of h_k (1 - |x - x_k| / a) over the cell's
+    // part inside the crater, per cell width.
+    const auto cone = [&](int i) {
+      const auto primitive = [&](double x) {  // integral of (1 - |s| / a) from 0 to x, |x| <= a
+        return x - std::copysign(x * x, x) / (2.0 * a);
+      };
+      const double lo = std::clamp(i * dx - x_k, -a, a), hi = std::clamp((i + 1) * dx - x_k, -a, a);
+      return hk * (primitive(hi) - primitive(lo)) / dx;
+    };
+    // The crater's mass: the cone, no deeper than the layer anywhere.
     double me = 0.0;
-    for (int i = i0; i <= i1; ++i) {
-      const double xc = (i + 0.5) * dx;
-      const double depth = hk * (1.0 - std::abs(xc - x_k) / a);
-      if (depth > 0.0) me += std::min(h[i], depth) * rho_b * dx;
-    }
+    for (int i = i0; i <= i1; ++i) me += std::min(h[i], cone(i)) * rho_b * dx;
     if (!(me > 0.0)) return;
     const double work = op.energy_j / b - me * g * hk;
     if (!(work > 0.0)) return;  // the charge cannot lift its crater: its gas filters away
-    for (int i = i0; i <= i1; ++i) {
-      const double xc = (i + 0.5) * dx;
-      const double depth = hk * (1.0 - std::abs(xc - x_k) / a);
-      if (depth > 0.0) h[i] -= std::min(h[i], depth);
-    }
+    for (int i = i0; i <= i1; ++i) h[i] -= std::min(h[i], cone(i));
     const double u = std::sqrt(2.0 * c_.kinetic_fraction * work / me);
     ejection = std::max(ejection, 0.5 * u * u / g);
     const double omega = t_prev_fire < 0.0 ? 1.0 : 1.0 - std::exp(-(now - t_prev_fire) / t_open);

@@ -21,14 +21,14 @@ settings:
   max_settle_s: 2
   max_steps: 200000
 coefficients:
-  kinetic_fraction: 0.44536429996928145
-  crater_width: 0.0052298410173002262
-  breakout: 31.796560705178223
-  asymmetry: 19.72827785644531
-  range: 0.021291301505296838
-  flight_time: 2.9619588999023434
+  kinetic_fraction: 0.003411354767746331
+  crater_width: 0.020597219440705472
+  breakout: 32.157024455833465
+  asymmetry: 19.714187856822278
+  range: 1.8065063206642789
+  flight_time: 2.9912263091404481
   slump: 5
-  opening: 0.054329323187356095
+  opening: 1.7875559030764625
 box:
   delay_s: [0.01, 0.059999999999999998]
   pressure_pa: [200000, 800000]
@@ -37,6 +37,6 @@ box:
   spacing_m: [0.11247099078973105, 0.19913407228219387]
 folds: 5
 errors:
-  training: {points: 54, median_relative: 0.62069156361008071, max_relative: 3.0028599260340583, rmse_kg_per_m: 3.5793887022663431, max_abs_kg_per_m: 7.3354451500676472}
-  cross_validation: {points: 54, median_relative: 0.65129064448598517, max_relative: 3.0028599260337967, rmse_kg_per_m: 3.6551897751289686, max_abs_kg_per_m: 7.2116541135398666}
-  holdout: {points: 16, median_relative: 0.56096001351974223, max_relative: 1.5511743689613589, rmse_kg_per_m: 3.9273159950101615, max_abs_kg_per_m: 7.2028328548270526}
+  training: {points: 54, median_relative: 0.61193578274554628, max_relative: 2.9637188729755466, rmse_kg_per_m: 3.5826071103504242, max_abs_kg_per_m: 7.3220226065594538}
+  cross_validation: {points: 54, median_relative: 0.63894283334857715, max_relative: 2.9875278022928788, rmse_kg_per_m: 3.6792908007222072, max_abs_kg_per_m: 7.2903345097624772}
+  holdout: {points: 16, median_relative: 0.56286251270678833, max_relative: 1.5141553608321623, rmse_kg_per_m: 3.9397538537169865, max_abs_kg_per_m: 7.2372578175373077}

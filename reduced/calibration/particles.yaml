@@ -21,12 +21,12 @@ settings:
   max_settle_s: 2
   max_steps: 200000
 coefficients:
-  kinetic_fraction: 0.13021862837176379
-  crater_width: 0.0055456634678315575
-  breakout: 52.581244605307504
+  kinetic_fraction: 0.32113488317973604
+  crater_width: 0
+  breakout: 52.361601480819679
   asymmetry: 20
-  range: 0.050459938621182046
-  flight_time: 2.7145367144372843
+  range: 0.020421103028017838
+  flight_time: 1.7266342984859053
   slump: 5
   opening: 0.050000000000000003
 box:
@@ -37,6 +37,6 @@ box:
   spacing_m: [0.14999999999999997, 0.14999999999999997]
 folds: 5
 errors:
-  training: {points: 23, median_relative: 0.12692491595753852, max_relative: 0.50871057916149642, rmse_kg_per_m: 3.4605455801951766, max_abs_kg_per_m: 6.6507943562943339}
-  cross_validation: {points: 23, median_relative: 0.11763054032357938, max_relative: 0.50090745640224887, rmse_kg_per_m: 5.5675240405764974, max_abs_kg_per_m: 22.617018372447074}
-  holdout: {points: 8, median_relative: 0.099288894422193186, max_relative: 1.4212427855191578, rmse_kg_per_m: 7.6268715745112088, max_abs_kg_per_m: 15.265789502721745}
+  training: {points: 23, median_relative: 0.12782160012150812, max_relative: 0.51309518451158964, rmse_kg_per_m: 3.4648399587419187, max_abs_kg_per_m: 6.6607440223154875}
+  cross_validation: {points: 23, median_relative: 0.16773265114901836, max_relative: 0.51053418571339471, rmse_kg_per_m: 4.1537696781453635, max_abs_kg_per_m: 8.4743951540563671}
+  holdout: {points: 8, median_relative: 0.34683480191334504, max_relative: 1.4223845065475746, rmse_kg_per_m: 10.513288158379057, max_abs_kg_per_m: 20.494171052370049}
