@@ -8,16 +8,16 @@ namespace pinblast::reduced {
 
 const std::array<std::string_view, kCoefficientCount> kCoefficientNames = {
     "kinetic_fraction", "crater_width", "breakout", "asymmetry",
-    "range",            "flight_time",  "slump",    "opening"};
+    "range",            "launch_angle_deg",  "slump",    "opening"};
 // The search box of a calibration: each closure's physically possible range.
 const std::array<double, kCoefficientCount> kCoefficientLower = {1e-4, 0.0, 1.0, 0.0,
-                                                                 0.02, 0.2, 0.01, 0.05};
-const std::array<double, kCoefficientCount> kCoefficientUpper = {0.5, 3.0, 1000.0, 20.0,
-                                                                 2.0, 3.0, 5.0, 20.0};
+                                                                 1e-3, 5.0, 0.01, 5e-3};
+const std::array<double, kCoefficientCount> kCoefficientUpper = {1.0, 3.0, 1000.0, 20.0,
+                                                                 1.0, 85.0, 5.0, 20.0};
 
 std::array<double, kCoefficientCount> to_array(const Coefficients& c) {
   return {c.kinetic_fraction, c.crater_width, c.breakout, c.asymmetry,
-          c.range,            c.flight_time,  c.slump,    c.opening};
+          c.range,            c.launch_angle_deg,  c.slump,    c.opening};
 }
 
 Coefficients from_array(const std::array<double, kCoefficientCount>& a) {
@@ -44,6 +44,8 @@ Model::Model(const Tray& tray, const Coefficients& c, const Settings& s)
     : tray_(tray), c_(c), s_(s) {}
 
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -94,7 +96,7 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
   const double dx = L / n;
   const double rho_b = t.grain_density_kg_m3 * (1.0 - t.porosity);
   const double h0 = op.layer_height_m;
-  const double tan_repose = std::tan(t.repose_angle_deg * 3.14159265358979323846 / 180.0);
+  const double tan_repose = std::tan(t.repose_angle_deg * kPi / 180.0);
   const double diffusivity = c_.slump * std::sqrt(g * h0) * h0;
   const double dt_max = 0.4 * dx * dx / diffusivity;
   const double t_open = c_.opening * std::sqrt(h0 / g);
@@ -136,7 +138,7 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
   const double t_read = s_.read_after_last_firing_s > 0.0
                             ? last_fire + s_.read_after_last_firing_s
                             : std::numeric_limits<double>::infinity();
-  const double t_limit = std::min(t_read, last_fire + s_.max_settle_s);
+  double t_limit = std::min(t_read, last_fire + s_.max_settle_s);
   double crossed = 0.0, lost = 0.0, crossed_cycle1 = nan, crossed_last = nan;
   double ejection = 0.0, t_prev_fire = -1.0;
   int next_fire = 0, next_cycle_end = 1;
@@ -190,7 +192,9 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     ejection = std::max(ejection, 0.5 * u * u / g);
     const double omega = t_prev_fire < 0.0 ? 1.0 : 1.0 - std::exp(-(now - t_prev_fire) / t_open);
     const double f_minus = 0.5 * (1.0 + std::tanh(c_.asymmetry * omega * (hr - hl) / h0));
-    const double reach = c_.range * u * u / g, flight = c_.flight_time * 2.0 * u / g;
+    const double theta = c_.launch_angle_deg * kPi / 180.0;
+    const double reach = c_.range * u * u * std::sin(2.0 * theta) / g,
+                 flight = 2.0 * u * std::sin(theta) / g;
     const double side_of = x_k < plane ? -1.0 : 1.0;
     for (int part = 0; part < 2 && np + 1 < static_cast<int>(ws.packets_.size()); ++part) {
       const double dir = part == 0 ? -1.0 : 1.0;
@@ -207,6 +211,9 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
       if (reach > 0.0 && (plane - x_k) * dir > 0.0)
         when = now + flight * std::min(1.0, std::abs(plane - x_k) / reach);
       packets[np++] = {now + flight, centre, spread, m, side_of};
+      // Settled means landed and still: the limit counts from the last landing.
+      if (s_.read_after_last_firing_s <= 0.0)
+        t_limit = std::max(t_limit, now + flight + s_.max_settle_s);
       packets[np++] = {when, plane, -1.0, m * across, side_of};  // a crossing marker: half < 0
     }
     t_prev_fire = now;

@@ -14,8 +14,9 @@
 //                      towards the lower side (H_-, H_+ the mean heights of the crater's halves),
 //                      Omega = 1 - exp(-(t - t_prev) / (c_o sqrt(h_0 / g))) how far the previous
 //                      firing's cavity has opened (the pulse-interaction closure in the delay)
-//   flight             each part lands spread over [R / 2, 3 R / 2] from x_k, R = c_R u^2 / g,
-//                      after c_T 2 u / g; beyond an open end it is lost
+//   flight             launched at theta from the bottom, each part lands spread over
+//                      [R / 2, 3 R / 2] from x_k, R = c_R u^2 sin(2 theta) / g, after
+//                      2 u sin(theta) / g; beyond an open end it is lost
 // Between events the crater walls slump: the face flux q = -D (|dh/dx| - tan phi)+ sign(dh/dx),
 // D = c_D sqrt(g h_0) h_0, until every slope is at the angle of repose (the settled state) or
 // until the read time. The transported mass is the net mass per metre of width carried across the
@@ -70,8 +71,8 @@ struct Coefficients {
   double crater_width = 0.8;       // c_w
   double breakout = 30.0;          // c_b
   double asymmetry = 2.0;          // beta
-  double range = 0.5;              // c_R
-  double flight_time = 1.0;        // c_T
+  double range = 0.5;              // c_R: the air's drag shortening the throw
+  double launch_angle_deg = 60.0;  // theta, from the tray's bottom
   double slump = 0.3;              // c_D
   double opening = 1.0;            // c_o
 };
