@@ -47,6 +47,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(SQLite3 REQUIRED)
+# The plant's interfaces: Cyclone DDS's C API and its IDL compiler (idlc_generate).
+find_package(CycloneDDS REQUIRED)
 # Campaigns past one machine (mpirun -n N pinblast campaign ...): on when an MPI is found.
 find_package(MPI COMPONENTS C)
 option(PINBLAST_MPI "Share campaign runs among MPI ranks" ${MPI_C_FOUND})

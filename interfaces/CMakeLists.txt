@@ -33,3 +33,6 @@ endif()
 add_executable(pinblast cli/main.cpp)
 target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_scene pinblast_output
                                        pinblast_sim)
+
+# The plant's topics over DDS: IDL, QoS and the C++ layer over Cyclone's C API.
+add_subdirectory(dds)

@@ -1,0 +1,44 @@
+// Where the plant's DDS traffic goes: domain, partition, network configuration and the QoS
+// timings. A plain struct with its defaults; validated once, before any entity is created.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pinblast::dds {
+
+struct DdsConfig {
+  // DDS domain; Cyclone derives the UDP ports from it (7400 + 250 * domain_id + ...), so at most
+  // 230 keeps them below 65536.
+  int domain_id = 42;
+  // Every writer and reader of the plant is in this one partition: two plants (or two test runs)
+  // on one domain stay apart.
+  std::string partition = "pinblast";
+  // true: the shipped loopback configuration (loopback.xml: 127.0.0.1 only, no multicast).
+  // false: Cyclone's own configuration (CYCLONEDDS_URI, else its defaults: the first real
+  // interface, multicast discovery).
+  bool loopback = true;
+  // The controller's commands: a reader of ValveSetpoint or PulsePlan reports a missed deadline
+  // when an instance gets no new sample for this long, and a command older than the lifespan is
+  // never delivered.
+  std::int64_t command_deadline_ns = 500'000'000;
+  std::int64_t command_lifespan_ns = 500'000'000;
+  // The controller's writers are alive while its participant asserts liveliness (any write does)
+  // at least this often; a valve sees the controller lost one lease after its last assertion.
+  std::int64_t controller_lease_ns = 250'000'000;
+};
+
+// One thing wrong with a configuration: the key ("domain_id") and what is wrong with its value.
+struct ConfigProblem {
+  std::string key;
+  std::string message;
+};
+
+// Every problem of the configuration, empty when it is valid.
+std::vector<ConfigProblem> validate(const DdsConfig& config);
+
+// The shipped loopback configuration (interfaces/dds/loopback.xml), as Cyclone XML.
+const char* loopback_xml();
+
+}  // namespace pinblast::dds

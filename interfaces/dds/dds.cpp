@@ -1,0 +1,182 @@
+#include "interfaces/dds/dds.hpp"
+
+#include <map>
+#include <mutex>
+
+namespace pinblast::dds {
+
+DdsError::DdsError(std::string call, dds_return_t code)
+    : std::runtime_error(call + ": " + dds_strretcode(code) + " (" + std::to_string(code) + ")"),
+      call_(std::move(call)),
+      code_(code) {}
+
+dds_return_t check(dds_return_t rc, const char* call) {
+  if (rc < 0) throw DdsError(call, rc);
+  return rc;
+}
+
+Qos::Qos() : qos_(dds_create_qos()) {
+  if (!qos_) throw DdsError("dds_create_qos", DDS_RETCODE_OUT_OF_RESOURCES);
+}
+
+Entity& Entity::operator=(Entity&& other) noexcept {
+  if (this != &other) {
+    reset();
+    handle_ = std::exchange(other.handle_, 0);
+  }
+  return *this;
+}
+
+void Entity::reset() noexcept {
+  if (handle_ > 0) dds_delete(handle_);
+  handle_ = 0;
+}
+
+namespace {
+
+// Domains this process created from an explicit configuration, shared by its participants and
+// deleted with the last of them (deleting a domain deletes every participant in it).
+struct DomainRef {
+  dds_entity_t handle = 0;
+  int participants = 0;
+};
+std::mutex domains_mutex;
+std::map<int, DomainRef> domains;
+
+void acquire_domain(int domain_id, const char* xml) {
+  const std::lock_guard lock(domains_mutex);
+  DomainRef& d = domains[domain_id];
+  if (d.participants == 0) {
+    const dds_entity_t h = dds_create_domain(static_cast<dds_domainid_t>(domain_id), xml);
+    if (h < 0) {
+      domains.erase(domain_id);
+      // PRECONDITION_NOT_MET: the domain exists already, made by a participant created outside
+      // this layer with another configuration.
+      throw DdsError("dds_create_domain", h);
+    }
+    d.handle = h;
+  }
+  ++d.participants;
+}
+
+void release_domain(int domain_id) noexcept {
+  const std::lock_guard lock(domains_mutex);
+  const auto it = domains.find(domain_id);
+  if (it == domains.end()) return;
+  if (--it->second.participants == 0) {
+    dds_delete(it->second.handle);
+    domains.erase(it);
+  }
+}
+
+void check_config(const DdsConfig& config) {
+  const std::vector<ConfigProblem> problems = validate(config);
+  if (!problems.empty()) {
+    throw std::invalid_argument("DDS configuration: " + problems.front().key + ": " +
+                                problems.front().message);
+  }
+}
+
+}  // namespace
+
+Participant::Participant(const DdsConfig& config) : config_(config) {
+  check_config(config_);
+  if (config_.loopback) {
+    acquire_domain(config_.domain_id, loopback_xml());
+    owns_domain_ref_ = true;
+  }
+  const dds_entity_t h =
+      dds_create_participant(static_cast<dds_domainid_t>(config_.domain_id), nullptr, nullptr);
+  if (h < 0) {
+    release();
+    throw DdsError("dds_create_participant", h);
+  }
+  Entity::operator=(Entity(h));
+}
+
+Participant::Participant(Participant&& other) noexcept
+    : Entity(std::move(other)),
+      config_(std::move(other.config_)),
+      owns_domain_ref_(std::exchange(other.owns_domain_ref_, false)) {}
+
+Participant& Participant::operator=(Participant&& other) noexcept {
+  if (this != &other) {
+    reset();
+    release();
+    Entity::operator=(std::move(other));
+    config_ = std::move(other.config_);
+    owns_domain_ref_ = std::exchange(other.owns_domain_ref_, false);
+  }
+  return *this;
+}
+
+Participant::~Participant() {
+  reset();
+  release();
+}
+
+void Participant::release() noexcept {
+  if (owns_domain_ref_) release_domain(config_.domain_id);
+  owns_domain_ref_ = false;
+}
+
+void Participant::assert_liveliness() const {
+  check(dds_assert_liveliness(handle()), "dds_assert_liveliness");
+}
+
+Qos endpoint_qos(const Participant& participant, const Qos& topic_qos) {
+  Qos q;
+  check(dds_copy_qos(q.get(), topic_qos.get()), "dds_copy_qos");
+  dds_qset_partition1(q.get(), participant.config().partition.c_str());
+  return q;
+}
+
+dds_entity_t create_reader(const Participant& participant, dds_entity_t topic, const Qos& qos) {
+  const dds_entity_t r = check(
+      dds_create_reader(participant.handle(), topic, endpoint_qos(participant, qos).get(), nullptr),
+      "dds_create_reader");
+  const dds_return_t rc = dds_set_status_mask(r, reader_status_mask);
+  if (rc < 0) {
+    dds_delete(r);
+    throw DdsError("dds_set_status_mask", rc);
+  }
+  return r;
+}
+
+DeadlineStatus poll_deadline_missed(dds_entity_t reader) {
+  dds_requested_deadline_missed_status_t s;
+  check(dds_get_requested_deadline_missed_status(reader, &s),
+        "dds_get_requested_deadline_missed_status");
+  return {s.total_count, s.total_count_change};
+}
+
+LivelinessStatus poll_liveliness(dds_entity_t reader) {
+  dds_liveliness_changed_status_t s;
+  check(dds_get_liveliness_changed_status(reader, &s), "dds_get_liveliness_changed_status");
+  return {s.alive_count, s.not_alive_count, s.alive_count_change, s.not_alive_count_change};
+}
+
+std::uint32_t matched_writers(dds_entity_t reader) {
+  dds_subscription_matched_status_t s;
+  check(dds_get_subscription_matched_status(reader, &s), "dds_get_subscription_matched_status");
+  return s.current_count;
+}
+
+WaitSet::WaitSet(const Participant& participant)
+    : Entity(check(dds_create_waitset(participant.handle()), "dds_create_waitset")) {}
+
+void WaitSet::attach(const Entity& entity, dds_attach_t token) {
+  check(dds_waitset_attach(handle(), entity.handle(), token), "dds_waitset_attach");
+}
+
+void WaitSet::detach(const Entity& entity) {
+  check(dds_waitset_detach(handle(), entity.handle()), "dds_waitset_detach");
+}
+
+int WaitSet::wait(std::chrono::nanoseconds timeout, std::span<dds_attach_t> triggered) const {
+  return check(dds_waitset_wait(handle(), triggered.empty() ? nullptr : triggered.data(),
+                                triggered.size(), static_cast<dds_duration_t>(timeout.count())),
+               "dds_waitset_wait");
+}
+
+}  // namespace pinblast::dds
