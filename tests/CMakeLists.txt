@@ -27,6 +27,10 @@ function(pinblast_tests label)
   endforeach()
 endfunction()
 
+# A second process on the plant's DDS domain, for the DDS tests and the latency benchmark.
+add_executable(dds_peer dds_peer.cpp)
+target_link_libraries(dds_peer PRIVATE pinblast_dds)
+
 add_subdirectory(unit)
 add_subdirectory(verification)
 add_subdirectory(regression)

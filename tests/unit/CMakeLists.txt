@@ -7,8 +7,6 @@ if(PINBLAST_MPI)
   target_compile_definitions(test_campaign PRIVATE PINBLAST_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 # The DDS tests run over the real Cyclone DDS on loopback, with a second process (dds_peer).
-add_executable(dds_peer ${PROJECT_SOURCE_DIR}/tests/dds_peer.cpp)
-target_link_libraries(dds_peer PRIVATE pinblast_dds)
 target_link_libraries(test_dds PRIVATE pinblast_dds)
 target_compile_definitions(test_dds PRIVATE PINBLAST_DDS_PEER="$<TARGET_FILE:dds_peer>")
 add_dependencies(test_dds dds_peer)
