@@ -61,6 +61,11 @@ class PeerProcess {
     return true;
   }
 
+  // Sends the child a signal (SIGSTOP, SIGCONT, ...).
+  void signal(int sig) const {
+    if (pid_ > 0) ::kill(pid_, sig);
+  }
+
   // Kills the child with SIGKILL (no clean-up on its side) and reaps it.
   void kill() {
     if (pid_ <= 0) return;

@@ -4,7 +4,9 @@
 //   one_way = responder's take time - write time  (both CLOCK_MONOTONIC, one machine)
 //   rtt     = answer taken here - write time
 // reported as p50/p99/max counters in microseconds (one setpoint in flight at a time; waitsets
-// on both sides, the QoS of the shipped topics, the shipped loopback configuration).
+// on both sides, the QoS of the shipped topics, the shipped loopback configuration). A setpoint
+// whose answer does not come within 1 s counts as lost; a late one (a retransmission) counts in
+// the maximum.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -81,7 +83,7 @@ void BM_setpoint_to_valve(benchmark::State& st) {
     s.valid_until_ns = s.issued_at_ns + config.command_lifespan_ns;
     writer.write(s);
     bool answered = false;
-    while (!answered && waitset.wait(std::chrono::milliseconds(100)) > 0) {
+    while (!answered && waitset.wait(std::chrono::seconds(1)) > 0) {
       const std::size_t got = reader.take(answer);
       const std::int64_t t = now_ns();
       for (std::size_t i = 0; i < got; ++i) {

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -415,6 +417,33 @@ TEST(DdsProcesses, setpoint_written_in_one_process_is_answered_by_another_over_l
   EXPECT_EQ(got[0].measured_pressure_pa, sent.pressure_pa);
   ASSERT_TRUE(writer.write(setpoint(9, 0)));  // asks the peer to end
   EXPECT_EQ(peer.wait(), 0);
+}
+
+TEST(DdsProcesses, writes_never_wait_for_a_stopped_reader_process) {
+  const DdsConfig c = test_config();
+  pinblast::testing::PeerProcess valve(
+      {PINBLAST_DDS_PEER, "echo", std::to_string(c.domain_id), c.partition, "20"});
+  ASSERT_TRUE(valve.wait_ready(milliseconds(10000)));
+  const Participant p(c);
+  const Topic<ValveSetpoint> setpoints(p);
+  const Writer<ValveSetpoint> writer(p, setpoints);
+  ASSERT_TRUE(eventually([&] { return writer.matched_readers() == 1; }, milliseconds(10000)));
+  valve.signal(SIGSTOP);  // matched, reliable, and never acknowledging again
+  // Far more than the keep-last histories hold unacknowledged (8 per source).
+  const int sources = 16, per_source = 200;
+  int accepted = 0;
+  double longest_ms = 0;
+  for (int k = 1; k <= per_source; ++k) {
+    for (int src = 1; src <= sources; ++src) {
+      const auto t0 = Clock::now();
+      accepted += writer.write(setpoint(src, k)) ? 1 : 0;
+      longest_ms = std::max(longest_ms, ms_since(t0));
+    }
+  }
+  valve.signal(SIGCONT);
+  std::printf("%d of %d setpoints accepted with the reader stopped, longest write %.3f ms\n",
+              accepted, sources * per_source, longest_ms);
+  EXPECT_EQ(accepted, sources * per_source);
 }
 
 // A controller in another process (dds_peer publish), ready to write with c's lease.
