@@ -256,6 +256,64 @@ TEST(DdsTopics, setpoint_instances_by_source_keep_their_own_newest_samples) {
   EXPECT_EQ(two, (std::vector<std::uint64_t>{100, 101}));
 }
 
+TEST(DdsTopics, pulse_plan_longer_than_its_bound_is_refused_by_the_writer) {
+  Loopback<PulsePlan> loop(test_config());
+  std::uint32_t order[pinblast_MAX_SOURCES_PER_TRAY + 1] = {};
+  PulsePlan plan{};
+  plan.source_order._buffer = order;
+  plan.source_order._length = plan.source_order._maximum = pinblast_MAX_SOURCES_PER_TRAY + 1;
+  try {
+    loop.writer.write(plan);
+    FAIL() << "a plan of " << plan.source_order._length << " sources was written";
+  } catch (const DdsError& e) {
+    std::printf("%s\n", e.what());
+    EXPECT_EQ(e.call(), "dds_write");
+  }
+  PulsePlan got[2]{};
+  EXPECT_EQ(loop.reader.take(got), 0u);
+}
+
+// Cyclone range-checks enumerations only when it deserialises a sample from the wire (a reader in
+// another process never sees the sample; Cyclone logs "deserialization ... failed"); a writer
+// does not check, and a reader in the same process gets the value as written. Receivers must
+// range-check enumerations themselves.
+TEST(DdsTopics, valve_state_outside_its_enumeration_reaches_a_reader_in_the_process_unchecked) {
+  Loopback<ValveState> loop(test_config());
+  ValveState s{};
+  s.source = 1;
+  s.state = static_cast<pinblast_ValveStateKind>(pinblast_VALVE_FAULT + 1);
+  ASSERT_TRUE(loop.writer.write(s));
+  ASSERT_TRUE(wait_for_data(loop.participant, loop.reader, milliseconds(2000)));
+  ValveState got[2]{};
+  ASSERT_EQ(loop.reader.take(got), 1u);
+  std::printf("state %d taken (the last valid one is %d)\n", static_cast<int>(got[0].state),
+              static_cast<int>(pinblast_VALVE_FAULT));
+  EXPECT_EQ(got[0].state, s.state);
+}
+
+TEST(DdsTopics, instance_notices_without_data_are_taken_but_not_counted) {
+  const Participant p(test_config());
+  const Topic<ValveSetpoint> topic(p);
+  Reader<ValveSetpoint> reader(p, topic);
+  ValveSetpoint got[16]{};
+  {
+    const Writer<ValveSetpoint> first(p, topic);
+    ASSERT_TRUE(first.write(setpoint(1, 1)));
+    ASSERT_TRUE(first.write(setpoint(2, 1)));
+    ASSERT_TRUE(wait_for_data(p, reader, milliseconds(2000)));
+    ASSERT_EQ(reader.take(got), 2u);
+  }  // the writer's deletion leaves a "no writers" notice on instances 1 and 2
+  const Writer<ValveSetpoint> second(p, topic);
+  ASSERT_TRUE(second.write(setpoint(3, 7)));
+  ASSERT_TRUE(wait_for_data(p, reader, milliseconds(2000)));
+  const std::size_t n = reader.take(got);
+  ASSERT_EQ(n, 1u);
+  EXPECT_EQ(got[0].source, 3u);
+  EXPECT_EQ(got[0].sequence_number, 7u);
+  EXPECT_TRUE(reader.info(0).valid_data);
+  EXPECT_EQ(reader.take(got), 0u);
+}
+
 TEST(DdsTopics, take_on_an_empty_topic_returns_zero_at_once) {
   const Participant p(test_config());
   const Topic<ValveState> topic(p);
