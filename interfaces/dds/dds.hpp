@@ -9,6 +9,9 @@
 // (re)allocated by Cyclone only when it is longer than the buffer the sample already has, which
 // SampleBuffer<T> reserves at the sequence's bound. Cyclone itself takes its serialised samples
 // from an internal free list.
+//
+// Cyclone's calls are thread-safe; a Reader's take() uses the reader's own storage, so one thread
+// takes from one Reader at a time.
 #pragma once
 
 #include <dds/dds.h>

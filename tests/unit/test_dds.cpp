@@ -71,8 +71,8 @@ bool eventually(F done, milliseconds timeout) {
 
 // One participant with a writer and a reader of topic T.
 template <class T>
-struct Loopback {
-  explicit Loopback(const DdsConfig& c)
+struct Endpoints {
+  explicit Endpoints(const DdsConfig& c)
       : participant(c),
         topic(participant),
         writer(participant, topic),
@@ -177,7 +177,7 @@ TEST(DdsParticipant, failing_call_throws_with_its_name_and_code) {
 }
 
 TEST(DdsTopics, valve_setpoint_is_taken_back_field_for_field) {
-  Loopback<ValveSetpoint> loop(test_config());
+  Endpoints<ValveSetpoint> loop(test_config());
   auto& [p, topic, writer, reader] = loop;
   const ValveSetpoint sent = setpoint(12, 41);
   ASSERT_TRUE(writer.write(sent));
@@ -199,7 +199,7 @@ TEST(DdsTopics, valve_setpoint_is_taken_back_field_for_field) {
 }
 
 TEST(DdsTopics, pulse_plan_source_order_is_taken_into_the_reserved_buffer) {
-  Loopback<PulsePlan> loop(test_config());
+  Endpoints<PulsePlan> loop(test_config());
   auto& [p, topic, writer, reader] = loop;
   std::uint32_t order[] = {4, 2, 7, 1, 5};
   PulsePlan sent{};
@@ -227,7 +227,7 @@ TEST(DdsTopics, pulse_plan_source_order_is_taken_into_the_reserved_buffer) {
 }
 
 TEST(DdsTopics, setpoint_instances_by_source_keep_their_own_newest_samples) {
-  Loopback<ValveSetpoint> loop(test_config());
+  Endpoints<ValveSetpoint> loop(test_config());
   auto& [p, topic, writer, reader] = loop;
   const int many = setpoint_history_depth + 4;
   for (int k = 1; k <= many; ++k) ASSERT_TRUE(writer.write(setpoint(1, k)));
@@ -257,7 +257,7 @@ TEST(DdsTopics, setpoint_instances_by_source_keep_their_own_newest_samples) {
 }
 
 TEST(DdsTopics, pulse_plan_longer_than_its_bound_is_refused_by_the_writer) {
-  Loopback<PulsePlan> loop(test_config());
+  Endpoints<PulsePlan> loop(test_config());
   std::uint32_t order[pinblast_MAX_SOURCES_PER_TRAY + 1] = {};
   PulsePlan plan{};
   plan.source_order._buffer = order;
@@ -278,7 +278,7 @@ TEST(DdsTopics, pulse_plan_longer_than_its_bound_is_refused_by_the_writer) {
 // does not check, and a reader in the same process gets the value as written. Receivers must
 // range-check enumerations themselves.
 TEST(DdsTopics, valve_state_outside_its_enumeration_reaches_a_reader_in_the_process_unchecked) {
-  Loopback<ValveState> loop(test_config());
+  Endpoints<ValveState> loop(test_config());
   ValveState s{};
   s.source = 1;
   s.state = static_cast<pinblast_ValveStateKind>(pinblast_VALVE_FAULT + 1);
@@ -362,7 +362,7 @@ TEST(DdsQos, partitions_keep_two_runs_on_one_domain_apart) {
 TEST(DdsQos, command_past_its_lifespan_is_not_delivered) {
   DdsConfig c = test_config();
   c.command_lifespan_ns = 50'000'000;
-  Loopback<ValveSetpoint> loop(c);
+  Endpoints<ValveSetpoint> loop(c);
   auto& [p, topic, writer, reader] = loop;
   ASSERT_TRUE(writer.write(setpoint(1, 1)));
   std::this_thread::sleep_for(milliseconds(150));
@@ -380,7 +380,7 @@ TEST(DdsQos, command_past_its_lifespan_is_not_delivered) {
 TEST(DdsQos, reader_reports_a_missed_deadline_when_the_writer_stops) {
   DdsConfig c = test_config();
   c.command_deadline_ns = 100'000'000;
-  Loopback<ValveSetpoint> loop(c);
+  Endpoints<ValveSetpoint> loop(c);
   auto& [p, topic, writer, reader] = loop;
   WaitSet ws(p);
   ws.attach(reader, 1);
