@@ -359,6 +359,48 @@ TEST(DdsQos, partitions_keep_two_runs_on_one_domain_apart) {
   EXPECT_EQ(same.take(got), 1u);
 }
 
+TEST(DdsQos, late_reader_gets_every_valves_current_state_at_once) {
+  const Participant p(test_config());
+  const Topic<ValveState> topic(p);
+  const Writer<ValveState> writer(p, topic);
+  for (std::uint32_t source = 1; source <= 3; ++source) {
+    for (std::uint64_t k = 1; k <= 2; ++k) {
+      ValveState s{};
+      s.source = source;
+      s.state = pinblast_VALVE_ARMED;
+      s.last_sequence_number = 10 * source + k;
+      ASSERT_TRUE(writer.write(s));
+    }
+  }
+  Reader<ValveState> late(p, topic);  // a controller starting after the valves
+  ASSERT_TRUE(wait_for_data(p, late, milliseconds(2000)));
+  ASSERT_TRUE(eventually([&] { return late.matched_writers() == 1; }, milliseconds(2000)));
+  std::this_thread::sleep_for(milliseconds(20));
+  ValveState got[16]{};
+  const std::size_t n = late.take(got);
+  std::printf("late reader took %zu states\n", n);
+  ASSERT_EQ(n, 3u);
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(got[i].last_sequence_number, 10 * got[i].source + 2) << got[i].source;
+  }
+}
+
+TEST(DdsQos, late_valve_never_gets_a_command_written_before_it_was_there) {
+  const Participant p(test_config());
+  const Topic<ValveSetpoint> topic(p);
+  const Writer<ValveSetpoint> writer(p, topic);
+  ASSERT_TRUE(writer.write(setpoint(1, 1)));
+  Reader<ValveSetpoint> late(p, topic);
+  ASSERT_TRUE(eventually([&] { return late.matched_writers() == 1; }, milliseconds(2000)));
+  std::this_thread::sleep_for(milliseconds(20));
+  ValveSetpoint got[4]{};
+  EXPECT_EQ(late.take(got), 0u);
+  ASSERT_TRUE(writer.write(setpoint(1, 2)));
+  ASSERT_TRUE(wait_for_data(p, late, milliseconds(2000)));
+  ASSERT_EQ(late.take(got), 1u);
+  EXPECT_EQ(got[0].sequence_number, 2u);
+}
+
 TEST(DdsQos, command_past_its_lifespan_is_not_delivered) {
   DdsConfig c = test_config();
   c.command_lifespan_ns = 50'000'000;
