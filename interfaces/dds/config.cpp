@@ -43,4 +43,13 @@ std::vector<ConfigProblem> validate(const DdsConfig& config) {
   return problems;
 }
 
+std::string domain_xml(const DdsConfig& config) {
+  std::string xml = config.loopback ? loopback_xml() : "";
+  if (!config.cyclone_xml.empty()) {
+    if (!xml.empty()) xml += ',';
+    xml += config.cyclone_xml;
+  }
+  return xml;
+}
+
 }  // namespace pinblast::dds

@@ -19,6 +19,9 @@ struct DdsConfig {
   // false: Cyclone's own configuration (CYCLONEDDS_URI, else its defaults: the first real
   // interface, multicast discovery).
   bool loopback = true;
+  // More Cyclone configuration, read after the loopback one (or alone without loopback): XML text
+  // or a file://PATH, e.g. a <Security> section or tracing. Empty: nothing more.
+  std::string cyclone_xml;
   // The controller's commands: a reader of ValveSetpoint or PulsePlan reports a missed deadline
   // when an instance gets no new sample for this long, and a command older than the lifespan is
   // never delivered.
@@ -40,5 +43,10 @@ std::vector<ConfigProblem> validate(const DdsConfig& config);
 
 // The shipped loopback configuration (interfaces/dds/loopback.xml), as Cyclone XML.
 const char* loopback_xml();
+
+// The configuration a participant's domain is created with: loopback_xml() and then
+// config.cyclone_xml, as Cyclone reads a list of sources ("<xml>,file://path"). Empty when
+// neither applies: Cyclone then reads CYCLONEDDS_URI or uses its defaults.
+std::string domain_xml(const DdsConfig& config);
 
 }  // namespace pinblast::dds

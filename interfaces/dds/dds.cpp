@@ -2,6 +2,7 @@
 
 #include <map>
 #include <mutex>
+#include <string>
 
 namespace pinblast::dds {
 
@@ -39,22 +40,31 @@ namespace {
 struct DomainRef {
   dds_entity_t handle = 0;
   int participants = 0;
+  std::string xml;
 };
 std::mutex domains_mutex;
 std::map<int, DomainRef> domains;
 
-void acquire_domain(int domain_id, const char* xml) {
+void acquire_domain(int domain_id, const std::string& xml) {
   const std::lock_guard lock(domains_mutex);
   DomainRef& d = domains[domain_id];
-  if (d.participants == 0) {
-    const dds_entity_t h = dds_create_domain(static_cast<dds_domainid_t>(domain_id), xml);
+  if (d.participants > 0) {
+    if (d.xml != xml) {
+      throw std::invalid_argument("DDS configuration: domain_id: domain " +
+                                  std::to_string(domain_id) +
+                                  " is in use in this process with another configuration");
+    }
+  } else {
+    const dds_entity_t h = dds_create_domain(static_cast<dds_domainid_t>(domain_id), xml.c_str());
     if (h < 0) {
       domains.erase(domain_id);
       // PRECONDITION_NOT_MET: the domain exists already, made by a participant created outside
-      // this layer with another configuration.
+      // this layer with another configuration; ERROR: the configuration was refused (Cyclone
+      // logs why on stderr).
       throw DdsError("dds_create_domain", h);
     }
     d.handle = h;
+    d.xml = xml;
   }
   ++d.participants;
 }
@@ -81,8 +91,9 @@ void check_config(const DdsConfig& config) {
 
 Participant::Participant(const DdsConfig& config) : config_(config) {
   check_config(config_);
-  if (config_.loopback) {
-    acquire_domain(config_.domain_id, loopback_xml());
+  const std::string xml = domain_xml(config_);
+  if (!xml.empty()) {
+    acquire_domain(config_.domain_id, xml);
     owns_domain_ref_ = true;
   }
   const dds_entity_t h =

@@ -83,8 +83,9 @@ class Entity {
 };
 
 // A domain participant configured by DdsConfig (validated here: std::invalid_argument names the
-// first bad key). With config.loopback the domain is created from the shipped loopback XML,
-// whatever CYCLONEDDS_URI says; participants of one process on one domain share that domain.
+// first bad key). With config.loopback or config.cyclone_xml the domain is created from
+// domain_xml(config), whatever CYCLONEDDS_URI says; participants of one process on one domain
+// share that domain and must ask for the same configuration (std::invalid_argument otherwise).
 class Participant : public Entity {
  public:
   explicit Participant(const DdsConfig& config);

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 
@@ -158,6 +160,44 @@ TEST(DdsParticipant, bad_configuration_is_refused_before_any_entity) {
     std::printf("%s\n", e.what());
     EXPECT_NE(std::string(e.what()).find("domain_id"), std::string::npos);
   }
+}
+
+TEST(DdsParticipant, extra_configuration_is_read_after_the_loopback_one) {
+  DdsConfig c = test_config();
+  const std::string log = "/tmp/pinblast_test_dds_" + std::to_string(::getpid()) + ".log";
+  c.cyclone_xml =
+      "<Tracing><Verbosity>config</Verbosity><OutputFile>" + log + "</OutputFile></Tracing>";
+  { const Participant p(c); }
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::remove(log.c_str());
+  ASSERT_FALSE(text.empty()) << "no trace written to " << log;
+  for (const std::string line :
+       {"General/AllowMulticast/#text: false", "General/Interfaces/NetworkInterface[@name]: lo",
+        "Discovery/Peers/Peer[@Address]: 127.0.0.1", "Discovery/ParticipantIndex/#text: auto"}) {
+    EXPECT_NE(text.find(line), std::string::npos) << line;
+  }
+}
+
+TEST(DdsParticipant, configuration_cyclone_refuses_is_an_error_at_creation) {
+  DdsConfig c = test_config();
+  c.cyclone_xml = "<General><NoSuchSetting>1</NoSuchSetting></General>";
+  try {
+    const Participant p(c);
+    FAIL() << "participant created with an unknown Cyclone setting";
+  } catch (const DdsError& e) {
+    std::printf("%s\n", e.what());
+    EXPECT_EQ(e.call(), "dds_create_domain");
+  }
+}
+
+TEST(DdsParticipant, second_configuration_for_a_domain_in_use_is_refused) {
+  DdsConfig c = test_config();
+  const Participant first(c);
+  c.cyclone_xml = "<Discovery><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex></Discovery>";
+  EXPECT_THROW(Participant second(c), std::invalid_argument);
+  c.cyclone_xml.clear();
+  const Participant same(c);  // the same configuration shares the domain
 }
 
 TEST(DdsParticipant, failing_call_throws_with_its_name_and_code) {
