@@ -8,5 +8,6 @@ if(PINBLAST_MPI)
 endif()
 # The DDS tests run over the real Cyclone DDS on loopback, with a second process (dds_peer).
 target_link_libraries(test_dds PRIVATE pinblast_dds)
+target_link_libraries(test_dds_allocation PRIVATE pinblast_dds)
 target_compile_definitions(test_dds PRIVATE PINBLAST_DDS_PEER="$<TARGET_FILE:dds_peer>")
 add_dependencies(test_dds dds_peer)
