@@ -7,8 +7,8 @@
 // Real-time use: once the entities exist, Writer<T>::write and Reader<T>::take allocate nothing
 // in this layer. take() deserialises into the caller's samples (no loans); a sequence field is
 // (re)allocated by Cyclone only when it is longer than the buffer the sample already has, which
-// SampleBuffer<T> reserves at the sequence's bound. Cyclone itself takes its serialised samples
-// from an internal free list.
+// SampleBuffer<T> reserves at the sequence's bound. Cyclone itself allocated nothing on the
+// writing thread either, in a process writing to its own reader (tests/unit/test_dds_allocation).
 //
 // Cyclone's calls are thread-safe; a Reader's take() uses the reader's own storage, so one thread
 // takes from one Reader at a time.
