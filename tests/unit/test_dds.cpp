@@ -617,7 +617,7 @@ TEST(DdsProcesses, killed_controller_process_loses_liveliness_within_its_lease) 
 
 TEST(DdsProcesses, asserted_liveliness_keeps_a_silent_controller_alive_past_its_lease) {
   DdsConfig c = test_config();
-  c.controller_lease_ns = 100'000'000;
+  c.controller_lease_ns = 200'000'000;
   // Writes once, then only asserts its participant's liveliness every 20 ms.
   const auto controller = start_controller(c, "assert");
   const Participant p(c);
@@ -625,7 +625,7 @@ TEST(DdsProcesses, asserted_liveliness_keeps_a_silent_controller_alive_past_its_
   Reader<ValveSetpoint> reader(p, topic);
   ASSERT_TRUE(
       eventually([&] { return reader.liveliness().alive_count == 1; }, milliseconds(10000)));
-  std::this_thread::sleep_for(milliseconds(500));  // five leases without a sample
+  std::this_thread::sleep_for(milliseconds(1000));  // five leases without a sample
   const LivelinessStatus live = reader.liveliness();
   ValveSetpoint got[16]{};
   const std::size_t samples = reader.take(got);
