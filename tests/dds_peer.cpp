@@ -9,6 +9,10 @@
 //     writes a ValveSetpoint for source 1 every 20 ms (a controller's commands with the given
 //     liveliness lease) until killed, or for LIFETIME_S; with `assert`, writes one and then only
 //     asserts its participant's liveliness every 20 ms.
+//   dds_peer bad-state DOMAIN PARTITION LIFETIME_S
+//     writes a ValveState for source 1 whose state is past the enumeration's last value, then a
+//     valid one for source 2, and stays for LIFETIME_S (the states are transient-local: a reader
+//     that comes later still gets them).
 //
 // Prints "ready" on stdout once its endpoints exist. The lifetime bounds it even when the process
 // that started it dies first.
@@ -78,14 +82,33 @@ int publish(const DdsConfig& config, Clock::time_point end, bool assert_only) {
   return 0;
 }
 
+int bad_state(const DdsConfig& config, Clock::time_point end) {
+  const Participant participant(config);
+  const Topic<ValveState> states(participant);
+  const Writer<ValveState> writer(participant, states);
+  ValveState s{};
+  s.source = 1;
+  s.state = static_cast<pinblast_ValveStateKind>(pinblast_VALVE_FAULT + 1);
+  writer.write(s);
+  s.source = 2;
+  s.state = pinblast_VALVE_SAFE;
+  writer.write(s);
+  std::printf("ready\n");
+  std::fflush(stdout);
+  while (Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (argc < 5 || (mode != "echo" && mode != "publish") || (mode == "publish" && argc < 7)) {
+  if (argc < 5 || (mode != "echo" && mode != "publish" && mode != "bad-state") ||
+      (mode == "publish" && argc < 7)) {
     std::fprintf(stderr,
                  "usage: dds_peer echo DOMAIN PARTITION LIFETIME_S\n"
-                 "       dds_peer publish DOMAIN PARTITION LIFETIME_S LEASE_NS write|assert\n");
+                 "       dds_peer publish DOMAIN PARTITION LIFETIME_S LEASE_NS write|assert\n"
+                 "       dds_peer bad-state DOMAIN PARTITION LIFETIME_S\n");
     return 2;
   }
   DdsConfig config;
@@ -96,8 +119,9 @@ int main(int argc, char** argv) {
                          std::chrono::duration<double>(std::atof(argv[4])));
   if (mode == "publish") config.controller_lease_ns = std::atoll(argv[5]);
   try {
-    return mode == "echo" ? echo(config, end)
-                          : publish(config, end, std::string(argv[6]) == "assert");
+    if (mode == "echo") return echo(config, end);
+    if (mode == "bad-state") return bad_state(config, end);
+    return publish(config, end, std::string(argv[6]) == "assert");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "dds_peer: %s\n", e.what());
     return 1;

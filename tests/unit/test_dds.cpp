@@ -314,9 +314,9 @@ TEST(DdsTopics, pulse_plan_longer_than_its_bound_is_refused_by_the_writer) {
 }
 
 // Cyclone range-checks enumerations only when it deserialises a sample from the wire (a reader in
-// another process never sees the sample; Cyclone logs "deserialization ... failed"); a writer
-// does not check, and a reader in the same process gets the value as written. Receivers must
-// range-check enumerations themselves.
+// another process never sees the sample: see the two-process test); a writer does not check, and
+// a reader in the same process gets the value as written. Receivers must range-check
+// enumerations themselves.
 TEST(DdsTopics, valve_state_outside_its_enumeration_reaches_a_reader_in_the_process_unchecked) {
   Endpoints<ValveState> loop(test_config());
   ValveState s{};
@@ -584,6 +584,30 @@ TEST(DdsProcesses, writes_never_wait_for_a_stopped_reader_process) {
   std::printf("%d of %d setpoints accepted with the reader stopped, longest write %.3f ms\n",
               accepted, sources * per_source, longest_ms);
   EXPECT_EQ(accepted, sources * per_source);
+}
+
+TEST(DdsProcesses, state_past_its_enumeration_from_another_process_is_dropped_on_receipt) {
+  const DdsConfig c = test_config();
+  pinblast::testing::PeerProcess valve(
+      {PINBLAST_DDS_PEER, "bad-state", std::to_string(c.domain_id), c.partition, "20"});
+  ASSERT_TRUE(valve.wait_ready(milliseconds(10000)));
+  const Participant p(c);
+  const Topic<ValveState> topic(p);
+  Reader<ValveState> reader(p, topic);
+  ValveState got[8]{};
+  std::size_t n = 0;
+  ASSERT_TRUE(eventually(
+      [&] {
+        n += reader.take(std::span(got).subspan(n));
+        return n > 0;
+      },
+      milliseconds(10000)));
+  std::this_thread::sleep_for(milliseconds(200));  // the bad one would have come by now
+  n += reader.take(std::span(got).subspan(n));
+  std::printf("%zu state(s) taken, the first of source %u\n", n, got[0].source);
+  ASSERT_EQ(n, 1u);
+  EXPECT_EQ(got[0].source, 2u);
+  EXPECT_EQ(got[0].state, pinblast_VALVE_SAFE);
 }
 
 // A controller in another process (dds_peer publish), ready to write with c's lease.
