@@ -173,6 +173,13 @@ std::uint32_t matched_writers(dds_entity_t reader) {
   return s.current_count;
 }
 
+std::uint32_t incompatible_offers(dds_entity_t reader) {
+  dds_requested_incompatible_qos_status_t s;
+  check(dds_get_requested_incompatible_qos_status(reader, &s),
+        "dds_get_requested_incompatible_qos_status");
+  return s.total_count;
+}
+
 WaitSet::WaitSet(const Participant& participant)
     : Entity(check(dds_create_waitset(participant.handle()), "dds_create_waitset")) {}
 

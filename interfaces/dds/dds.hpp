@@ -163,6 +163,7 @@ inline constexpr std::uint32_t reader_status_mask =
 DeadlineStatus poll_deadline_missed(dds_entity_t reader);
 LivelinessStatus poll_liveliness(dds_entity_t reader);
 std::uint32_t matched_writers(dds_entity_t reader);
+std::uint32_t incompatible_offers(dds_entity_t reader);
 dds_entity_t create_reader(const Participant& participant, dds_entity_t topic, const Qos& qos);
 
 template <class T>
@@ -207,6 +208,9 @@ class Reader : public Entity {
   DeadlineStatus deadline_missed() const { return poll_deadline_missed(handle()); }
   LivelinessStatus liveliness() const { return poll_liveliness(handle()); }
   std::uint32_t matched_writers() const { return dds::matched_writers(handle()); }
+  // Writers of the topic seen but not matched because their QoS offers less than this reader
+  // asks (a longer deadline or lease, best effort, ...), counted since the reader was created.
+  std::uint32_t incompatible_offers() const { return dds::incompatible_offers(handle()); }
 
  private:
   Entity data_;

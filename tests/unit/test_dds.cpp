@@ -441,6 +441,34 @@ TEST(DdsQos, late_valve_never_gets_a_command_written_before_it_was_there) {
   EXPECT_EQ(got[0].sequence_number, 2u);
 }
 
+// Offered deadline and lease must be at most the requested ones: a valve configured for a
+// shorter deadline or lease than the controller's never matches it, and no command flows.
+TEST(DdsQos, valve_asking_a_shorter_deadline_than_the_controller_offers_never_matches) {
+  const DdsConfig controller_config = test_config();
+  DdsConfig valve_config = controller_config;
+  valve_config.command_deadline_ns = controller_config.command_deadline_ns / 5;
+  const Participant controller(controller_config), valve(valve_config);
+  const Topic<ValveSetpoint> ct(controller), vt(valve);
+  const Writer<ValveSetpoint> writer(controller, ct);
+  Reader<ValveSetpoint> reader(valve, vt);
+  Reader<ValveSetpoint> same(controller, ct);  // the controller's own settings: matches
+  ASSERT_TRUE(eventually([&] { return same.matched_writers() == 1; }, milliseconds(2000)));
+  ASSERT_TRUE(writer.write(setpoint(1, 1)));
+  ASSERT_TRUE(wait_for_data(controller, same, milliseconds(2000)));
+  std::this_thread::sleep_for(milliseconds(50));
+  ValveSetpoint got[4]{};
+  std::printf(
+      "valve deadline %lld ns < controller's %lld ns: %u matched writers, %u incompatible "
+      "offers\n",
+      static_cast<long long>(valve_config.command_deadline_ns),
+      static_cast<long long>(controller_config.command_deadline_ns), reader.matched_writers(),
+      reader.incompatible_offers());
+  EXPECT_EQ(reader.matched_writers(), 0u);
+  EXPECT_EQ(reader.take(got), 0u);
+  EXPECT_GE(reader.incompatible_offers(), 1u);
+  EXPECT_EQ(same.incompatible_offers(), 0u);
+}
+
 TEST(DdsQos, command_past_its_lifespan_is_not_delivered) {
   DdsConfig c = test_config();
   c.command_lifespan_ns = 50'000'000;
