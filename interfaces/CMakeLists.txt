@@ -43,3 +43,6 @@ target_link_libraries(pinblast_reduced_io PUBLIC pinblast_reduced_fit pinblast_s
 add_executable(pinblast cli/main.cpp)
 target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_reduced_io pinblast_scene pinblast_output
                                        pinblast_sim)
+
+# The plant's topics over DDS: IDL, QoS and the C++ layer over Cyclone's C API.
+add_subdirectory(dds)
