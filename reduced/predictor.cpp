@@ -8,20 +8,20 @@ namespace pinblast::reduced {
 
 const std::array<std::string_view, kCoefficientCount> kCoefficientNames = {
     "kinetic_fraction", "crater_width", "breakout", "asymmetry",
-    "range",            "launch_angle_deg",  "slump",    "opening"};
+    "range",            "launch_angle_deg",  "slump",    "opening", "cavity_reach"};
 // The search box of a calibration: each closure's physically possible range.
 const std::array<double, kCoefficientCount> kCoefficientLower = {1e-4, 0.0, 1.0, 0.0,
-                                                                 1e-3, 5.0, 0.01, 5e-3};
+                                                                 1e-3, 5.0, 0.01, 5e-3, 0.0};
 const std::array<double, kCoefficientCount> kCoefficientUpper = {1.0, 3.0, 1000.0, 20.0,
-                                                                 1.0, 85.0, 5.0, 20.0};
+                                                                 1.0, 85.0, 5.0, 20.0, 20.0};
 
 std::array<double, kCoefficientCount> to_array(const Coefficients& c) {
   return {c.kinetic_fraction, c.crater_width, c.breakout, c.asymmetry,
-          c.range,            c.launch_angle_deg,  c.slump,    c.opening};
+          c.range,            c.launch_angle_deg,  c.slump,    c.opening, c.cavity_reach};
 }
 
 Coefficients from_array(const std::array<double, kCoefficientCount>& a) {
-  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]};
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]};
 }
 
 std::string_view status_text(Status s) {
@@ -172,25 +172,37 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     hk = (hl + hr) / wk;
     hl = wl > 0.0 ? hl / wl : hk;
     hr = wr > 0.0 ? hr / wr : hk;
-    // The cone's mean depth over a cell: the integral of h_k (1 - |x - x_k| / a) over the cell's
-    // part inside the crater, per cell width.
+    // The previous firing's cavity, opened by Omega, lowers one half: the gas breaks out towards
+    // it, and the crater reaches further on that side, by c_x Omega (H_+ - H_-) / h_0 of its width.
+    const double omega = t_prev_fire < 0.0 ? 1.0 : 1.0 - std::exp(-(now - t_prev_fire) / t_open);
+    const double lean = omega * (hr - hl) / h0;
+    const double a_left = a * (1.0 + c_.cavity_reach * std::max(0.0, lean)),
+                 a_right = a * (1.0 + c_.cavity_reach * std::max(0.0, -lean));
+    const int j0 = std::max(0, static_cast<int>(std::floor((x_k - a_left) / dx))),
+              j1 = std::min(n - 1, static_cast<int>(std::floor((x_k + a_right) / dx)));
+    // The cone's mean depth over a cell: the integral of h_k (1 - |x - x_k| / a_side) over the
+    // cell's part inside the crater, per cell width.
     const auto cone = [&](int i) {
-      const auto primitive = [&](double x) {  // integral of (1 - |s| / a) from 0 to x, |x| <= a
-        return x - std::copysign(x * x, x) / (2.0 * a);
+      const auto part = [&](double lo, double hi, double extent) {  // over [lo, hi], one side
+        lo = std::clamp(lo, -extent, extent);
+        hi = std::clamp(hi, -extent, extent);
+        const auto primitive = [&](double x) {
+          return x - std::copysign(x * x, x) / (2.0 * extent);
+        };
+        return hi > lo ? primitive(hi) - primitive(lo) : 0.0;
       };
-      const double lo = std::clamp(i * dx - x_k, -a, a), hi = std::clamp((i + 1) * dx - x_k, -a, a);
-      return hk * (primitive(hi) - primitive(lo)) / dx;
+      const double lo = i * dx - x_k, hi = (i + 1) * dx - x_k;
+      return hk * (part(lo, std::min(hi, 0.0), a_left) + part(std::max(lo, 0.0), hi, a_right)) / dx;
     };
     // The crater's mass: the cone, no deeper than the layer anywhere.
     double me = 0.0;
-    for (int i = i0; i <= i1; ++i) me += std::min(h[i], cone(i)) * rho_b * dx;
+    for (int i = j0; i <= j1; ++i) me += std::min(h[i], cone(i)) * rho_b * dx;
     if (!(me > 0.0)) return;
     const double work = op.energy_j / b - me * g * hk;
     if (!(work > 0.0)) return;  // the charge cannot lift its crater: its gas filters away
-    for (int i = i0; i <= i1; ++i) h[i] -= std::min(h[i], cone(i));
+    for (int i = j0; i <= j1; ++i) h[i] -= std::min(h[i], cone(i));
     const double u = std::sqrt(2.0 * c_.kinetic_fraction * work / me);
     ejection = std::max(ejection, 0.5 * u * u / g);
-    const double omega = t_prev_fire < 0.0 ? 1.0 : 1.0 - std::exp(-(now - t_prev_fire) / t_open);
     const double f_minus = 0.5 * (1.0 + std::tanh(c_.asymmetry * omega * (hr - hl) / h0));
     const double theta = c_.launch_angle_deg * kPi / 180.0;
     const double reach = c_.range * u * u * std::sin(2.0 * theta) / g,

@@ -10,6 +10,8 @@
 //                      mass M_e
 //   break-out          E_k = E / b - M_e g h_k     (less the work of lifting the crater)
 //   launch speed       u = sqrt(2 eta E_k / M_e),      ejection height u^2 / (2 g)
+//   cavity side        the crater reaches c_x Omega (H_+ - H_-) / h_0 of its half-width further
+//                      on its lower side (the gas breaks out towards the previous cavity)
 //   split              f_- = (1 + tanh(beta Omega (H_+ - H_-) / h_0)) / 2 of M_e thrown to -x:
 //                      towards the lower side (H_-, H_+ the mean heights of the crater's halves),
 //                      Omega = 1 - exp(-(t - t_prev) / (c_o sqrt(h_0 / g))) how far the previous
@@ -75,8 +77,9 @@ struct Coefficients {
   double launch_angle_deg = 60.0;  // theta, from the tray's bottom
   double slump = 0.3;              // c_D
   double opening = 1.0;            // c_o
+  double cavity_reach = 0.0;       // c_x
 };
-inline constexpr std::size_t kCoefficientCount = 8;
+inline constexpr std::size_t kCoefficientCount = 9;
 std::array<double, kCoefficientCount> to_array(const Coefficients& c);
 Coefficients from_array(const std::array<double, kCoefficientCount>& a);
 // Their names (calibration files) and the bounds a calibration searches in.

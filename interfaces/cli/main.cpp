@@ -189,6 +189,7 @@ int cmd_run(const std::vector<std::string>& args) {
   }
   try {
     write_file_atomic(fs::path(out_dir) / "scene.yaml", emit_scene(scene));
+    if (scene.model == Model::reduced) return reduced::run_reduced_scene(scene, out_dir);
     OutputWriter writer(out_dir, scene.output.fields);
     ProgressReporter progress(scene.time.end_s, stderr);
     Tee both(writer, progress);

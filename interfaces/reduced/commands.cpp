@@ -329,4 +329,62 @@ int predict_command(const std::vector<std::string>& args) {
   return std::fflush(stdout) == 0 ? 0 : kExitIo;
 }
 
+int run_reduced_scene(const Scene& scene, const std::string& out_dir) {
+  const std::string calibration_path = PINBLAST_DEFAULT_CALIBRATION;
+  Calibration cal;
+  try {
+    cal = load_calibration(calibration_path);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const Operating op = operating_of(scene);
+  const Model model(cal.tray, cal.coefficients, cal.settings);
+  if (const Status st = model.check(op); st != Status::ok) {
+    std::cerr << "pinblast: the reduced model cannot take this scene: " << status_text(st) << "\n";
+    return kExitBadInput;
+  }
+  if (const std::string why = outside_box(cal.box, op); !why.empty()) {
+    std::cerr << calibration_path << ": box: refused, too far outside the calibration: " << why
+              << "\n";
+    return kExitBadInput;
+  }
+  Workspace ws(cal.settings.cells);
+  Prediction p;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Status st = model.predict(op, ws, p);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool settled = st == Status::ok && cal.settings.read_after_last_firing_s <= 0;
+  std::string y = "model: reduced\n";
+  y += "calibration: " + calibration_path + "\n";
+  y += "source_model: " + cal.source_model + "\n";
+  y += "target: " + cal.target + "\n";
+  y += "inside_box: " + std::string(inside_box(cal.box, op) ? "true" : "false") + "\n";
+  const auto num = [](double v) { return std::isfinite(v) ? cell(v) : std::string("null"); };
+  y += "wall_s: " + num(wall) + "\n";
+  y += "t_s: " + num(p.end_s) + "\n";
+  y += "layer:\n";
+  y += "  transported_mass_kg_per_m: " + num(p.transported_mass_kg_per_m) + "\n";
+  y += "  transported_mass_kg: " + num(p.transported_mass_kg_per_m * scene.domain.thickness_m) + "\n";
+  y += "  transport_rate_kg_per_s_per_m: " + num(p.transport_rate_kg_per_s_per_m) + "\n";
+  y += "  steady_rate_kg_per_s_per_m: " + num(p.steady_rate_kg_per_s_per_m) + "\n";
+  y += "  ejection_height_m: " + num(p.ejection_height_m) + "\n";
+  y += "  lost_kg_per_m: " + num(p.lost_kg_per_m) + "\n";
+  y += "  settled: " + std::string(settled ? "true" : "false") + "\n";
+  try {
+    write_file_atomic(std::filesystem::path(out_dir) / "summary.yaml", y);
+  } catch (const std::exception& e) {
+    std::cerr << "pinblast: " << e.what() << "\n";
+    return kExitIo;
+  }
+  std::printf("pinblast: reduced model (%s calibration, %s) in %.3g ms\n", cal.source_model.c_str(),
+              cal.target.c_str(), 1e3 * wall);
+  std::printf("  transported: %.4g kg/m, rate %s kg/(s m), ejection height %.3g m, lost %.3g kg/m%s\n",
+              p.transported_mass_kg_per_m, cell(p.transport_rate_kg_per_s_per_m).c_str(),
+              p.ejection_height_m, p.lost_kg_per_m,
+              inside_box(cal.box, op) ? "" : " (outside the calibration's box: an extrapolation)");
+  std::printf("  outputs: %s\n", out_dir.c_str());
+  return 0;
+}
+
 }  // namespace pinblast::reduced

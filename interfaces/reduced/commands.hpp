@@ -5,9 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "sim/core/scene.hpp"
+
 namespace pinblast::reduced {
 
 int calibrate_command(const std::vector<std::string>& args);
 int predict_command(const std::vector<std::string>& args);
+// `pinblast run` of a scene with model: reduced: the prediction with the default calibration,
+// printed and written to OUT_DIR/summary.yaml.
+int run_reduced_scene(const Scene& scene, const std::string& out_dir);
 
 }  // namespace pinblast::reduced

@@ -320,9 +320,11 @@ constexpr std::string_view kDistributorText =
 template <class E>
 using Names = std::pair<std::string_view, E>;
 
-// The models run_scene runs: the one list of them (Model::reduced joins when it exists).
-constexpr Names<Model> kModels[] = {
-    {"gas", Model::gas}, {"continuum", Model::continuum}, {"particles", Model::particles}};
+// The models: the full solvers run_scene runs, and the reduced predictor `pinblast run` asks.
+constexpr Names<Model> kModels[] = {{"gas", Model::gas},
+                                    {"continuum", Model::continuum},
+                                    {"particles", Model::particles},
+                                    {"reduced", Model::reduced}};
 constexpr Names<BoundaryKind> kBoundaryKinds[] = {{"wall", BoundaryKind::wall},
                                                   {"outflow", BoundaryKind::outflow}};
 constexpr Names<FaceInterpolation> kFaceInterpolations[] = {{"donor", FaceInterpolation::donor},
@@ -643,6 +645,12 @@ void describe(V& v, Scene& s) {
   v.require("layer.height_m", !gas || s.layer.height_m == 0, [&] { return ignored("layer"); });
   v.require("sources.x_m", !gas || s.sources.x_m.empty(), [&] { return ignored("sources"); });
   v.require("output.probes", !gas || s.output.probes.empty(), [&] { return ignored("probes"); });
+  // The reduced model predicts a layer's transport by its sources: nothing else to predict.
+  const bool reduced = s.model == Model::reduced;
+  v.require("sources.x_m", !reduced || (s.layer.height_m > 0 && !s.sources.x_m.empty()), [&] {
+    return std::string("the reduced model predicts the transport of a layer fired by sources "
+                       "(give layer.height_m > 0 and sources.x_m)");
+  });
   // Settled transport: a run that nothing sets moving would stop at once, its answer the state it
   // started from. Motion comes from a source, a distributor, a moving initial gas, or solid regions
   // painted over the poured layer (a column or drop that falls).

@@ -301,5 +301,43 @@ TEST_F(ReducedFiles, predict_sweep_prints_a_row_per_point_and_refuses_far_outsid
   EXPECT_NE(unknown.err.find("--sweep: unknown key 'height'"), std::string::npos) << unknown.err;
 }
 
+// The shipped calibrations load, name their full model, and predict the paper scene.
+TEST(Reduced, shipped_calibrations_load_and_predict_the_paper_scene) {
+  for (const char* name : {"continuum", "particles"}) {
+    const Calibration c = load_calibration(std::string(PINBLAST_SOURCE_DIR) +
+                                           "/reduced/calibration/" + name + ".yaml");
+    EXPECT_EQ(c.source_model, name);
+    EXPECT_EQ(c.model_version, kModelVersion);
+    const Model m(c.tray, c.coefficients, c.settings);
+    Workspace ws(c.settings.cells);
+    Prediction p;
+    const Status st = m.predict(operating_of(paper()), ws, p);
+    std::printf("%s: %.4g kg/m (%s), held-out RMSE %.3g kg/m over %d points\n", name,
+                p.transported_mass_kg_per_m, c.target.c_str(), c.holdout.rmse_kg_per_m,
+                c.holdout.points);
+    EXPECT_EQ(st, Status::ok);
+    EXPECT_TRUE(std::isfinite(p.transported_mass_kg_per_m));
+  }
+}
+
+TEST_F(ReducedFiles, run_of_a_reduced_scene_writes_its_prediction) {
+  const std::string scene = std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml";
+  const fs::path out = dir_ / "run";
+  const Output r = run("run " + scene + " --set model=reduced --out " + out.string(), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::stringstream summary;
+  summary << std::ifstream(out / "summary.yaml").rdbuf();
+  EXPECT_NE(summary.str().find("model: reduced"), std::string::npos);
+  EXPECT_NE(summary.str().find("transported_mass_kg_per_m: "), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "scene.yaml"));
+  // Without a layer there is nothing to predict: refused at load, exit 2.
+  const Output bad = run("run " + scene + " --set model=reduced --set sources.x_m=[] --out " +
+                             (dir_ / "bad").string(),
+                         dir_);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("the reduced model predicts the transport of a layer"), std::string::npos)
+      << bad.err;
+}
+
 }  // namespace
 }  // namespace pinblast::reduced
