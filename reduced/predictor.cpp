@@ -8,20 +8,21 @@ namespace pinblast::reduced {
 
 const std::array<std::string_view, kCoefficientCount> kCoefficientNames = {
     "kinetic_fraction", "crater_width", "breakout", "asymmetry",
-    "range",            "launch_angle_deg",  "slump",    "opening", "cavity_reach"};
+    "range",            "launch_angle_deg",  "slump",    "opening", "cavity_reach", "closing"};
 // The search box of a calibration: each closure's physically possible range.
 const std::array<double, kCoefficientCount> kCoefficientLower = {1e-4, 0.0, 1.0, 0.0,
-                                                                 1e-3, 5.0, 0.01, 5e-3, 0.0};
-const std::array<double, kCoefficientCount> kCoefficientUpper = {1.0, 3.0, 1000.0, 20.0,
-                                                                 1.0, 85.0, 5.0, 20.0, 20.0};
+                                                                 1e-3, 5.0, 0.01, 5e-3, 0.0, 0.02};
+const std::array<double, kCoefficientCount> kCoefficientUpper = {1.0, 3.0, 1e4, 20.0,
+                                                                 1.0, 85.0, 5.0, 20.0, 100.0, 1000.0};
 
 std::array<double, kCoefficientCount> to_array(const Coefficients& c) {
   return {c.kinetic_fraction, c.crater_width, c.breakout, c.asymmetry,
-          c.range,            c.launch_angle_deg,  c.slump,    c.opening, c.cavity_reach};
+          c.range,            c.launch_angle_deg,  c.slump,    c.opening, c.cavity_reach,
+          c.closing};
 }
 
 Coefficients from_array(const std::array<double, kCoefficientCount>& a) {
-  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8]};
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9]};
 }
 
 std::string_view status_text(Status s) {
@@ -100,6 +101,7 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
   const double diffusivity = c_.slump * std::sqrt(g * h0) * h0;
   const double dt_max = 0.4 * dx * dx / diffusivity;
   const double t_open = c_.opening * std::sqrt(h0 / g);
+  const double t_close = c_.closing * std::sqrt(h0 / g);
 
   // The charge: its volume and its footprint's width in the layer's pores.
   const double expansion =
@@ -174,7 +176,12 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     hr = wr > 0.0 ? hr / wr : hk;
     // The previous firing's cavity, opened by Omega, lowers one half: the gas breaks out towards
     // it, and the crater reaches further on that side, by c_x Omega (H_+ - H_-) / h_0 of its width.
-    const double omega = t_prev_fire < 0.0 ? 1.0 : 1.0 - std::exp(-(now - t_prev_fire) / t_open);
+    // Omega: how open the previous firing's cavity is after the delay, opening over t_o as its
+    // gas lifts the crater and closing over t_c as the crater's walls and roof fall back in.
+    const double since = now - t_prev_fire;
+    const double omega = t_prev_fire < 0.0
+                             ? 1.0
+                             : (1.0 - std::exp(-since / t_open)) * std::exp(-since / t_close);
     const double lean = omega * (hr - hl) / h0;
     const double a_left = a * (1.0 + c_.cavity_reach * std::max(0.0, lean)),
                  a_right = a * (1.0 + c_.cavity_reach * std::max(0.0, -lean));

@@ -14,8 +14,10 @@
 //                      on its lower side (the gas breaks out towards the previous cavity)
 //   split              f_- = (1 + tanh(beta Omega (H_+ - H_-) / h_0)) / 2 of M_e thrown to -x:
 //                      towards the lower side (H_-, H_+ the mean heights of the crater's halves),
-//                      Omega = 1 - exp(-(t - t_prev) / (c_o sqrt(h_0 / g))) how far the previous
-//                      firing's cavity has opened (the pulse-interaction closure in the delay)
+//                      Omega = (1 - exp(-dt / t_o)) exp(-dt / t_c), t_o,c = c_o,c sqrt(h_0 / g):
+//                      how open the previous firing's cavity is dt after it, opening as its gas
+//                      lifts the crater and closing as the walls fall back (the pulse-interaction
+//                      closure in the delay: either sign of its slope, as calibrated)
 //   flight             launched at theta from the bottom, each part lands spread over
 //                      [R / 2, 3 R / 2] from x_k, R = c_R u^2 sin(2 theta) / g, after
 //                      2 u sin(theta) / g; beyond an open end it is lost
@@ -78,8 +80,9 @@ struct Coefficients {
   double slump = 0.3;              // c_D
   double opening = 1.0;            // c_o
   double cavity_reach = 0.0;       // c_x
+  double closing = 1000.0;         // c_c
 };
-inline constexpr std::size_t kCoefficientCount = 9;
+inline constexpr std::size_t kCoefficientCount = 10;
 std::array<double, kCoefficientCount> to_array(const Coefficients& c);
 Coefficients from_array(const std::array<double, kCoefficientCount>& a);
 // Their names (calibration files) and the bounds a calibration searches in.

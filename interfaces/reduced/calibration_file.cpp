@@ -241,7 +241,7 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   s.max_steps = static_cast<long>(r.number(set, "max_steps", "settings", 1, 1e9));
   const YAML::Node co = r.map(top, "coefficients", "coefficients",
                               {"kinetic_fraction", "crater_width", "breakout", "asymmetry",
-                               "range", "launch_angle_deg", "slump", "opening", "cavity_reach"});
+                               "range", "launch_angle_deg", "slump", "opening", "cavity_reach", "closing"});
   std::array<double, kCoefficientCount> a{};
   for (std::size_t k = 0; k < kCoefficientCount; ++k)
     a[k] = r.number(co, std::string(kCoefficientNames[k]), "coefficients", kCoefficientLower[k],

@@ -1,6 +1,6 @@
 # pinblast reduced-model calibration (docs/reduced-model.md)
 model_version: 1
-code_version: 0.1.0+42713b6-dirty
+code_version: 0.1.0+baef5d9
 source_model: continuum
 campaign_hash: dd25938122744a93+19331bf4f3847196
 target: read 0.120000 s after the last firing
@@ -21,14 +21,16 @@ settings:
   max_settle_s: 2
   max_steps: 200000
 coefficients:
-  kinetic_fraction: 0.003411354767746331
-  crater_width: 0.020597219440705472
-  breakout: 32.157024455833465
-  asymmetry: 19.714187856822278
-  range: 1.8065063206642789
-  flight_time: 2.9912263091404481
-  slump: 5
-  opening: 1.7875559030764625
+  kinetic_fraction: 0.018942607160928049
+  crater_width: 0.61423269828399685
+  breakout: 313.32362939094361
+  asymmetry: 8.0998860382018165
+  range: 0.013021146602367001
+  launch_angle_deg: 23.720614556112242
+  slump: 0.50215119666300734
+  opening: 0.028415166350452395
+  cavity_reach: 5.0347425009974582
+  closing: 79.061292887667122
 box:
   delay_s: [0.01, 0.059999999999999998]
   pressure_pa: [200000, 800000]
@@ -37,6 +39,6 @@ box:
   spacing_m: [0.11247099078973105, 0.19913407228219387]
 folds: 5
 errors:
-  training: {points: 54, median_relative: 0.61193578274554628, max_relative: 2.9637188729755466, rmse_kg_per_m: 3.5826071103504242, max_abs_kg_per_m: 7.3220226065594538}
-  cross_validation: {points: 54, median_relative: 0.63894283334857715, max_relative: 2.9875278022928788, rmse_kg_per_m: 3.6792908007222072, max_abs_kg_per_m: 7.2903345097624772}
-  holdout: {points: 16, median_relative: 0.56286251270678833, max_relative: 1.5141553608321623, rmse_kg_per_m: 3.9397538537169865, max_abs_kg_per_m: 7.2372578175373077}
+  training: {points: 54, median_relative: 0.48012079234802674, max_relative: 3.9320106110419917, rmse_kg_per_m: 3.1828863493398218, max_abs_kg_per_m: 7.5412838326752984}
+  cross_validation: {points: 54, median_relative: 0.69762164126417658, max_relative: 6.0659319854911615, rmse_kg_per_m: 4.512743972113098, max_abs_kg_per_m: 16.288495258243607}
+  holdout: {points: 16, median_relative: 0.29885472261910356, max_relative: 1.4509984510790479, rmse_kg_per_m: 2.4114259527497697, max_abs_kg_per_m: 4.9431992114586825}

@@ -1,6 +1,6 @@
 # pinblast reduced-model calibration (docs/reduced-model.md)
 model_version: 1
-code_version: 0.1.0+42713b6-dirty
+code_version: 0.1.0+baef5d9
 source_model: particles
 campaign_hash: d3daeb03e442a82c
 target: settled
@@ -21,14 +21,16 @@ settings:
   max_settle_s: 2
   max_steps: 200000
 coefficients:
-  kinetic_fraction: 0.32113488317973604
-  crater_width: 0
-  breakout: 52.361601480819679
-  asymmetry: 20
-  range: 0.020421103028017838
-  flight_time: 1.7266342984859053
-  slump: 5
-  opening: 0.050000000000000003
+  kinetic_fraction: 0.44441506749955689
+  crater_width: 1.6907915006664853
+  breakout: 9999.9999998649819
+  asymmetry: 5.7696835122941037
+  range: 0.05074432883360263
+  launch_angle_deg: 50.895876019396539
+  slump: 0.023984553959172816
+  opening: 0.0050000000076434606
+  cavity_reach: 100
+  closing: 0.29480240010635067
 box:
   delay_s: [0.01, 0.059999999999999998]
   pressure_pa: [200000, 800000]
@@ -37,6 +39,6 @@ box:
   spacing_m: [0.14999999999999997, 0.14999999999999997]
 folds: 5
 errors:
-  training: {points: 23, median_relative: 0.12782160012150812, max_relative: 0.51309518451158964, rmse_kg_per_m: 3.4648399587419187, max_abs_kg_per_m: 6.6607440223154875}
-  cross_validation: {points: 23, median_relative: 0.16773265114901836, max_relative: 0.51053418571339471, rmse_kg_per_m: 4.1537696781453635, max_abs_kg_per_m: 8.4743951540563671}
-  holdout: {points: 8, median_relative: 0.34683480191334504, max_relative: 1.4223845065475746, rmse_kg_per_m: 10.513288158379057, max_abs_kg_per_m: 20.494171052370049}
+  training: {points: 23, median_relative: 0.12262839982721337, max_relative: 0.61669305975044109, rmse_kg_per_m: 2.817037033103472, max_abs_kg_per_m: 7.1334558948407611}
+  cross_validation: {points: 23, median_relative: 0.13959831815419135, max_relative: 0.72564106549672114, rmse_kg_per_m: 3.391432560325808, max_abs_kg_per_m: 9.8075653881318985}
+  holdout: {points: 8, median_relative: 0.19631217423361202, max_relative: 0.33529134459752497, rmse_kg_per_m: 2.9999628772549234, max_abs_kg_per_m: 5.6304552570311444}
