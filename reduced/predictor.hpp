@@ -94,7 +94,7 @@ struct Settings {
   // 0: read when settled; > 0: read this long after the last firing (a full model whose layer
   // does not come to rest is calibrated on its value at that time).
   double read_after_last_firing_s = 0.0;
-  double max_settle_s = 2.0;  // after the last firing, at most
+  double max_settle_s = 10.0;  // after the last landing, at most
   long max_steps = 200000;
 };
 

@@ -18,7 +18,7 @@ tray:
 settings:
   cells: 40
   read_after_last_firing_s: 0.12000000000000001
-  max_settle_s: 2
+  max_settle_s: 10
   max_steps: 200000
 coefficients:
   kinetic_fraction: 0.018942607160928049

@@ -18,19 +18,19 @@ tray:
 settings:
   cells: 40
   read_after_last_firing_s: 0
-  max_settle_s: 2
+  max_settle_s: 10
   max_steps: 200000
 coefficients:
-  kinetic_fraction: 0.44441506749955689
-  crater_width: 1.6907915006664853
-  breakout: 9999.9999998649819
-  asymmetry: 5.7696835122941037
-  range: 0.05074432883360263
-  launch_angle_deg: 50.895876019396539
-  slump: 0.023984553959172816
-  opening: 0.0050000000076434606
+  kinetic_fraction: 0.71901032207873661
+  crater_width: 1.697812796913007
+  breakout: 10000
+  asymmetry: 5.3613512768532328
+  range: 0.04307626768053377
+  launch_angle_deg: 63.867869053311956
+  slump: 0.072046905471794528
+  opening: 0.0050000000041944001
   cavity_reach: 100
-  closing: 0.29480240010635067
+  closing: 0.29695943283298015
 box:
   delay_s: [0.01, 0.059999999999999998]
   pressure_pa: [200000, 800000]
@@ -39,6 +39,6 @@ box:
   spacing_m: [0.14999999999999997, 0.14999999999999997]
 folds: 5
 errors:
-  training: {points: 23, median_relative: 0.12262839982721337, max_relative: 0.61669305975044109, rmse_kg_per_m: 2.817037033103472, max_abs_kg_per_m: 7.1334558948407611}
-  cross_validation: {points: 23, median_relative: 0.13959831815419135, max_relative: 0.72564106549672114, rmse_kg_per_m: 3.391432560325808, max_abs_kg_per_m: 9.8075653881318985}
-  holdout: {points: 8, median_relative: 0.19631217423361202, max_relative: 0.33529134459752497, rmse_kg_per_m: 2.9999628772549234, max_abs_kg_per_m: 5.6304552570311444}
+  training: {points: 23, median_relative: 0.17977032632927861, max_relative: 0.67588685694526496, rmse_kg_per_m: 2.8343867599098456, max_abs_kg_per_m: 6.3489192653030742}
+  cross_validation: {points: 23, median_relative: 0.064623312231731747, max_relative: 0.66111561650528683, rmse_kg_per_m: 2.0540028536327699, max_abs_kg_per_m: 6.6170655902308795}
+  holdout: {points: 8, median_relative: 0.16706126819497291, max_relative: 0.62017911393405178, rmse_kg_per_m: 3.1079358535531489, max_abs_kg_per_m: 4.837588827362989}
