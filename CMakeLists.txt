@@ -59,6 +59,7 @@ endif()
 # (YAML, files, CLI, DDS) and may include the others, never the other way round.
 add_subdirectory(sim)
 add_subdirectory(reduced)
+add_subdirectory(controller)
 add_subdirectory(interfaces)
 
 include(CTest)

@@ -8,3 +8,5 @@ if(PINBLAST_MPI)
 endif()
 # The reduced model's tests use its core, its calibration files and the CLI.
 target_link_libraries(test_reduced PRIVATE pinblast_reduced_io)
+# The controller's tests: its core on the real calibration files.
+target_link_libraries(test_controller PRIVATE pinblast_controller pinblast_reduced_io)

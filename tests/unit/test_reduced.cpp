@@ -17,21 +17,8 @@
 #include "interfaces/scene/scene_yaml.hpp"
 #include "reduced/from_scene.hpp"
 #include "reduced/predictor.hpp"
+#include "tests/count_allocations.hpp"  // predict() must make none
 #include "tests/temp_dir_test.hpp"
-
-// Every allocation of this program is counted: predict() must make none. The replaced operators
-// pair malloc with free, which GCC cannot see across the replacement.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace pinblast::reduced {
 namespace {

@@ -1,0 +1,490 @@
+// The controller's core on the real continuum calibration: the objective's optimum against a
+// brute-force grid, tracking, the time budget on a simulated clock, the fallbacks, the rate
+// limits, the estimator, the closed loop against mismatched plants, no allocation once running,
+// the envelope and the refused configurations.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "controller/envelope.hpp"
+#include "controller/estimator.hpp"
+#include "controller/loop.hpp"
+#include "controller/objective.hpp"
+#include "controller/optimiser.hpp"
+#include "interfaces/reduced/calibration_file.hpp"
+#include "interfaces/scene/scene_yaml.hpp"
+#include "reduced/from_scene.hpp"
+#include "tests/count_allocations.hpp"  // a running loop must make none
+
+namespace pinblast::controller {
+namespace {
+
+const std::string kCalibrations = std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/";
+
+reduced::Model model_of(const std::string& name) {
+  const reduced::Calibration c = reduced::load_calibration(kCalibrations + name + ".yaml");
+  return reduced::Model(c.tray, c.coefficients, c.settings);
+}
+
+reduced::Operating paper_point() {
+  return reduced::operating_of(
+      load_scene(std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml"));
+}
+
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// A configuration whose search is never cut by the evaluation cap (a generous budget), whose
+// rate limits span the envelope and without the move term: one decision reaches any point and
+// the objective is the rate's alone.
+ControllerConfig unlimited() {
+  ControllerConfig c;
+  c.objective.move_weight = 0.0;
+  c.optimiser.time_budget_s = 2.0;
+  c.optimiser.max_delay_step_s = 1.0;
+  c.optimiser.max_pressure_step_pa = 1.0e7;
+  return c;
+}
+
+ObjectiveInputs inputs(const reduced::Model& m, const ControllerConfig& c) {
+  ObjectiveInputs in;
+  in.model = &m;
+  in.tray_point = paper_point();
+  in.charge = c.charge;
+  in.envelope = c.envelope;
+  in.config = c.objective;
+  return in;
+}
+
+// The best feasible point of a grid of predictions (gas limit respected), and its steps.
+struct GridBest {
+  double delay_s = 0, pressure_pa = 0, rate = -1e300, d_step = 0, p_step = 0;
+};
+GridBest grid_maximum(const reduced::Model& m, const ControllerConfig& c, int nd, int np) {
+  ModelObjective obj(inputs(m, c));
+  const Envelope& e = c.envelope;
+  GridBest g;
+  g.d_step = (e.delay_max_s - e.delay_min_s) / (nd - 1);
+  g.p_step = (e.pressure_max_pa - e.pressure_min_pa) / (np - 1);
+  for (int i = 0; i < nd; ++i)
+    for (int j = 0; j < np; ++j) {
+      const double d = e.delay_min_s + i * g.d_step, p = e.pressure_min_pa + j * g.p_step;
+      const Evaluation ev = obj.evaluate(d, p);
+      if (e.gas_use_max_kg_per_s > 0 && ev.gas_use_kg_per_s > e.gas_use_max_kg_per_s) continue;
+      if (ev.rate_kg_per_s_per_m > g.rate) g = {d, p, ev.rate_kg_per_s_per_m, g.d_step, g.p_step};
+    }
+  return g;
+}
+
+TEST(Controller, maximise_mode_finds_the_grid_maximum) {
+  const reduced::Model m = model_of("continuum");
+  for (double gas_limit : {0.0, 0.025}) {
+    ControllerConfig c = unlimited();
+    c.objective.mode = Mode::maximise_rate;
+    c.envelope.gas_use_max_kg_per_s = gas_limit;
+    const GridBest g = grid_maximum(m, c, 51, 61);
+    Loop loop(m, paper_point(), c, wall_ns);
+    const Decision d = loop.step(std::nullopt);
+    std::printf(
+        "gas limit %.3f kg/s: grid max %.2f kg/s/m at (%.4f s, %.0f Pa); optimiser %.2f at "
+        "(%.4f s, %.0f Pa), gas %.4f kg/s, %d evaluations\n",
+        gas_limit, g.rate, g.delay_s, g.pressure_pa, d.plan.predicted_rate_kg_per_s_per_m,
+        d.plan.delay_s, d.plan.pressure_pa, d.plan.gas_use_kg_per_s, d.evaluations);
+    EXPECT_FALSE(d.fallback) << reason_text(d.reason);
+    EXPECT_LE(std::abs(d.plan.delay_s - g.delay_s), g.d_step);
+    EXPECT_LE(std::abs(d.plan.pressure_pa - g.pressure_pa), g.p_step);
+    EXPECT_GE(d.plan.predicted_rate_kg_per_s_per_m, 0.99 * g.rate);
+    EXPECT_TRUE(gas_limit == 0 || d.plan.gas_use_kg_per_s <= gas_limit);
+  }
+}
+
+TEST(Controller, tracking_mode_reaches_a_reachable_target_within_one_percent) {
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c = unlimited();
+  const GridBest g = grid_maximum(m, c, 26, 31);
+  for (double share : {0.3, 0.6, 0.9}) {
+    c.objective.target_rate_kg_per_s_per_m = share * g.rate;
+    Loop loop(m, paper_point(), c, wall_ns);
+    const Decision d = loop.step(std::nullopt);
+    const double err = d.plan.predicted_rate_kg_per_s_per_m / (share * g.rate) - 1.0;
+    std::printf(
+        "target %.2f kg/s/m: plan (%.4f s, %.0f Pa) predicts %.2f (%+.3f %%), gas %.4f "
+        "kg/s, %d evaluations\n",
+        share * g.rate, d.plan.delay_s, d.plan.pressure_pa, d.plan.predicted_rate_kg_per_s_per_m,
+        100 * err, d.plan.gas_use_kg_per_s, d.evaluations);
+    EXPECT_FALSE(d.fallback);
+    EXPECT_LE(std::abs(err), 0.01);
+  }
+  // With the move term (the default) and the default rate limits, a few decisions get there.
+  ControllerConfig def;
+  def.optimiser.time_budget_s = 1.0;
+  def.objective.target_rate_kg_per_s_per_m = 0.6 * g.rate;
+  Loop loop(m, paper_point(), def, wall_ns);
+  Decision d;
+  int k = 0;
+  while (++k <= 10) {
+    d = loop.step(std::nullopt);
+    if (std::abs(d.plan.predicted_rate_kg_per_s_per_m / (0.6 * g.rate) - 1.0) <= 0.01) break;
+  }
+  std::printf(
+      "with the move term: within 1 %% after %d decisions, (%.4f s, %.0f Pa) predicts "
+      "%.2f\n",
+      k, d.plan.delay_s, d.plan.pressure_pa, d.plan.predicted_rate_kg_per_s_per_m);
+  EXPECT_LE(k, 10);
+}
+
+// Plant time that moves only when the plant computes: every prediction costs a fixed time.
+struct SimClock {
+  std::int64_t now = 0;
+};
+class Slow final : public Problem {
+ public:
+  Slow(ModelObjective& inner, SimClock& clock, std::int64_t ns)
+      : inner_(inner), c_(clock), ns_(ns) {}
+  Evaluation evaluate(double d, double p) override {
+    c_.now += ns_;
+    return inner_.evaluate(d, p);
+  }
+
+ private:
+  ModelObjective& inner_;
+  SimClock& c_;
+  std::int64_t ns_;
+};
+
+TEST(Controller, decision_keeps_the_time_budget_on_a_slow_clock) {
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c;
+  c.optimiser.time_budget_s = 0.015;
+  ModelObjective obj(inputs(m, c));
+  SimClock sim;
+  Slow slow_model(obj, sim, 1'000'000);  // 1 ms per prediction
+  Optimiser opt(c.optimiser, c.envelope, c.charge);
+  const Clock plant = [&sim] { return sim.now; };
+  Plan last;
+  // The evaluation cap from the measured time per evaluation: the search ends inside the budget.
+  opt.measure(slow_model, plant);
+  const Decision capped = opt.decide(slow_model, last, plant);
+  std::printf(
+      "measured %.3f ms per evaluation: cap %d, %d evaluations (%d global, %d local), "
+      "%.1f ms of 15, fallback %d\n",
+      1e3 * opt.seconds_per_evaluation(), capped.evaluation_cap, capped.evaluations,
+      capped.global_evaluations, capped.local_evaluations, 1e3 * capped.solve_time_s,
+      capped.fallback);
+  EXPECT_FALSE(capped.fallback) << reason_text(capped.reason);
+  EXPECT_LE(capped.solve_time_s, 0.015);
+  // A cap measured on a faster machine, a plant that has slowed down since: the clock read in
+  // every evaluation stops the search at the budget and the last good plan stands.
+  opt.set_seconds_per_evaluation(1e-5);
+  const Decision slow = opt.decide(slow_model, capped.plan, plant);
+  std::printf("cap %d, stopped after %d evaluations at %.1f ms: fallback %d (%s)\n",
+              slow.evaluation_cap, slow.evaluations, 1e3 * slow.solve_time_s, slow.fallback,
+              std::string(reason_text(slow.reason)).c_str());
+  EXPECT_TRUE(slow.fallback);
+  EXPECT_EQ(slow.reason, Reason::timeout);
+  EXPECT_LE(slow.solve_time_s, 0.015 + 1e-3);  // at most the evaluation under way
+  EXPECT_EQ(slow.plan.delay_s, capped.plan.delay_s);
+  EXPECT_EQ(slow.plan.pressure_pa, capped.plan.pressure_pa);
+}
+
+// An objective that fails after a number of good evaluations.
+class Failing final : public Problem {
+ public:
+  enum Kind { throws, nan, infinite };
+  Failing(ModelObjective& inner, Kind k, int after) : inner_(inner), kind_(k), after_(after) {}
+  Evaluation evaluate(double d, double p) override {
+    Evaluation e = inner_.evaluate(d, p);
+    if (++calls_ <= after_) return e;
+    if (kind_ == throws) throw std::runtime_error("model failure");
+    e.cost = kind_ == nan ? std::numeric_limits<double>::quiet_NaN()
+                          : std::numeric_limits<double>::infinity();
+    return e;
+  }
+
+ private:
+  ModelObjective& inner_;
+  Kind kind_;
+  int after_, calls_ = 0;
+};
+
+TEST(Controller, failing_objective_falls_back_to_the_last_good_plan) {
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c = unlimited();
+  ModelObjective obj(inputs(m, c));
+  Optimiser opt(c.optimiser, c.envelope, c.charge);
+  const Clock clock = wall_ns;
+  const Decision good = opt.decide(obj, Plan{}, clock);
+  ASSERT_FALSE(good.fallback);
+  for (auto [kind, reason] : {std::pair{Failing::throws, Reason::objective_error},
+                              std::pair{Failing::nan, Reason::not_finite},
+                              std::pair{Failing::infinite, Reason::not_finite}})
+    for (int after : {0, 5, 100}) {
+      Failing bad(obj, kind, after);
+      const Decision d = opt.decide(bad, good.plan, clock);
+      std::printf("failure after %d evaluations: fallback %d (%s), plan (%.4f s, %.0f Pa)\n", after,
+                  d.fallback, std::string(reason_text(d.reason)).c_str(), d.plan.delay_s,
+                  d.plan.pressure_pa);
+      EXPECT_TRUE(d.fallback);
+      EXPECT_EQ(d.reason, reason);
+      EXPECT_EQ(d.plan.delay_s, good.plan.delay_s);
+      EXPECT_EQ(d.plan.pressure_pa, good.plan.pressure_pa);
+    }
+  // And the next good decision proceeds from there.
+  EXPECT_FALSE(opt.decide(obj, good.plan, clock).fallback);
+}
+
+TEST(Controller, rate_limits_hold_on_every_decision) {
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c;
+  c.optimiser.time_budget_s = 1.0;
+  c.objective.mode = Mode::maximise_rate;
+  c.optimiser.max_delay_step_s = 0.004;
+  c.optimiser.max_pressure_step_pa = 3.0e4;
+  c.initial_delay_s = 0.06;
+  c.initial_pressure_pa = 8.0e5;
+  Loop loop(m, paper_point(), c, wall_ns);
+  Plan prev = loop.plan();
+  double worst_d = 0, worst_p = 0;
+  for (int k = 0; k < 25; ++k) {
+    const Decision d = loop.step(std::nullopt);
+    worst_d = std::max(worst_d, std::abs(d.plan.delay_s - prev.delay_s));
+    worst_p = std::max(worst_p, std::abs(d.plan.pressure_pa - prev.pressure_pa));
+    prev = d.plan;
+  }
+  std::printf(
+      "largest steps in 25 decisions: %.5f s (limit 0.004), %.0f Pa (limit 30000); "
+      "reached (%.4f s, %.0f Pa), %.1f kg/s/m\n",
+      worst_d, worst_p, prev.delay_s, prev.pressure_pa, prev.predicted_rate_kg_per_s_per_m);
+  EXPECT_LE(worst_d, 0.004 * (1 + 1e-9));
+  EXPECT_LE(worst_p, 3.0e4 * (1 + 1e-9));
+  EXPECT_GT(worst_d, 0.5 * 0.004);  // the limits did bind: the search wanted to go further
+  EXPECT_GT(worst_p, 0.5 * 3.0e4);
+}
+
+// The closed loop on simulated time: the plant is another model (times a gain), measured at the
+// plan in effect; the loop decides once per cycle. Returns the first cycle from which every rate
+// stays within `band` of the target, or -1.
+struct Trajectory {
+  int settled_at = -1;
+  double final_error = 0, final_gain = 0;
+};
+Trajectory closed_loop(const reduced::Model& controller_model, const reduced::Model& plant_model,
+                       double plant_gain, double target, int cycles, double band, bool print,
+                       ControllerConfig c = {}) {
+  c.objective.target_rate_kg_per_s_per_m = target;
+  c.optimiser.time_budget_s = 1.0;  // the decisions, not the machine's speed, are under test
+  SimClock sim;
+  Loop loop(controller_model, paper_point(), c, [&sim] { return sim.now; });
+  ModelObjective plant(inputs(plant_model, c));
+  Trajectory t;
+  std::optional<Measurement> m;
+  for (int k = 1; k <= cycles; ++k) {
+    sim.now += 1'000'000'000;  // one control cycle per second of plant time
+    const Decision d = loop.step(m);
+    const double y =
+        plant_gain * plant.evaluate(d.plan.delay_s, d.plan.pressure_pa).model_rate_kg_per_s_per_m;
+    m = Measurement{sim.now, y, 1.0};
+    const double err = y / target - 1.0;
+    if (std::abs(err) > band)
+      t.settled_at = -1;
+    else if (t.settled_at < 0)
+      t.settled_at = k;
+    t.final_error = err;
+    t.final_gain = loop.estimator().correction().gain;
+    if (print)
+      std::printf(
+          "  cycle %2d: delay %.4f s, pressure %6.0f Pa, predicted %7.2f, measured %7.2f "
+          "(%+6.2f %%), gain %.4f%s\n",
+          k, d.plan.delay_s, d.plan.pressure_pa, d.plan.predicted_rate_kg_per_s_per_m, y, 100 * err,
+          loop.estimator().correction().gain, d.fallback ? " fallback" : "");
+  }
+  return t;
+}
+
+TEST(Controller, estimator_converges_to_a_plant_twenty_percent_off_in_gain) {
+  const reduced::Model m = model_of("continuum");
+  std::printf("plant = continuum model x 1.2, target 150 kg/s/m:\n");
+  const Trajectory t = closed_loop(m, m, 1.2, 150.0, 15, 0.05, true);
+  std::printf("gain %.5f after 15 cycles; within 5 %% from cycle %d\n", t.final_gain, t.settled_at);
+  EXPECT_NEAR(t.final_gain, 1.2, 1e-3);
+  EXPECT_GE(t.settled_at, 1);
+  EXPECT_LE(t.settled_at, 10);
+  EXPECT_LE(std::abs(t.final_error), 0.01);
+}
+
+TEST(Controller, closed_loop_settles_on_the_particle_calibrated_plant) {
+  const reduced::Model m = model_of("continuum");
+  const reduced::Model plant = model_of("particles");
+  // Started at 3 bar, where both calibrations move sand the same way (docs/controller.md: from
+  // the paper's 5 bar the particles' reduced model transports backwards, which no gain mends).
+  ControllerConfig c;
+  c.initial_pressure_pa = 3.0e5;
+  for (double target : {100.0, 150.0, 250.0}) {
+    std::printf("plant = particles calibration, target %.0f kg/s/m:\n", target);
+    const Trajectory t = closed_loop(m, plant, 1.0, target, 20, 0.05, true, c);
+    std::printf("within 5 %% from cycle %d (of 20); final error %+.2f %%, gain %.4f\n",
+                t.settled_at, 100 * t.final_error, t.final_gain);
+    EXPECT_GE(t.settled_at, 1);
+    EXPECT_LE(t.settled_at, 10);
+  }
+}
+
+TEST(Controller, loop_allocates_nothing_after_the_first_cycle) {
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c;
+  c.envelope.gas_use_max_kg_per_s = 0.03;
+  Loop loop(m, paper_point(), c, wall_ns);
+  loop.step(std::nullopt);
+  const long before = g_allocations.load();
+  double y = 80.0;
+  for (int k = 0; k < 50; ++k) {
+    loop.set_mode(k % 10 < 5 ? Mode::track_target : Mode::maximise_rate);
+    loop.set_target(100.0 + k);
+    y = k % 7 == 3 ? std::numeric_limits<double>::quiet_NaN() : 90.0 + k;
+    loop.step(Measurement{k, y, k % 5 == 0 ? 0.1 : 1.0});
+  }
+  const long made = g_allocations.load() - before;
+  std::printf("allocations in 50 control cycles: %ld\n", made);
+  EXPECT_EQ(made, 0);
+}
+
+TEST(Controller, out_of_envelope_plan_is_never_returned) {
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c;
+  c.envelope = {3.0e5, 6.0e5, 0.015, 0.05, 0.02, {0, 1}};
+  c.initial_pressure_pa = 3.0e5;
+  c.initial_delay_s = 0.05;
+  c.optimiser.max_pressure_step_pa = 2.0e5;
+  c.optimiser.max_delay_step_s = 0.02;
+  c.optimiser.time_budget_s = 1.0;
+  int outside = 0, fallbacks = 0, gas_bound = 0;
+  for (Mode mode : {Mode::maximise_rate, Mode::track_target}) {
+    c.objective.mode = mode;
+    Loop loop(m, paper_point(), c, wall_ns);
+    for (int k = 0; k < 30; ++k) {
+      loop.set_target(20.0 + 15.0 * k);                        // some out of reach
+      const double y = 50.0 + 400.0 * ((k * 37) % 11) / 10.0;  // a plant far off the model
+      const Decision d = loop.step(Measurement{k, y, 1.0});
+      outside += check_plan(c.envelope, d.plan.delay_s, d.plan.pressure_pa,
+                            gas_use_kg_per_s(c.charge, d.plan.delay_s, d.plan.pressure_pa)) !=
+                 Violation::none;
+      fallbacks += d.fallback;
+      gas_bound += d.plan.gas_use_kg_per_s > 0.98 * 0.02;
+    }
+  }
+  std::printf("60 decisions: %d outside the envelope, %d fallbacks, %d at the gas limit\n", outside,
+              fallbacks, gas_bound);
+  EXPECT_EQ(outside, 0);
+  EXPECT_GT(gas_bound, 0);  // the gas limit was reached and held
+}
+
+TEST(Controller, envelope_check_names_each_violation) {
+  const Envelope e{2.0e5, 8.0e5, 0.01, 0.06, 0.05, {0, 1}};
+  EXPECT_EQ(check_plan(e, 0.03, 5e5, 0.01), Violation::none);
+  EXPECT_EQ(check_plan(e, 0.03, 1.9e5, 0.01), Violation::pressure_below_min);
+  EXPECT_EQ(check_plan(e, 0.03, 8.1e5, 0.01), Violation::pressure_above_max);
+  EXPECT_EQ(check_plan(e, 0.009, 5e5, 0.01), Violation::delay_below_min);
+  EXPECT_EQ(check_plan(e, 0.061, 5e5, 0.01), Violation::delay_above_max);
+  EXPECT_EQ(check_plan(e, 0.03, 5e5, 0.051), Violation::gas_use_above_max);
+  EXPECT_EQ(check_plan(e, std::nan(""), 5e5, 0.01), Violation::not_finite);
+  EXPECT_EQ(check_source(e, 1), Violation::none);
+  EXPECT_EQ(check_source(e, 2), Violation::invalid_source);
+  EXPECT_EQ(check_source(e, -1), Violation::invalid_source);
+}
+
+// The message of the std::invalid_argument a call throws, or "" when it does not throw.
+template <class F>
+std::string refusal(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Controller, bad_configurations_are_refused_naming_the_field) {
+  const auto with = [](auto edit) {
+    ControllerConfig c;
+    edit(c);
+    return refusal([&] { c.validate(); });
+  };
+  const std::string inverted =
+      with([](ControllerConfig& c) { c.envelope.pressure_min_pa = 9.0e5; });
+  const std::string empty = with([](ControllerConfig& c) { c.envelope.delay_max_s = 0.01; });
+  const std::string algorithm =
+      with([](ControllerConfig& c) { c.optimiser.global_algorithm = "GN_DIRCET_L"; });
+  const std::string local =
+      with([](ControllerConfig& c) { c.optimiser.local_algorithm = "LD_LBFGS"; });
+  const std::string gain = with([](ControllerConfig& c) { c.estimator.gain_max = 0.1; });
+  const std::string initial = with([](ControllerConfig& c) { c.initial_pressure_pa = 1e6; });
+  const std::string source = with([](ControllerConfig& c) { c.envelope.valid_sources = {40}; });
+  for (const std::string* s : {&inverted, &empty, &algorithm, &local, &gain, &initial, &source})
+    std::printf("refused: %s\n", s->c_str());
+  EXPECT_NE(inverted.find("envelope.pressure_max_pa"), std::string::npos);
+  EXPECT_NE(empty.find("envelope.delay_max_s"), std::string::npos);
+  EXPECT_NE(algorithm.find("optimiser.global_algorithm: unknown algorithm 'GN_DIRCET_L'"),
+            std::string::npos);
+  EXPECT_NE(algorithm.find("GN_DIRECT_L, "), std::string::npos);
+  EXPECT_NE(local.find("optimiser.local_algorithm"), std::string::npos);
+  EXPECT_NE(local.find("LN_BOBYQA"), std::string::npos);
+  EXPECT_NE(gain.find("estimator.gain_max"), std::string::npos);
+  EXPECT_NE(initial.find("initial_pressure_pa"), std::string::npos);
+  EXPECT_NE(source.find("envelope.valid_sources"), std::string::npos);
+  // A tray firing a source the envelope does not list, and a gas limit no plan meets.
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c;
+  c.envelope.valid_sources = {0};
+  EXPECT_NE(refusal([&] { Loop(m, paper_point(), c, wall_ns); }).find("envelope.valid_sources"),
+            std::string::npos);
+  c = ControllerConfig{};
+  c.envelope.gas_use_max_kg_per_s = 1e-4;
+  c.initial_pressure_pa = 2e5;
+  c.initial_delay_s = 0.06;
+  EXPECT_NE(refusal([&] {
+              Optimiser(c.optimiser, c.envelope, c.charge);
+            }).find("envelope.gas_use_max_kg_per_s"),
+            std::string::npos);
+}
+
+TEST(Controller, estimator_ignores_bad_measurements_and_stays_in_range) {
+  EstimatorConfig c;
+  Estimator est(c, 100.0);
+  EXPECT_EQ(est.update({0, std::nan(""), 1.0}, 100.0), Update::not_finite);
+  EXPECT_EQ(est.update({0, 120.0, 1.0}, std::nan("")), Update::not_finite);
+  EXPECT_EQ(est.update({0, 0.0, 1.0}, 100.0), Update::zero);
+  EXPECT_EQ(est.update({0, 120.0, 0.2}, 100.0), Update::low_quality);
+  EXPECT_EQ(est.update({0, 120.0, 1.0}, 0.0), Update::no_information);
+  EXPECT_EQ(est.correction().gain, 1.0);
+  EXPECT_EQ(est.ignored(), 5);
+  EXPECT_EQ(est.update({0, 1e9, 1.0}, 100.0), Update::used);
+  EXPECT_EQ(est.correction().gain, c.gain_max);
+  EXPECT_EQ(est.update({0, -1e9, 1.0}, 100.0), Update::used);
+  EXPECT_EQ(est.correction().gain, c.gain_min);
+  for (int k = 0; k < 30; ++k) est.update({k, 130.0, 1.0}, 100.0);
+  std::printf("gain after 30 measurements of a plant 1.3 x the model: %.6f\n",
+              est.correction().gain);
+  EXPECT_NEAR(est.correction().gain, 1.3, 1e-4);  // the error shrinks as lambda^n
+  // With a bias: a plant y = 0.9 r + 20 seen at two operating points.
+  c.estimate_bias = true;
+  Estimator eb(c, 100.0);
+  for (int k = 0; k < 60; ++k) {
+    const double r = k % 2 ? 50.0 : 150.0;
+    eb.update({k, 0.9 * r + 20.0, 1.0}, r);
+  }
+  std::printf("gain %.5f, bias %.4f kg/s/m (plant 0.9, 20)\n", eb.correction().gain,
+              eb.correction().bias_kg_per_s_per_m);
+  EXPECT_NEAR(eb.correction().gain, 0.9, 1e-3);
+  EXPECT_NEAR(eb.correction().bias_kg_per_s_per_m, 20.0, 0.1);
+}
+
+}  // namespace
+}  // namespace pinblast::controller
