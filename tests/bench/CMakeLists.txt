@@ -9,3 +9,7 @@ add_executable(bench_reduced bench_reduced.cpp)
 target_link_libraries(bench_reduced PRIVATE pinblast_reduced_io benchmark::benchmark)
 target_include_directories(bench_reduced PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bench_reduced PRIVATE PINBLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_controller bench_controller.cpp)
+target_link_libraries(bench_controller PRIVATE pinblast_controller pinblast_reduced_io
+                                               benchmark::benchmark)
+target_compile_definitions(bench_controller PRIVATE PINBLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
