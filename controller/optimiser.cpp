@@ -16,6 +16,10 @@ using detail::require;
 
 namespace {
 
+// How a decision's measured time per evaluation enters the cap's estimate.
+constexpr int kMinEvaluationsToLearn = 5;
+constexpr double kLearnRate = 0.3;
+
 struct Named {
   std::string_view name;
   nlopt_algorithm algorithm;
@@ -183,17 +187,19 @@ void Optimiser::set_seconds_per_evaluation(double s) {
 }
 
 double Optimiser::measure(Problem& p, const Clock& clock, int samples) {
-  double worst = 0.0;
-  for (int round = 0; round < 3; ++round) {
+  constexpr int kRounds = 5;
+  double round_s[kRounds];
+  for (double& r : round_s) {
     const std::int64_t t0 = clock();
     for (int k = 0; k < samples; ++k) {
       const double a = (k % 4) / 3.0, b = ((k / 4) % 3) / 2.0;
       p.evaluate(e_.delay_min_s + a * (e_.delay_max_s - e_.delay_min_s),
                  e_.pressure_min_pa + b * (e_.pressure_max_pa - e_.pressure_min_pa));
     }
-    worst = std::max(worst, 1e-9 * static_cast<double>(clock() - t0) / samples);
+    r = 1e-9 * static_cast<double>(clock() - t0) / samples;
   }
-  set_seconds_per_evaluation(std::max(worst, 1e-9));
+  std::nth_element(round_s, round_s + kRounds / 2, round_s + kRounds);
+  set_seconds_per_evaluation(std::max(round_s[kRounds / 2], 1e-9));
   return seconds_per_eval_;
 }
 
@@ -303,6 +309,10 @@ Decision Optimiser::decide(Problem& p, const Plan& last, const Clock& clock) noe
     d.solve_time_s = 1e-9 * static_cast<double>(clock() - t0);
   } catch (...) {
   }
+  // The cap follows the machine: each decision's time per evaluation enters a running mean.
+  if (run.evals >= kMinEvaluationsToLearn)
+    seconds_per_eval_ = std::max(
+        1e-9, (1.0 - kLearnRate) * seconds_per_eval_ + kLearnRate * d.solve_time_s / run.evals);
   if (ok && run.have_best) {
     Plan q;
     q.delay_s = run.best_d;

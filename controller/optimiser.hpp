@@ -11,11 +11,11 @@
 //               limit, so a repaired plan exists
 //   6. check    the envelope and the rate limits again; any failure returns the last good plan
 // The time budget is hard: the evaluations are capped at budget_fraction * time_budget_s divided
-// by the measured time per evaluation, and every evaluation reads the injected clock and stops
-// the search once the budget is spent (NLopt's maxtime is wall clock and not strict). A timeout,
-// an NLopt failure, an objective that throws or returns NaN, or a plan outside the envelope gives
-// a fallback: the last good plan, with the reason. Evaluations run on [0, 1]-scaled coordinates
-// over the envelope's bounds.
+// by the measured time per evaluation (measured at start, then a running mean over decisions), and
+// every evaluation reads the injected clock and stops the search once the budget is spent (NLopt's
+// maxtime is wall clock and not strict). A timeout, an NLopt failure, an objective that throws or
+// returns NaN, or a plan outside the envelope gives a fallback: the last good plan, with the
+// reason. Evaluations run on [0, 1]-scaled coordinates over the envelope's bounds.
 #pragma once
 
 #include <cstdint>
@@ -93,7 +93,9 @@ class Optimiser {
   Optimiser& operator=(const Optimiser&) = delete;
 
   // Times `samples` evaluations spread over the envelope on `clock`; sets the time per
-  // evaluation the evaluation cap is derived from (the largest of three rounds' means).
+  // evaluation the evaluation cap is derived from (the median of five rounds' means). Each
+  // decision of five or more evaluations then updates it: s <- 0.7 s + 0.3 (its time / its
+  // evaluations), so the cap follows a machine that slows down or speeds up.
   double measure(Problem& p, const Clock& clock, int samples = 12);
   void set_seconds_per_evaluation(double s);
   double seconds_per_evaluation() const { return seconds_per_eval_; }
