@@ -384,6 +384,30 @@ TEST(Controller, out_of_envelope_plan_is_never_returned) {
               fallbacks, gas_bound);
   EXPECT_EQ(outside, 0);
   EXPECT_GT(gas_bound, 0);  // the gas limit was reached and held
+  // An objective whose every plan is over the gas limit: the repair cannot help, the check
+  // refuses, the last plan stands.
+  struct Greedy final : Problem {
+    ModelObjective& inner;
+    explicit Greedy(ModelObjective& o) : inner(o) {}
+    Evaluation evaluate(double d, double p) override {
+      Evaluation e = inner.evaluate(d, p);
+      e.gas_use_kg_per_s = 1.0;
+      return e;
+    }
+  };
+  ModelObjective obj(inputs(m, c));
+  Greedy greedy(obj);
+  Optimiser opt(c.optimiser, c.envelope, c.charge);
+  Plan last;
+  last.delay_s = 0.05;
+  last.pressure_pa = 3.0e5;
+  const Decision d = opt.decide(greedy, last, wall_ns);
+  std::printf("every plan over the gas limit: fallback %d (%s)\n", d.fallback,
+              std::string(reason_text(d.reason)).c_str());
+  EXPECT_TRUE(d.fallback);
+  EXPECT_EQ(d.reason, Reason::outside_envelope);
+  EXPECT_EQ(d.plan.delay_s, last.delay_s);
+  EXPECT_EQ(d.plan.pressure_pa, last.pressure_pa);
 }
 
 TEST(Controller, envelope_check_names_each_violation) {
