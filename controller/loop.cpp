@@ -11,6 +11,7 @@ void ControllerConfig::validate() const {
   objective.validate();
   optimiser.validate();
   estimator.validate();
+  validate_gas_limit(envelope, charge);
   if (check_plan(envelope, initial_delay_s, initial_pressure_pa,
                  gas_use_kg_per_s(charge, initial_delay_s, initial_pressure_pa)) != Violation::none)
     throw std::invalid_argument(

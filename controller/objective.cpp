@@ -45,6 +45,13 @@ double gas_use_kg_per_s(const Charge& c, double delay_s, double pressure_pa) {
   return charge_mass_kg(c, pressure_pa) / delay_s;
 }
 
+void validate_gas_limit(const Envelope& e, const Charge& c) {
+  require(e.gas_use_max_kg_per_s == 0.0 ||
+              gas_use_kg_per_s(c, e.delay_max_s, e.pressure_min_pa) <= e.gas_use_max_kg_per_s,
+          "envelope.gas_use_max_kg_per_s",
+          "below the gas use at pressure_min_pa and delay_max_s: no plan is allowed");
+}
+
 double reference_gas_use(const ObjectiveInputs& in) {
   if (in.envelope.gas_use_max_kg_per_s > 0.0) return in.envelope.gas_use_max_kg_per_s;
   return gas_use_kg_per_s(in.charge, in.envelope.delay_min_s, in.envelope.pressure_max_pa);

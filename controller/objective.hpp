@@ -36,6 +36,9 @@ struct Charge {
 double charge_energy_j(const Charge& c, double pressure_pa, double ambient_pa, double gamma);
 double charge_mass_kg(const Charge& c, double pressure_pa);
 double gas_use_kg_per_s(const Charge& c, double delay_s, double pressure_pa);
+// Throws std::invalid_argument (envelope.gas_use_max_kg_per_s) when the gas limit admits no plan:
+// not even the envelope's least gas use, G(delay_max, P_min).
+void validate_gas_limit(const Envelope& e, const Charge& c);
 
 enum class Mode { maximise_rate, track_target };
 

@@ -164,11 +164,7 @@ Optimiser::Optimiser(const OptimiserConfig& c, const Envelope& e, const Charge& 
   c_.validate();
   e_.validate();
   charge_.validate();
-  if (e_.gas_use_max_kg_per_s > 0.0 &&
-      gas_use_kg_per_s(charge_, e_.delay_max_s, e_.pressure_min_pa) > e_.gas_use_max_kg_per_s)
-    throw std::invalid_argument(
-        "envelope.gas_use_max_kg_per_s: below the gas use at pressure_min_pa and delay_max_s: no "
-        "plan is allowed");
+  validate_gas_limit(e_, charge_);
   global_ = create(find(kGlobal, c_.global_algorithm));
   local_ = create(find(kLocal, c_.local_algorithm));
   for (nlopt_opt o : {global_, local_})

@@ -101,7 +101,7 @@ class Optimiser {
   double seconds_per_evaluation() const { return seconds_per_eval_; }
 
   // last: the plan in effect (inside the envelope): warm start, rate-limit centre, fallback.
-  // Allocates nothing of its own (NLopt's C code may use malloc inside a stage).
+  // No operator new; NLopt's C code calls malloc inside its stages (docs/controller.md).
   Decision decide(Problem& p, const Plan& last, const Clock& clock) noexcept;
 
   const OptimiserConfig& config() const { return c_; }
