@@ -477,6 +477,8 @@ TEST(Controller, bad_configurations_are_refused_naming_the_field) {
               Optimiser(c.optimiser, c.envelope, c.charge);
             }).find("envelope.gas_use_max_kg_per_s"),
             std::string::npos);
+  EXPECT_NE(refusal([&] { c.validate(); }).find("envelope.gas_use_max_kg_per_s"),
+            std::string::npos);
 }
 
 TEST(Controller, estimator_ignores_bad_measurements_and_stays_in_range) {
