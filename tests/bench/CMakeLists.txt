@@ -15,3 +15,7 @@ target_link_libraries(bench_dds_latency PRIVATE pinblast_dds benchmark::benchmar
 target_include_directories(bench_dds_latency PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bench_dds_latency PRIVATE PINBLAST_DDS_PEER="$<TARGET_FILE:dds_peer>")
 add_dependencies(bench_dds_latency dds_peer)
+add_executable(bench_controller bench_controller.cpp)
+target_link_libraries(bench_controller PRIVATE pinblast_controller pinblast_reduced_io
+                                               benchmark::benchmark)
+target_compile_definitions(bench_controller PRIVATE PINBLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

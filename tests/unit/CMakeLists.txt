@@ -13,3 +13,5 @@ target_link_libraries(test_dds PRIVATE pinblast_dds)
 target_link_libraries(test_dds_allocation PRIVATE pinblast_dds)
 target_compile_definitions(test_dds PRIVATE PINBLAST_DDS_PEER="$<TARGET_FILE:dds_peer>")
 add_dependencies(test_dds dds_peer)
+# The controller's tests: its core on the real calibration files.
+target_link_libraries(test_controller PRIVATE pinblast_controller pinblast_reduced_io)
