@@ -104,7 +104,8 @@ TEST_F(Cli, silent_surprises_are_refused_with_the_reason) {
 
   r = run_cli("run " + sod.string() + " --set model=reduced", dir_);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("model: must be one of gas, continuum, particles (got reduced)"),
+  EXPECT_NE(r.err.find("sources.x_m: the reduced model predicts the transport of a layer fired by "
+                       "sources"),
             std::string::npos)
       << r.err;
 }

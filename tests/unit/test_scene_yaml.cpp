@@ -252,9 +252,14 @@ TEST(SceneYaml, every_model_name_is_accepted) {
   EXPECT_EQ(parse_scene("model: gas\n", "x.yaml").model, Model::gas);
   EXPECT_EQ(parse_scene("model: continuum\n", "x.yaml").model, Model::continuum);
   EXPECT_EQ(parse_scene("model: particles\n", "x.yaml").model, Model::particles);
-  // The one list of models: the loader accepts only what run_scene runs.
+  // The reduced model predicts a layer fired by sources, and nothing else.
+  EXPECT_EQ(parse_scene("model: reduced\nlayer: {height_m: 0.1}\nsources: {x_m: [0.4, 0.6]}\n",
+                        "x.yaml")
+                .model,
+            Model::reduced);
   EXPECT_EQ(error_of("model: reduced\n"),
-            "x.yaml:1:8: model: must be one of gas, continuum, particles (got reduced)");
+            "x.yaml:1:1: sources.x_m: the reduced model predicts the transport of a layer fired by "
+            "sources (give layer.height_m > 0 and sources.x_m)");
 }
 
 TEST(SceneYaml, unknown_key_names_nearest_valid_key) {
@@ -341,7 +346,7 @@ TEST(SceneYaml, non_number_is_rejected) {
   EXPECT_EQ(error_of("boundaries: {left: open}\n"),
             "x.yaml:1:20: boundaries.left: must be one of wall, outflow (got open)");
   EXPECT_EQ(error_of("model: plasma\n"),
-            "x.yaml:1:8: model: must be one of gas, continuum, particles (got plasma)");
+            "x.yaml:1:8: model: must be one of gas, continuum, particles, reduced (got plasma)");
 }
 
 TEST(SceneYaml, every_number_must_be_finite) {
