@@ -455,7 +455,8 @@ TEST(DdsQos, valve_asking_a_shorter_deadline_than_the_controller_offers_never_ma
   ASSERT_TRUE(eventually([&] { return same.matched_writers() == 1; }, milliseconds(2000)));
   ASSERT_TRUE(writer.write(setpoint(1, 1)));
   ASSERT_TRUE(wait_for_data(controller, same, milliseconds(2000)));
-  std::this_thread::sleep_for(milliseconds(50));
+  // The refusal is reported asynchronously by discovery: wait for it (a loaded machine is slow).
+  eventually([&] { return reader.incompatible_offers() >= 1; }, milliseconds(2000));
   ValveSetpoint got[4]{};
   std::printf(
       "valve deadline %lld ns < controller's %lld ns: %u matched writers, %u incompatible "
