@@ -326,5 +326,38 @@ TEST_F(ReducedFiles, run_of_a_reduced_scene_writes_its_prediction) {
       << bad.err;
 }
 
+// A real campaign (three short runs on a coarse grid) into a real SQLite file, calibrated.
+TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
+  const std::string base = std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml";
+  const fs::path design = write("design.yaml", "base_scene: " + base +
+                                                   "\nmodel: continuum\nset:\n"
+                                                   "  grid.nx: 20\n  grid.ny: 10\n"
+                                                   "  output.probes: []\n"
+                                                   "  time.end_after_last_firing_s: 0.02\n"
+                                                   "vary:\n  - {key: sources.delay_s, values: "
+                                                   "[0.01, 0.02, 0.03]}\n");
+  const fs::path db = dir_ / "runs.sqlite", cal = dir_ / "cal.yaml";
+  ASSERT_EQ(run("campaign " + design.string() + " --db " + db.string() + " --jobs 2", dir_).code,
+            0);
+  const Output fit = run("calibrate --db " + db.string() + " --folds 3 --out " + cal.string(), dir_);
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  std::printf("%s", fit.out.c_str());
+  const Calibration c = load_calibration(cal.string());
+  EXPECT_EQ(c.source_model, "continuum");
+  EXPECT_EQ(c.training.points, 3);
+  EXPECT_EQ(c.cross_validation.points, 3);
+  EXPECT_EQ(c.folds, 3);
+  EXPECT_DOUBLE_EQ(c.settings.read_after_last_firing_s, 0.02);
+  EXPECT_EQ(c.box.delay_s[0], 0.01);
+  EXPECT_EQ(c.box.delay_s[1], 0.03);
+  // Not a campaign database: refused with the file named, nothing written.
+  const fs::path junk = write("junk.sqlite", "not a database"), none = dir_ / "none.yaml";
+  const Output bad = run("calibrate --db " + junk.string() + " --out " + none.string(), dir_);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find(junk.string()), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(none));
+  EXPECT_EQ(run("calibrate --db " + db.string(), dir_).code, 2);  // no --out
+}
+
 }  // namespace
 }  // namespace pinblast::reduced
