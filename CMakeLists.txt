@@ -43,6 +43,8 @@ if(PINBLAST_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -63,6 +65,9 @@ add_subdirectory(sim)
 add_subdirectory(reduced)
 add_subdirectory(controller)
 add_subdirectory(interfaces)
+# cmake --install: the libraries, their headers, find_package(pinblast), the C ABI's pkg-config
+# file, the pinblast command and the shipped calibrations (docs/embedding.md).
+include(cmake/install.cmake)
 
 include(CTest)
 if(BUILD_TESTING)

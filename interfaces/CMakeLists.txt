@@ -30,17 +30,27 @@ if(PINBLAST_MPI)
   target_link_libraries(pinblast_campaign PRIVATE MPI::MPI_C)
 endif()
 
+# The default calibration: share/pinblast/calibration/ beside an installed pinblast (found from
+# the executable's own location, so the install prefix may move), else the source tree's.
+file(RELATIVE_PATH PINBLAST_CALIBRATION_FROM_BINDIR /${CMAKE_INSTALL_BINDIR}
+     /${CMAKE_INSTALL_DATADIR}/pinblast/calibration)
 # The reduced model's edge: campaign runs as its training set, calibration files, the commands.
-add_library(pinblast_reduced_io reduced/training_set.cpp reduced/calibration_file.cpp
-                                reduced/commands.cpp)
+# The calibration loader alone (position-independent: the C ABI's shared library holds it).
+add_library(pinblast_calibration_file reduced/calibration_file.cpp)
+target_include_directories(pinblast_calibration_file PUBLIC ${PROJECT_SOURCE_DIR})
+set_target_properties(pinblast_calibration_file PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(pinblast_calibration_file PUBLIC pinblast_reduced PRIVATE yaml-cpp)
+add_library(pinblast_reduced_io reduced/training_set.cpp reduced/commands.cpp)
 target_include_directories(pinblast_reduced_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(pinblast_reduced_io PRIVATE
   PINBLAST_CODE_VERSION="${PINBLAST_CODE_VERSION}"
+  PINBLAST_CALIBRATION_FROM_BINDIR="${PINBLAST_CALIBRATION_FROM_BINDIR}"
   PINBLAST_DEFAULT_CALIBRATION="${PROJECT_SOURCE_DIR}/reduced/calibration/continuum.yaml")
-target_link_libraries(pinblast_reduced_io PUBLIC pinblast_reduced_fit pinblast_scene
+target_link_libraries(pinblast_reduced_io PUBLIC pinblast_calibration_file pinblast_reduced_fit pinblast_scene
                       PRIVATE pinblast_output SQLite::SQLite3 yaml-cpp)
 
 add_executable(pinblast cli/main.cpp)
+target_compile_definitions(pinblast PRIVATE PINBLAST_CODE_VERSION="${PINBLAST_CODE_VERSION}")
 target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_reduced_io pinblast_scene pinblast_output
                                        pinblast_sim)
 

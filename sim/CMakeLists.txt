@@ -19,7 +19,8 @@ add_library(pinblast_sim
   particles/particle_model.cpp
   run.cpp
 )
-target_include_directories(pinblast_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(pinblast_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/pinblast>)
 target_link_libraries(pinblast_sim PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX)
 # The continuum solver's cell loops form both branches of a cell's choice and keep its own; with
 # no floating-point traps assumed they run on vectors. Values are unchanged: each lane does the

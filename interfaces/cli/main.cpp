@@ -9,10 +9,11 @@
 #include <vector>
 
 #include "interfaces/campaign/command.hpp"
-#include "interfaces/reduced/commands.hpp"
 #include "interfaces/output/progress.hpp"
 #include "interfaces/output/writers.hpp"
+#include "interfaces/reduced/commands.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
+#include "reduced/version.hpp"
 #include "sim/run.hpp"
 
 namespace fs = std::filesystem;
@@ -33,7 +34,7 @@ usage:
                      [--folds K] [--cells N]
   pinblast predict SCENE [--calibration FILE] [--set KEY=VALUE]... [--format text|csv]
                    [--sweep delay_s=LO:HI:N,pressure_pa=LO:HI:N]
-  pinblast --help
+  pinblast --help | --version
 
 commands:
   run     run a scene file (YAML, SI units) with its model and write DIR:
@@ -54,8 +55,9 @@ commands:
           (NLopt: a global search, then a local polish), with K-fold cross-validation (5),
           scored on the held-out campaigns' runs; writes CALIBRATION.yaml with provenance
   predict the reduced model's transported mass, transport rate and ejection height for a
-          scene in about a millisecond (default calibration: reduced/calibration/
-          continuum.yaml); --sweep predicts a grid of delay and pressure, the energy following
+          scene in about a millisecond (default calibration: continuum.yaml in
+          share/pinblast/calibration/ beside an installed pinblast, else in the source
+          tree's reduced/calibration/); --sweep predicts a grid of delay and pressure, the energy following
           the pressure in the scene's charge chamber; a point beyond the calibration's box by
           more than half its width is refused (exit 2)
 
@@ -234,6 +236,10 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   if (cmd == "-h" || cmd == "--help" || cmd == "help") {
     std::cout << kUsage;
+    return 0;
+  }
+  if (cmd == "--version" || cmd == "version") {
+    std::cout << "pinblast " << pinblast::kVersion << " (" << PINBLAST_CODE_VERSION << ")\n";
     return 0;
   }
   if (cmd == "run" || cmd == "campaign" || cmd == "calibrate" || cmd == "predict") {

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "reduced/version.hpp"
+
 namespace pinblast::reduced {
 
 namespace {
@@ -212,6 +214,19 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
                "; this pinblast reads version " + std::to_string(kModelVersion) +
                " (recalibrate: pinblast calibrate)");
   c.code_version = r.text(top, "code_version", "");
+  // The code version's major (MAJOR.MINOR.PATCH[+commit]) must be this pinblast's: within a
+  // major version the file format and the model's meaning of the coefficients stay the same.
+  const std::size_t digits = c.code_version.find_first_not_of("0123456789");
+  if (digits == 0 || digits == std::string::npos || c.code_version[digits] != '.')
+    r.fail(top["code_version"], "code_version",
+           "must begin with the writer's version MAJOR.MINOR (got '" + c.code_version + "')");
+  if (const std::string major = c.code_version.substr(0, digits);
+      major != std::to_string(kVersionMajor))
+    r.fail(top["code_version"], "code_version",
+           "written by pinblast " + c.code_version + " (major version " + major +
+               "); this pinblast " + std::string(kVersion) +
+               " reads calibrations of major version " + std::to_string(kVersionMajor) +
+               " only (recalibrate: pinblast calibrate)");
   c.source_model = r.text(top, "source_model", "");
   if (c.source_model != "continuum" && c.source_model != "particles")
     r.fail(top["source_model"], "source_model", "must be continuum or particles");

@@ -177,6 +177,21 @@ double spacing(const Operating& op) {
   return next - lo;
 }
 
+// An installed pinblast's calibrations lie at a fixed path relative to its own binary
+// (bin/../share/pinblast/calibration); a binary in the build tree reads the source tree's.
+std::string default_calibration() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed =
+        (exe.parent_path() / PINBLAST_CALIBRATION_FROM_BINDIR / "continuum.yaml")
+            .lexically_normal();
+    if (fs::is_regular_file(installed, ec)) return installed.string();
+  }
+  return PINBLAST_DEFAULT_CALIBRATION;
+}
+
 std::string cell(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
@@ -187,7 +202,7 @@ std::string cell(double v) {
 }  // namespace
 
 int predict_command(const std::vector<std::string>& args) {
-  std::string scene_path, calibration_path = PINBLAST_DEFAULT_CALIBRATION, format = "text";
+  std::string scene_path, calibration_path = default_calibration(), format = "text";
   std::vector<std::string> overrides;
   std::vector<Sweep> sweeps;
   for (std::size_t k = 0; k < args.size(); ++k) {
@@ -330,7 +345,7 @@ int predict_command(const std::vector<std::string>& args) {
 }
 
 int run_reduced_scene(const Scene& scene, const std::string& out_dir) {
-  const std::string calibration_path = PINBLAST_DEFAULT_CALIBRATION;
+  const std::string calibration_path = default_calibration();
   Calibration cal;
   try {
     cal = load_calibration(calibration_path);

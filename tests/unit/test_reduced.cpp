@@ -226,6 +226,11 @@ TEST_F(ReducedFiles, calibration_files_with_unknown_keys_or_another_version_are_
   EXPECT_NE(error_of(version).find("model_version: written for reduced-model version 9"),
             std::string::npos)
       << error_of(version);
+  std::string major = good;
+  major.replace(major.find("code_version: 0.test"), 20, "code_version: 7.2.0+abc");
+  EXPECT_NE(error_of(major).find("code_version: written by pinblast 7.2.0+abc (major version 7)"),
+            std::string::npos)
+      << error_of(major);
   std::string range = good;
   const std::size_t at = range.find("asymmetry: ");
   range.replace(at, range.find('\n', at) - at, "asymmetry: -1");
