@@ -1,6 +1,8 @@
 # What a plant's software links, installed under CMAKE_INSTALL_PREFIX:
-#   lib/                              libpinblast_reduced.a, libpinblast_controller.a, libpinblast_sim.a
-#                                     (and the C ABI, interfaces/c_api/)
+#   lib/                              libpinblast_reduced.a, libpinblast_controller.a, libpinblast_sim.a,
+#                                     libpinblast_predict.so (the C ABI, interfaces/c_api/)
+#   lib/pkgconfig/pinblast_predict.pc the C ABI for a plain cc
+#   include/pinblast_predict.h        its header
 #   include/pinblast/                 reduced/, controller/, sim/ headers, reduced/version.hpp
 #   lib/cmake/pinblast/               find_package(pinblast): pinblast::reduced, ::controller, ::sim
 #   bin/pinblast                      the command line

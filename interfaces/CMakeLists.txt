@@ -54,5 +54,8 @@ target_compile_definitions(pinblast PRIVATE PINBLAST_CODE_VERSION="${PINBLAST_CO
 target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_reduced_io pinblast_scene pinblast_output
                                        pinblast_sim)
 
+# The predictor for C programs (pinblast_predict.h).
+add_subdirectory(c_api)
+
 # The plant's topics over DDS: IDL, QoS and the C++ layer over Cyclone's C API.
 add_subdirectory(dds)

@@ -15,3 +15,5 @@ target_compile_definitions(test_dds PRIVATE PINBLAST_DDS_PEER="$<TARGET_FILE:dds
 add_dependencies(test_dds dds_peer)
 # The controller's tests: its core on the real calibration files.
 target_link_libraries(test_controller PRIVATE pinblast_controller pinblast_reduced_io)
+# The C ABI's tests: the shared library, against the C++ model and the calibration loader.
+target_link_libraries(test_c_api PRIVATE pinblast_predict_c pinblast_reduced_io)
