@@ -31,6 +31,16 @@ endfunction()
 add_executable(dds_peer dds_peer.cpp)
 target_link_libraries(dds_peer PRIVATE pinblast_dds)
 
+# A plant's view: install into a fresh prefix, build a C and a C++ program against it alone and
+# compare their numbers with the installed pinblast predict's (about 10 s: slow). Not in the
+# sanitizer build, whose installed libraries would need the sanitizers' runtime in the consumers.
+if(NOT PINBLAST_SANITIZE)
+  add_test(NAME consumer_programs_predict_as_pinblast_predict
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/consumer_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(consumer_programs_predict_as_pinblast_predict PROPERTIES LABELS slow)
+endif()
+
 add_subdirectory(unit)
 add_subdirectory(verification)
 add_subdirectory(regression)
