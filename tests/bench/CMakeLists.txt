@@ -6,7 +6,7 @@ foreach(name bench_gas bench_continuum bench_collisions)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
 endforeach()
 add_executable(bench_reduced bench_reduced.cpp)
-target_link_libraries(bench_reduced PRIVATE pinblast_reduced_io benchmark::benchmark)
+target_link_libraries(bench_reduced PRIVATE pinblast_reduced_io pinblast_predict_c benchmark::benchmark)
 target_include_directories(bench_reduced PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bench_reduced PRIVATE PINBLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Setpoint publish-to-valve latency over loopback, against a second process (tests/dds_peer).
