@@ -40,9 +40,16 @@ target_compile_definitions(pinblast_reduced_io PRIVATE
 target_link_libraries(pinblast_reduced_io PUBLIC pinblast_reduced_fit pinblast_scene
                       PRIVATE pinblast_output SQLite::SQLite3 yaml-cpp)
 
-add_executable(pinblast cli/main.cpp)
-target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_reduced_io pinblast_scene pinblast_output
-                                       pinblast_sim)
-
 # The plant's topics over DDS: IDL, QoS and the C++ layer over Cyclone's C API.
 add_subdirectory(dds)
+
+# Hardware in the loop: the controller and valve-simulator processes and the pair's runner.
+add_library(pinblast_hil hil/config.cpp hil/common.cpp hil/control.cpp hil/valve_sim.cpp
+                         hil/hil.cpp)
+target_include_directories(pinblast_hil PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pinblast_hil PUBLIC pinblast_controller pinblast_dds pinblast_reduced_io
+                      pinblast_scene PRIVATE yaml-cpp)
+
+add_executable(pinblast cli/main.cpp)
+target_link_libraries(pinblast PRIVATE pinblast_campaign pinblast_reduced_io pinblast_scene pinblast_output
+                                       pinblast_sim pinblast_hil)

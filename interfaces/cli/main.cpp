@@ -12,6 +12,7 @@
 #include "interfaces/reduced/commands.hpp"
 #include "interfaces/output/progress.hpp"
 #include "interfaces/output/writers.hpp"
+#include "interfaces/hil/processes.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
 #include "sim/run.hpp"
 
@@ -33,6 +34,9 @@ usage:
                      [--folds K] [--cells N]
   pinblast predict SCENE [--calibration FILE] [--set KEY=VALUE]... [--format text|csv]
                    [--sweep delay_s=LO:HI:N,pressure_pa=LO:HI:N]
+  pinblast hil CONFIG --seconds N --out DIR [--kill-controller-at S] [--restart-controller-at S]
+  pinblast control CONFIG
+  pinblast valve-sim CONFIG
   pinblast --help
 
 commands:
@@ -247,5 +251,8 @@ int main(int argc, char** argv) {
     if (cmd == "predict") return reduced::predict_command(args);
     return cmd == "run" ? cmd_run(args) : campaign_command(args);
   }
+  if (cmd == "control") return hil::control_command(args);
+  if (cmd == "valve-sim") return hil::valve_sim_command(args);
+  if (cmd == "hil") return hil::hil_command(args);
   return usage_error("unknown command '" + cmd + "'");
 }

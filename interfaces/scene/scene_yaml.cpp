@@ -1500,3 +1500,11 @@ CampaignDesign load_design(const std::string& path) {
 }
 
 }  // namespace pinblast
+
+namespace pinblast {
+
+std::string unknown_key_message(std::string_view key, const std::vector<std::string_view>& valid) {
+  return unknown_key(key, valid);
+}
+
+}  // namespace pinblast

@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sim/core/scene.hpp"
@@ -46,5 +47,9 @@ std::string emit_scene(const Scene& scene);
 struct CampaignDesign;
 CampaignDesign load_design(const std::string& path);
 CampaignDesign parse_design(const std::string& yaml_text, const std::string& name);
+
+// The schema's message for a key not among `valid`: "unknown key; did you mean 'x'?" when one is
+// a slip of the fingers away, else the list of valid keys. For other strict readers of YAML.
+std::string unknown_key_message(std::string_view key, const std::vector<std::string_view>& valid);
 
 }  // namespace pinblast

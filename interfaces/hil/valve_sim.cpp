@@ -1,0 +1,288 @@
+// `pinblast valve-sim CONFIG`: the tray's source valves and the plant behind them, stepped every
+// tick_s of the plant clock:
+//   1. take      every waiting ValveSetpoint (non-blocking); some dropped when fault injection
+//                asks; each checked before it is kept (check_setpoint): a refused one is reported
+//                in the source's ValveState fault code and changes nothing else
+//   2. guard     the controller lost (its liveliness, or no accepted command for
+//                safe_timeout_s): every valve goes safe, its pending firing cancelled; only a
+//                command issued after that moment is accepted again
+//   3. valves    dead time, opening lag and seeded jitter from the fire time to open, closed
+//                after the open duration; stuck closed / stuck open valves and a sagging
+//                regulator are detected against the command and reported as faults
+//   4. regulate  the pressure follows the setpoint: dp/dt = (p_set - p) / tau
+//   5. plant     when every source of a plan has fired, the plant's rate at the delay and the
+//                pressure actually delivered: gain_factor x its own reduced model, with seeded
+//                noise, published as a TransportMeasurement
+#include <time.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <vector>
+
+#include "controller/objective.hpp"
+#include "interfaces/dds/topics.hpp"
+#include "interfaces/hil/config.hpp"
+#include "interfaces/hil/processes.hpp"
+#include "interfaces/reduced/calibration_file.hpp"
+#include "interfaces/scene/scene_yaml.hpp"
+#include "reduced/from_scene.hpp"
+
+namespace pinblast::hil {
+
+namespace {
+
+bool listed(const std::vector<int>& sources, int s) {
+  for (const int x : sources)
+    if (x == s) return true;
+  return false;
+}
+
+struct Valve {
+  int source = 0;
+  bool stuck_closed = false, stuck_open = false, sag = false;
+  std::uint64_t last_sequence = 0;
+  bool armed = false, open = false;
+  std::int64_t open_at = 0, close_at = 0;
+  std::uint64_t plan_id = 0;
+  double pressure_set = 0.0, pressure = 0.0;
+  pinblast_ValveStateKind state = pinblast_VALVE_IDLE;
+  pinblast_ValveFault fault = pinblast_FAULT_NONE;
+  std::int64_t last_report = 0;
+};
+
+// Why a setpoint is refused, FAULT_NONE when it may be kept. Every field is range-checked: a
+// hostile or malformed sample is refused, never trusted.
+pinblast_ValveFault check_setpoint(const dds::ValveSetpoint& sp, const Valve* v,
+                                   const HilConfig& cfg, std::int64_t now) {
+  const controller::Envelope& e = cfg.control.loop.envelope;
+  if (!v || controller::check_source(e, static_cast<int>(sp.source)) != controller::Violation::none)
+    return pinblast_FAULT_UNKNOWN_SOURCE;
+  if (now > sp.valid_until_ns) return pinblast_FAULT_STALE;
+  if (v->last_sequence != 0 && sp.sequence_number == v->last_sequence)
+    return pinblast_FAULT_DUPLICATE;
+  if (sp.sequence_number < v->last_sequence) return pinblast_FAULT_OUT_OF_ORDER;
+  const double horizon = cfg.valves.fire_horizon_s * 1e9;
+  const double max_open = cfg.valves.max_open_duration_s * 1e9;
+  const bool ok = std::isfinite(sp.pressure_pa) && sp.pressure_pa >= e.pressure_min_pa &&
+                  sp.pressure_pa <= e.pressure_max_pa && sp.open_duration_ns > 0 &&
+                  static_cast<double>(sp.open_duration_ns) <= max_open &&
+                  sp.fire_time_ns >= sp.issued_at_ns && sp.issued_at_ns <= now + 1'000'000'000 &&
+                  static_cast<double>(sp.fire_time_ns) - static_cast<double>(now) <= horizon &&
+                  sp.valid_until_ns >= sp.issued_at_ns && sp.sequence_number > 0;
+  return ok ? pinblast_FAULT_NONE : pinblast_FAULT_OUT_OF_ENVELOPE;
+}
+
+int run_valve_sim(const HilConfig& cfg) {
+  const reduced::Calibration own = reduced::load_calibration(cfg.control.calibration);
+  const reduced::Calibration cal = cfg.valves.plant.calibration.empty()
+                                       ? own
+                                       : reduced::load_calibration(cfg.valves.plant.calibration);
+  const reduced::Model model(cal.tray, cal.coefficients, cal.settings);
+  const reduced::Operating tray_point = reduced::operating_of(load_scene(cfg.tray_scene));
+  controller::ObjectiveInputs in;
+  in.model = &model;
+  in.tray_point = tray_point;
+  in.charge = cfg.control.loop.charge;
+  in.envelope = cfg.control.loop.envelope;
+  controller::ModelObjective plant(in);
+
+  const ValveConfig& vc = cfg.valves;
+  std::vector<Valve> valves(static_cast<std::size_t>(tray_point.sources));
+  for (int k = 0; k < tray_point.sources; ++k) {
+    Valve& v = valves[static_cast<std::size_t>(k)];
+    v.source = k;
+    v.stuck_closed = listed(vc.faults.stuck_closed, k);
+    v.stuck_open = listed(vc.faults.stuck_open, k);
+    v.sag = listed(vc.faults.pressure_sag, k);
+  }
+  const auto valve_of = [&](std::uint32_t source) -> Valve* {
+    return source < valves.size() ? &valves[source] : nullptr;
+  };
+
+  dds::Participant participant(cfg.dds);
+  dds::Topic<dds::ValveSetpoint> setpoint_topic(participant);
+  dds::Topic<dds::ValveState> state_topic(participant);
+  dds::Topic<dds::TransportMeasurement> measurement_topic(participant);
+  dds::Reader<dds::ValveSetpoint> setpoints(participant, setpoint_topic, 64);
+  dds::Writer<dds::ValveState> states(participant, state_topic);
+  dds::Writer<dds::TransportMeasurement> measurements(participant, measurement_topic);
+  dds::SampleBuffer<dds::ValveSetpoint> taken(64);
+
+  std::mt19937_64 timing(vc.seed), noise(vc.plant.seed), drops(vc.seed + 1);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const auto ns = [](double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); };
+
+  const auto report = [&](const Valve& v, pinblast_ValveFault code, std::int64_t now) {
+    dds::ValveState s{};
+    s.source = static_cast<std::uint32_t>(v.source);
+    s.state = v.state;
+    s.last_sequence_number = v.last_sequence;
+    s.measured_pressure_pa = v.pressure;
+    s.fault_code = code;
+    s.stamp_ns = now;
+    states.write(s);
+  };
+
+  // The plan whose firings are being collected for the plant.
+  struct Firings {
+    std::uint64_t plan_id = 0;
+    int count = 0;
+    std::int64_t first = 0, last = 0;
+    double pressure_sum = 0.0;
+  } firings;
+
+  bool safe = false, had_controller = false;
+  std::int64_t safe_since = 0;
+  std::int64_t last_command = plant_now_ns();
+  std::int64_t prev = last_command;
+  std::printf("ready\n");
+  std::fflush(stdout);
+  for (Valve& v : valves) report(v, pinblast_FAULT_NONE, prev);
+
+  while (!stop_requested()) {
+    const std::int64_t now = plant_now_ns();
+    // 1. take
+    for (std::size_t n; (n = setpoints.take(taken.span())) > 0;)
+      for (std::size_t i = 0; i < n; ++i) {
+        const dds::ValveSetpoint& sp = taken[i];
+        if (vc.faults.drop_fraction > 0.0 && uniform(drops) < vc.faults.drop_fraction) continue;
+        Valve* v = valve_of(sp.source);
+        pinblast_ValveFault why = check_setpoint(sp, v, cfg, now);
+        if (why == pinblast_FAULT_NONE && safe && sp.issued_at_ns <= safe_since)
+          why = pinblast_FAULT_STALE;  // a command from before the valves went safe
+        if (why != pinblast_FAULT_NONE) {
+          if (v) {
+            report(*v, why, now);
+          } else {
+            Valve unknown;
+            unknown.source = static_cast<int>(std::min<std::uint32_t>(sp.source, 1u << 30));
+            unknown.state = pinblast_VALVE_FAULT;
+            report(unknown, why, now);
+          }
+          continue;
+        }
+        if (safe) {
+          safe = false;
+          for (Valve& w : valves)
+            w.state = w.fault != pinblast_FAULT_NONE ? pinblast_VALVE_FAULT : pinblast_VALVE_IDLE;
+        }
+        had_controller = true;
+        last_command = now;
+        v->last_sequence = sp.sequence_number;
+        v->armed = true;
+        v->plan_id = sp.plan_id;
+        v->pressure_set = sp.pressure_pa;
+        const double jitter = vc.jitter_s > 0.0 ? vc.jitter_s * gauss(timing) : 0.0;
+        v->open_at = sp.fire_time_ns + ns(vc.dead_time_s + vc.opening_lag_s + jitter);
+        v->close_at = v->open_at + sp.open_duration_ns;
+        if (v->state != pinblast_VALVE_FAULT) v->state = pinblast_VALVE_ARMED;
+        report(*v, v->fault, now);
+      }
+
+    // 2. guard
+    const dds::LivelinessStatus live = setpoints.liveliness();
+    const bool lost = (had_controller && live.alive_count == 0) ||
+                      (had_controller && now - last_command > ns(vc.safe_timeout_s));
+    if (lost && !safe) {
+      safe = true;
+      safe_since = now;
+      for (Valve& v : valves) {
+        v.armed = false;
+        if (!v.stuck_open) v.open = false;
+        v.state = pinblast_VALVE_SAFE;
+        report(v, v.fault, now);
+      }
+    }
+
+    // 3. valves, 4. regulate
+    const double dt = static_cast<double>(now - prev) * 1e-9;
+    const double relax = 1.0 - std::exp(-dt / vc.regulator_time_constant_s);
+    for (Valve& v : valves) {
+      v.pressure += (v.pressure_set - v.pressure) * relax;
+      const double delivered = v.sag ? v.pressure * (1.0 - vc.faults.sag_fraction) : v.pressure;
+      bool changed = false;
+      if (v.armed && now >= v.open_at) {
+        v.armed = false;
+        if (v.stuck_closed) {
+          v.fault = pinblast_FAULT_STUCK_CLOSED;  // commanded open, position still closed
+          v.state = pinblast_VALVE_FAULT;
+        } else {
+          v.open = true;
+          v.state = v.fault != pinblast_FAULT_NONE ? pinblast_VALVE_FAULT : pinblast_VALVE_FIRING;
+          if (delivered < 0.9 * v.pressure_set) {
+            v.fault = pinblast_FAULT_PRESSURE_SAG;
+            v.state = pinblast_VALVE_FAULT;
+          }
+          if (v.plan_id != firings.plan_id)
+            firings = Firings{v.plan_id, 0, v.open_at, v.open_at, 0.0};
+          firings.count += 1;
+          firings.first = std::min(firings.first, v.open_at);
+          firings.last = std::max(firings.last, v.open_at);
+          firings.pressure_sum += delivered;
+        }
+        changed = true;
+      }
+      if (v.open && now >= v.close_at) {
+        if (v.stuck_open) {
+          v.fault = pinblast_FAULT_STUCK_OPEN;  // commanded closed, position still open
+          v.state = pinblast_VALVE_FAULT;
+        } else {
+          v.open = false;
+          if (v.state == pinblast_VALVE_FIRING)
+            v.state = safe ? pinblast_VALVE_SAFE : pinblast_VALVE_IDLE;
+        }
+        changed = true;
+      }
+      if (changed || now - v.last_report >= ns(vc.state_period_s)) {
+        v.last_report = now;
+        report(v, v.fault, now);
+      }
+    }
+
+    // 5. plant
+    if (firings.count == tray_point.sources && firings.count >= 2) {
+      const double delay =
+          static_cast<double>(firings.last - firings.first) * 1e-9 / (firings.count - 1);
+      const double pressure = firings.pressure_sum / firings.count;
+      const controller::Evaluation ev = plant.evaluate(delay, pressure);
+      double rate = vc.plant.gain_factor * ev.model_rate_kg_per_s_per_m;
+      if (vc.plant.noise_fraction > 0.0) rate *= 1.0 + vc.plant.noise_fraction * gauss(noise);
+      dds::TransportMeasurement m{};
+      m.tray = cfg.tray;
+      m.time_ns = now;
+      m.rate_kg_per_s_per_m = rate;
+      m.quality = std::isfinite(rate) ? 1.0 : 0.0;
+      measurements.write(m);
+      firings.count = -1000;  // this plan is measured
+    }
+    prev = now;
+    const std::int64_t wake = now + ns(vc.tick_s);
+    timespec ts{static_cast<time_t>(wake / 1'000'000'000), static_cast<long>(wake % 1'000'000'000)};
+    ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int valve_sim_command(const std::vector<std::string>& args) {
+  if (args.size() != 1) {
+    std::cerr << "usage: pinblast valve-sim CONFIG\n";
+    return 2;
+  }
+  install_stop_handlers();
+  try {
+    return run_valve_sim(load_hil_config(args[0]));
+  } catch (const HilConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace pinblast::hil
