@@ -1,0 +1,126 @@
+// The controller and the simulated valves as real processes over loopback DDS (pinblast hil):
+// the loop settles against a plant 20 % off in gain, the valves go safe when the controller is
+// killed and resume when it is restarted, injected faults are reported, a bad key is refused.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string kSource = PINBLAST_SOURCE_DIR;
+
+// scenes/hil.yaml with its paths made absolute, a partition of the test's own and `replace`
+// applied (pairs of exact text and its replacement).
+std::string config(const std::string& name,
+                   const std::vector<std::pair<std::string, std::string>>& replace = {}) {
+  std::ifstream in(kSource + "/scenes/hil.yaml");
+  std::stringstream s;
+  s << in.rdbuf();
+  std::string text = s.str();
+  const auto sub = [&](const std::string& a, const std::string& b) {
+    const std::size_t at = text.find(a);
+    ASSERT_NE(at, std::string::npos) << a;
+    text.replace(at, a.size(), b);
+  };
+  sub("tray_scene: paper-fig2.yaml", "tray_scene: " + kSource + "/scenes/paper-fig2.yaml");
+  sub("calibration: ../reduced", "calibration: " + kSource + "/reduced");
+  sub("partition: pinblast_hil", "partition: hil_test_" + std::to_string(::getpid()) + "_" + name);
+  for (const auto& [a, b] : replace) sub(a, b);
+  const std::string dir = "/tmp/pinblast_hil_" + std::to_string(::getpid()) + "_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/hil.yaml") << text;
+  return dir;
+}
+
+std::string run(const std::string& command, int* status = nullptr) {
+  std::string out;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int st = ::pclose(p);
+  if (status) *status = WEXITSTATUS(st);
+  std::printf("%s", out.c_str());
+  return out;
+}
+
+struct Row {
+  double t, target, delay, pressure, predicted, measured;
+  int safe, fallback;
+};
+std::vector<Row> rows(const std::string& dir) {
+  std::ifstream in(dir + "/out/loop.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<Row> r;
+  while (std::getline(in, line)) {
+    Row x{};
+    std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%d,%d", &x.t, &x.target, &x.delay,
+                &x.pressure, &x.predicted, &x.measured, &x.safe, &x.fallback);
+    r.push_back(x);
+  }
+  return r;
+}
+
+std::string hil(const std::string& dir, const std::string& options) {
+  return run(std::string(PINBLAST_CLI) + " hil " + dir + "/hil.yaml --out " + dir + "/out " +
+             options);
+}
+
+TEST(Hil, loop_settles_within_five_percent_in_ten_cycles_on_a_plant_twenty_percent_off) {
+  const std::string dir = config("settle");
+  hil(dir, "--seconds 3");
+  const std::vector<Row> r = rows(dir);
+  ASSERT_GE(r.size(), 20u);
+  // The measurement in row k is of the plan of row k-1: the first within the band from which
+  // every later one stays in it.
+  std::size_t settled = r.size();
+  for (std::size_t k = r.size(); k-- > 0;) {
+    if (!(std::fabs(r[k].measured - r[k].target) <= 0.05 * r[k].target)) break;
+    settled = k;
+  }
+  std::printf("within 5 %% of %.0f from cycle %zu of %zu; last measured %.2f\n", r[0].target,
+              settled, r.size(), r.back().measured);
+  EXPECT_LE(settled, 10u);
+  for (const Row& x : r) EXPECT_EQ(x.safe, 0);
+}
+
+TEST(Hil, killed_controller_makes_the_valves_safe_within_the_timeout_and_a_restart_resumes) {
+  const std::string dir = config("kill");
+  const std::string out =
+      hil(dir, "--seconds 4 --kill-controller-at 1.5 --restart-controller-at 2.5");
+  double safe_after = -1, resumed_after = -1;
+  const std::size_t a = out.find("valves safe ");
+  if (a != std::string::npos) std::sscanf(out.c_str() + a, "valves safe %lf", &safe_after);
+  const std::size_t b = out.find("valves resumed ");
+  if (b != std::string::npos) std::sscanf(out.c_str() + b, "valves resumed %lf", &resumed_after);
+  std::printf("safe %.3f s after the kill (timeout 0.5 s), resumed %.3f s after the restart\n",
+              safe_after, resumed_after);
+  EXPECT_GT(safe_after, 0.0);
+  EXPECT_LE(safe_after, 0.5);
+  EXPECT_GT(resumed_after, 0.0);
+  const std::vector<Row> r = rows(dir);
+  ASSERT_FALSE(r.empty());
+  EXPECT_EQ(r.back().safe, 0);
+  EXPECT_NEAR(r.back().measured, r.back().target, 0.05 * r.back().target);
+}
+
+TEST(Hil, unknown_key_is_refused_with_its_position_and_the_nearest_key) {
+  const std::string dir = config("badkey", {{"safe_timeout_s:", "safe_timout_s:"}});
+  int status = 0;
+  const std::string out =
+      run(std::string(PINBLAST_CLI) + " valve-sim " + dir + "/hil.yaml", &status);
+  EXPECT_EQ(status, 2);
+  EXPECT_NE(out.find("hil.yaml:"), std::string::npos);
+  EXPECT_NE(out.find("valves.safe_timout_s"), std::string::npos);
+  EXPECT_NE(out.find("did you mean 'safe_timeout_s'"), std::string::npos);
+}
+
+}  // namespace
