@@ -204,6 +204,8 @@ TEST(ShippedScenes, every_shipped_scene_has_a_stored_answer) {
   int scenes = 0;
   for (const auto& e : fs::directory_iterator(kSource / "scenes")) {
     if (e.path().extension() != ".yaml") continue;
+    // The controller and valves' configuration, read and run by the hil tests.
+    if (e.path().filename() == "hil.yaml") continue;
     ++scenes;
     EXPECT_TRUE(fs::exists(kAnswers / (e.path().stem().string() + ".txt")))
         << e.path().filename().string() << " has no stored answer: add a test above and refresh";

@@ -11,6 +11,8 @@ TEST(SceneFiles, every_shipped_scene_loads_and_round_trips) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(fs::path(PINBLAST_SOURCE_DIR) / "scenes")) {
     if (e.path().extension() != ".yaml") continue;
+    // The controller and valves' configuration, read and run by the hil tests.
+    if (e.path().filename() == "hil.yaml") continue;
     ++n;
     SCOPED_TRACE(e.path().string());
     pinblast::Scene s;
