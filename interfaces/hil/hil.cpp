@@ -179,9 +179,13 @@ int hil_command(const std::vector<std::string>& args) {
     if (!row && now - last_row_ns > period_ns * 3 / 2 && !std::isnan(delay)) row = true;
     if (row) {
       last_row_ns = now;
+      // While every valve is safe nothing fires and nothing moves: the rate is 0, not the last
+      // measurement of a plan no longer fired.
+      const bool safe = all_safe();
       char line[256];
       std::snprintf(line, sizeof line, "%.4f,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%d\n", since(now), target,
-                    delay, pressure, predicted, measured, all_safe() ? 1 : 0, fallback ? 1 : 0);
+                    delay, pressure, predicted, safe ? 0.0 : measured, safe ? 1 : 0,
+                    fallback ? 1 : 0);
       csv << line;
       csv.flush();
     }
