@@ -2,7 +2,17 @@
 // the loop settles against a plant 20 % off in gain, the valves go safe when the controller is
 // killed and resume when it is restarted, injected faults are reported, a bad key is refused.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "interfaces/dds/dds.hpp"
+#include "interfaces/dds/topics.hpp"
+#include "interfaces/hil/config.hpp"
+#include "interfaces/hil/processes.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -121,6 +131,100 @@ TEST(Hil, unknown_key_is_refused_with_its_position_and_the_nearest_key) {
   EXPECT_NE(out.find("hil.yaml:"), std::string::npos);
   EXPECT_NE(out.find("valves.safe_timout_s"), std::string::npos);
   EXPECT_NE(out.find("did you mean 'safe_timeout_s'"), std::string::npos);
+}
+
+// A test process on the valves' partition, writing setpoints as a hostile or broken peer would:
+// the valve simulator (a real process) refuses each and says why in its ValveState, and a valve
+// configured stuck closed reports it when commanded open.
+TEST(Hil, valves_refuse_bad_commands_and_report_injected_faults) {
+  using namespace pinblast;
+  const std::string dir = config("refuse", {{"stuck_closed: []", "stuck_closed: [1]"}});
+  const hil::HilConfig cfg = hil::load_hil_config(dir + "/hil.yaml");
+  const pid_t valves = ::fork();
+  if (valves == 0) {
+    ::execl(PINBLAST_CLI, PINBLAST_CLI, "valve-sim", (dir + "/hil.yaml").c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ASSERT_GT(valves, 0);
+  struct Reap {
+    pid_t pid;
+    ~Reap() {
+      ::kill(pid, SIGTERM);
+      ::waitpid(pid, nullptr, 0);
+    }
+  } reap{valves};
+  dds::Participant p(cfg.dds);
+  dds::Topic<dds::ValveSetpoint> sp_topic(p);
+  dds::Topic<dds::ValveState> st_topic(p);
+  dds::Writer<dds::ValveSetpoint> writer(p, sp_topic);
+  dds::Reader<dds::ValveState> reader(p, st_topic, 64);
+  dds::SampleBuffer<dds::ValveState> got(64);
+  const auto deadline = [](double s) {
+    return std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(s * 1e3));
+  };
+  for (auto until = deadline(10); writer.matched_readers() == 0 || reader.matched_writers() == 0;) {
+    ASSERT_LT(std::chrono::steady_clock::now(), until) << "the valve simulator never matched";
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // Writes `sp` and waits for the source's state to report `want` (and, when given, to have
+  // taken sequence number `executed` as its last), or 3 s.
+  const auto expect_fault = [&](dds::ValveSetpoint sp, pinblast_ValveFault want, const char* what,
+                                std::uint64_t executed = 0) {
+    const std::int64_t now = hil::plant_now_ns();
+    if (sp.issued_at_ns == 0) sp.issued_at_ns = now;
+    if (sp.valid_until_ns == 0) sp.valid_until_ns = now + 500'000'000;
+    if (sp.fire_time_ns == 0) sp.fire_time_ns = now + 50'000'000;
+    ASSERT_TRUE(writer.write(sp));
+    const auto t0 = std::chrono::steady_clock::now();
+    bool seen = false;
+    for (auto until = deadline(3); !seen && std::chrono::steady_clock::now() < until;) {
+      const std::size_t n = reader.take(got.span());
+      for (std::size_t i = 0; i < n; ++i)
+        seen = seen || (got[i].source == sp.source && got[i].fault_code == want &&
+                        (executed == 0 || got[i].last_sequence_number == executed));
+      if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    std::printf("%-40s fault %d %s after %.0f ms\n", what, static_cast<int>(want),
+                seen ? "reported" : "NOT reported",
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count());
+    EXPECT_TRUE(seen) << what;
+  };
+  dds::ValveSetpoint good{};
+  good.tray = cfg.tray;
+  good.source = 0;
+  good.open_duration_ns = 5'000'000;
+  good.pressure_pa = 0.5 * (cfg.control.loop.envelope.pressure_min_pa +
+                            cfg.control.loop.envelope.pressure_max_pa);
+  good.plan_id = 1;
+  good.sequence_number = 100;
+  expect_fault(good, pinblast_FAULT_NONE, "a valid command, accepted", 100);
+  expect_fault(good, pinblast_FAULT_DUPLICATE, "the same sequence number again");
+  dds::ValveSetpoint older = good;
+  older.sequence_number = 50;
+  expect_fault(older, pinblast_FAULT_OUT_OF_ORDER, "an older sequence number");
+  dds::ValveSetpoint stale = good;
+  stale.sequence_number = 200;
+  stale.issued_at_ns = hil::plant_now_ns() - 2'000'000'000;
+  stale.valid_until_ns = hil::plant_now_ns() - 1'000'000'000;
+  stale.fire_time_ns = stale.issued_at_ns;
+  expect_fault(stale, pinblast_FAULT_STALE, "past its valid-until");
+  dds::ValveSetpoint strong = good;
+  strong.sequence_number = 300;
+  strong.pressure_pa = 10.0 * cfg.control.loop.envelope.pressure_max_pa;
+  expect_fault(strong, pinblast_FAULT_OUT_OF_ENVELOPE, "ten times the highest pressure");
+  dds::ValveSetpoint broken = good;
+  broken.sequence_number = 400;
+  broken.pressure_pa = std::nan("");
+  broken.open_duration_ns = -1;
+  expect_fault(broken, pinblast_FAULT_OUT_OF_ENVELOPE, "a NaN pressure, a negative duration");
+  dds::ValveSetpoint stuck = good;
+  stuck.source = 1;
+  stuck.sequence_number = 100;
+  expect_fault(stuck, pinblast_FAULT_STUCK_CLOSED, "source 1 stuck closed, commanded open");
+  // Still alive after all of it: the simulator has not crashed.
+  EXPECT_EQ(::waitpid(valves, nullptr, WNOHANG), 0);
 }
 
 }  // namespace
