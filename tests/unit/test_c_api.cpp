@@ -149,6 +149,7 @@ TEST_F(CApi, null_arguments_are_refused_with_a_status) {
   pinblast_predictor* p = nullptr;
   pinblast_workspace* w = nullptr;
   Point pt = paper_point();
+  pt.c.x_m = pt.op.x_m.data();  // its own sources, not the returned copy's
   pinblast_prediction out;
   double lo[4], hi[4];
   char buf[8];
@@ -177,6 +178,7 @@ TEST_F(CApi, null_arguments_are_refused_with_a_status) {
 
 TEST_F(CApi, bad_operating_points_are_statuses_with_their_text) {
   Point pt = paper_point();
+  pt.c.x_m = pt.op.x_m.data();  // its own sources, not the returned copy's
   pinblast_prediction out{};
   pt.c.cycles = 0;
   EXPECT_EQ(pinblast_predict(pred_, ws_, &pt.c, &out), PINBLAST_BAD_OPERATING_POINT);
@@ -200,7 +202,8 @@ TEST_F(CApi, predictions_equal_the_cpp_models_bit_for_bit) {
   Workspace ws(cal.settings.cells);
   std::vector<Point> pts = random_points(cal, 200);
   pts.push_back(paper_point());
-  pts.back().c.x_m = pts.back().op.x_m.data();
+  // Each C point reads its own sources: point them there once the vector holds its last point.
+  for (Point& p : pts) p.c.x_m = p.op.x_m.data();
   int differ = 0;
   for (const Point& p : pts) {
     Prediction want;
