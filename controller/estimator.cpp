@@ -32,6 +32,10 @@ void EstimatorConfig::validate() const {
           "estimator.min_quality", "must lie in [0, 1]");
   require(std::isfinite(min_regressor) && min_regressor >= 0.0, "estimator.min_regressor",
           "must be finite and >= 0");
+  require(std::isfinite(slope_min_step) && slope_min_step > 0.0, "estimator.slope_min_step",
+          "must be finite and > 0");
+  require(std::isfinite(slope_max) && slope_max >= 0.0, "estimator.slope_max",
+          "must be finite and >= 0");
 }
 
 std::string_view update_text(Update u) {
@@ -52,28 +56,37 @@ std::string_view update_text(Update u) {
   return "unknown";
 }
 
-Estimator::Estimator(const EstimatorConfig& c, double rate_scale_kg_per_s_per_m)
-    : c_(c), s_(rate_scale_kg_per_s_per_m) {
+Estimator::Estimator(const EstimatorConfig& c, double rate_scale_kg_per_s_per_m,
+                     const Envelope& envelope)
+    : c_(c),
+      s_(rate_scale_kg_per_s_per_m),
+      span_delay_s_(envelope.delay_max_s - envelope.delay_min_s),
+      span_pressure_pa_(envelope.pressure_max_pa - envelope.pressure_min_pa) {
   c_.validate();
+  envelope.validate();
   if (!(std::isfinite(s_) && s_ > 0.0))
     throw std::invalid_argument("objective.rate_scale_kg_per_s_per_m: must be finite and > 0");
   reset();
 }
 
 void Estimator::reset() noexcept {
-  theta_ = Correction{c_.initial_gain, 0.0};
+  theta_ = Correction{};
+  theta_.gain = c_.initial_gain;
   p_[0][0] = c_.initial_covariance;
   p_[1][1] = c_.estimate_bias ? c_.initial_covariance : 0.0;
   p_[0][1] = p_[1][0] = 0.0;
   used_ = ignored_ = 0;
+  have_previous_ = false;
+  lambda_[0] = lambda_[1] = 0.0;
 }
 
-Update Estimator::update(const Measurement& m, double model_rate) noexcept {
+Update Estimator::update(const Measurement& m, double model_rate, double delay_s,
+                         double pressure_pa) noexcept {
   Update why = Update::used;
   if (!c_.enabled)
     why = Update::disabled;
   else if (!std::isfinite(m.rate_kg_per_s_per_m) || !std::isfinite(m.quality) ||
-           !std::isfinite(model_rate))
+           !std::isfinite(model_rate) || !std::isfinite(delay_s) || !std::isfinite(pressure_pa))
     why = Update::not_finite;
   else if (m.quality < c_.min_quality)
     why = Update::low_quality;
@@ -85,8 +98,17 @@ Update Estimator::update(const Measurement& m, double model_rate) noexcept {
     ++ignored_;
     return why;
   }
+  if (c_.kind == EstimatorKind::gain)
+    update_gain(model_rate, m.rate_kg_per_s_per_m);
+  else
+    update_modifier(model_rate, m.rate_kg_per_s_per_m, delay_s, pressure_pa);
+  ++used_;
+  return why;
+}
+
+void Estimator::update_gain(double model_rate, double rate) noexcept {
   const double phi[2] = {model_rate / s_, c_.estimate_bias ? 1.0 : 0.0};
-  const double y = m.rate_kg_per_s_per_m / s_;
+  const double y = rate / s_;
   double th[2] = {theta_.gain, theta_.bias_kg_per_s_per_m / s_};
   for (auto& row : p_)
     for (double& v : row) v /= c_.forgetting;
@@ -107,8 +129,34 @@ Update Estimator::update(const Measurement& m, double model_rate) noexcept {
   const double b_max = c_.estimate_bias ? c_.bias_max_kg_per_s_per_m / s_ : 0.0;
   theta_.gain = std::clamp(th[0], c_.gain_min, c_.gain_max);
   theta_.bias_kg_per_s_per_m = s_ * std::clamp(th[1], -b_max, b_max);
-  ++used_;
-  return why;
+}
+
+void Estimator::update_modifier(double model_rate, double rate, double delay_s,
+                                double pressure_pa) noexcept {
+  const double b_max = c_.bias_max_kg_per_s_per_m / s_;
+  const double e = std::clamp((rate - c_.initial_gain * model_rate) / s_, -b_max, b_max);
+  const double z[2] = {delay_s / span_delay_s_, pressure_pa / span_pressure_pa_};
+  // The secant from the base, the plan of the last slope update (or the first measurement):
+  // small steps add up until they span slope_min_step.
+  const double db[2] = {z[0] - z_base_[0], z[1] - z_base_[1]};
+  const double db2 = db[0] * db[0] + db[1] * db[1];
+  if (!have_previous_ || db2 >= c_.slope_min_step * c_.slope_min_step) {
+    if (have_previous_) {
+      const double miss = (e - e_base_) - (lambda_[0] * db[0] + lambda_[1] * db[1]);
+      for (int i = 0; i < 2; ++i)
+        lambda_[i] = std::clamp(lambda_[i] + miss * db[i] / db2, -c_.slope_max, c_.slope_max);
+    }
+    z_base_[0] = z[0];
+    z_base_[1] = z[1];
+    e_base_ = e;
+  }
+  have_previous_ = true;
+  theta_.gain = c_.initial_gain;
+  theta_.bias_kg_per_s_per_m = s_ * e;
+  theta_.slope_delay = s_ * lambda_[0] / span_delay_s_;
+  theta_.slope_pressure = s_ * lambda_[1] / span_pressure_pa_;
+  theta_.anchor_delay_s = delay_s;
+  theta_.anchor_pressure_pa = pressure_pa;
 }
 
 }  // namespace pinblast::controller

@@ -1,5 +1,6 @@
 #include "controller/loop.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -43,7 +44,7 @@ Loop::Loop(const reduced::Model& model, const reduced::Operating& tray_point,
     : config_(config),
       clock_(std::move(clock)),
       objective_(inputs_of(model, tray_point, config)),
-      estimator_(config.estimator, config.objective.rate_scale_kg_per_s_per_m),
+      estimator_(config.estimator, config.objective.rate_scale_kg_per_s_per_m, config.envelope),
       optimiser_(config.optimiser, config.envelope, config.charge) {
   if (!clock_) throw std::invalid_argument("clock: none given");
   optimiser_.measure(objective_, clock_);
@@ -58,7 +59,18 @@ Loop::Loop(const reduced::Model& model, const reduced::Operating& tray_point,
 }
 
 Decision Loop::step(const std::optional<Measurement>& m) noexcept {
-  if (m) last_update_ = estimator_.update(*m, plan_.model_rate_kg_per_s_per_m);
+  if (m) {
+    // The model's rate at the pulses measured: as fired where the plant says, else the plan.
+    double delay = plan_.delay_s, pressure = plan_.pressure_pa;
+    double model_rate = plan_.model_rate_kg_per_s_per_m;
+    if (m->delay_s > 0.0 && m->pressure_pa > 0.0 && std::isfinite(m->delay_s) &&
+        std::isfinite(m->pressure_pa)) {
+      delay = m->delay_s;
+      pressure = m->pressure_pa;
+      model_rate = objective_.evaluate(delay, pressure).model_rate_kg_per_s_per_m;
+    }
+    last_update_ = estimator_.update(*m, model_rate, delay, pressure);
+  }
   objective_.set_correction(estimator_.correction());
   objective_.set_reference(plan_.delay_s, plan_.pressure_pa);
   Decision d = optimiser_.decide(objective_, plan_, clock_);

@@ -73,8 +73,10 @@ Evaluation evaluate(const ObjectiveInputs& in, double delay_s, double pressure_p
     return e;
   }
   e.model_rate_kg_per_s_per_m = p.transport_rate_kg_per_s_per_m;
-  e.rate_kg_per_s_per_m =
-      in.correction.gain * e.model_rate_kg_per_s_per_m + in.correction.bias_kg_per_s_per_m;
+  const Correction& k = in.correction;
+  e.rate_kg_per_s_per_m = k.gain * e.model_rate_kg_per_s_per_m + k.bias_kg_per_s_per_m +
+                          k.slope_delay * (delay_s - k.anchor_delay_s) +
+                          k.slope_pressure * (pressure_pa - k.anchor_pressure_pa);
   const ObjectiveConfig& c = in.config;
   const double g_max = in.envelope.gas_use_max_kg_per_s;
   const double penalty =

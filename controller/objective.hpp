@@ -8,7 +8,7 @@
 // Its mass, an ideal gas at the chamber's temperature T, and the gas used per second with one
 // firing every delay (the cadence the transport rate r = mass per pulse pair / delay assumes):
 //   m_c(P) = P V / (R T),      G(delay, P) = m_c(P) / delay
-// The corrected rate is r_c = gain r_model + bias (estimator.hpp). The cost, minimised:
+// The corrected rate is r_c = gain r_model + bias (+ the modifier's slopes, estimator.hpp). The cost, minimised:
 //   (a) maximise_rate:  J = -r_c / s + w_p max(0, G / G_max - 1)
 //   (b) track_target:   J = ((r_c - r*) / r*)^2 + w_g G / G_ref + w_p max(0, G / G_max - 1)
 // both plus a move term w_m [((delay - delay_0) / span_delay)^2 + ((P - P_0) / span_P)^2] from
@@ -48,14 +48,20 @@ struct ObjectiveConfig {
   double rate_scale_kg_per_s_per_m = 100.0;   // s
   double gas_weight = 1.0e-3;                 // w_g
   double penalty_weight = 100.0;              // w_p
-  double move_weight = 0.1;                   // w_m
+  double move_weight = 1.0;                   // w_m
   void validate() const;
 };
 
-// The online correction of the model (estimator.hpp).
+// The online correction of the model (estimator.hpp): r_c = gain r + bias
+//   + slope_delay (delay - anchor_delay_s) + slope_pressure (P - anchor_pressure_pa).
+// The slopes are zero unless the estimator is a modifier (estimator.hpp).
 struct Correction {
   double gain = 1.0;
   double bias_kg_per_s_per_m = 0.0;
+  double slope_delay = 0.0;     // kg/s/m per s
+  double slope_pressure = 0.0;  // kg/s/m per Pa
+  double anchor_delay_s = 0.0;
+  double anchor_pressure_pa = 0.0;
 };
 
 struct Evaluation {

@@ -2,11 +2,10 @@
 # (pinblast hil scenes/hil.yaml --seconds 10 --out out/hil). Every key, unit, default and range:
 # docs/hil.md.
 #
-# The plant behind the valves is the controller's own continuum calibration 20 % off in gain
-# (valves.plant.gain_factor 1.2). The particle-calibrated plant (valves.plant.calibration:
-# ../reduced/calibration/particles.yaml, gain_factor 1) is the harder mismatch, but with the
-# shipped calibrations the loop does not settle against it (docs/controller.md, "The mismatched
-# plant"), so it is not the default.
+# The plant behind the valves is the reduced model calibrated on the particle model, while the
+# controller uses the continuum's: their rates differ 1.3-5x and their slopes against the pressure
+# have opposite signs (docs/controller.md, "The mismatched plant"), so the loop reaches its target
+# through the estimator's correction (a modifier: bias and slopes), not through a perfect model.
 tray_scene: paper-fig2.yaml
 tray: 0
 dds:
@@ -42,6 +41,7 @@ valves:
     pressure_sag: []
     drop_fraction: 0
   plant:
-    gain_factor: 1.2
+    calibration: ../reduced/calibration/particles.yaml
+    gain_factor: 1
     noise_fraction: 0.01
     seed: 7

@@ -8,10 +8,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <string_view>
+#include <utility>
 
 #include "interfaces/scene/scene_yaml.hpp"
 
@@ -97,6 +99,25 @@ class Section {
     out = n.as<std::string>();
   }
 
+  // One of a few words, each naming a value of E, as the scene's enums are read.
+  template <class E>
+  void choice(const char* key, E& out,
+              std::initializer_list<std::pair<const char*, E>> names) {
+    known_.emplace_back(key);
+    const YAML::Node n = get(key);
+    if (!n) return;
+    const std::string w = n.IsScalar() ? n.as<std::string>() : std::string();
+    std::string list;
+    for (const auto& [name, value] : names) {
+      if (w == name) {
+        out = value;
+        return;
+      }
+      list += (list.empty() ? "" : ", ") + std::string(name);
+    }
+    fail(file_, n.Mark(), at(key), "must be one of " + list + " (got " + shown(n) + ")");
+  }
+
   void sources(const char* key, std::vector<int>& out) {
     known_.emplace_back(key);
     const YAML::Node n = get(key);
@@ -169,16 +190,10 @@ void read(Section s, controller::Charge& c) {
   s.finish();
 }
 
-void read(Section s, controller::ObjectiveConfig& o, const std::string& file) {
-  std::string mode = o.mode == controller::Mode::track_target ? "track_target" : "maximise_rate";
-  s.word("mode", mode);
-  if (mode == "track_target")
-    o.mode = controller::Mode::track_target;
-  else if (mode == "maximise_rate")
-    o.mode = controller::Mode::maximise_rate;
-  else
-    fail(file, s.mark(), "controller.objective.mode",
-         "must be one of track_target, maximise_rate (got '" + mode + "')");
+void read(Section s, controller::ObjectiveConfig& o) {
+  s.choice("mode", o.mode,
+           {{"track_target", controller::Mode::track_target},
+            {"maximise_rate", controller::Mode::maximise_rate}});
   s.number("target_rate_kg_per_s_per_m", o.target_rate_kg_per_s_per_m, 0, kInf, true);
   s.number("rate_scale_kg_per_s_per_m", o.rate_scale_kg_per_s_per_m, 0, kInf, true);
   s.number("gas_weight", o.gas_weight, 0, kInf);
@@ -203,6 +218,9 @@ void read(Section s, controller::OptimiserConfig& o) {
 
 void read(Section s, controller::EstimatorConfig& e) {
   s.flag("enabled", e.enabled);
+  s.choice("kind", e.kind,
+           {{"modifier", controller::EstimatorKind::modifier},
+            {"gain", controller::EstimatorKind::gain}});
   s.number("forgetting", e.forgetting, 0, 1, true);
   s.number("initial_gain", e.initial_gain, 0, kInf, true);
   s.number("gain_min", e.gain_min, 0, kInf, true);
@@ -214,6 +232,8 @@ void read(Section s, controller::EstimatorConfig& e) {
   s.number("min_quality", e.min_quality, 0, 1);
   s.flag("zero_is_dropout", e.zero_is_dropout);
   s.number("min_regressor", e.min_regressor, 0, kInf);
+  s.number("slope_min_step", e.slope_min_step, 0, kInf, true);
+  s.number("slope_max", e.slope_max, 0, kInf);
   s.finish();
 }
 
@@ -227,7 +247,7 @@ void read(Section s, dds::DdsConfig& d) {
   s.finish();
 }
 
-void read(Section s, ControlConfig& c, const std::string& file) {
+void read(Section s, ControlConfig& c) {
   s.word("calibration", c.calibration);
   s.number("control_period_s", c.control_period_s, 0.001, 10);
   s.number("fire_lead_s", c.fire_lead_s, 0, 10);
@@ -236,7 +256,7 @@ void read(Section s, ControlConfig& c, const std::string& file) {
   s.number("initial_pressure_pa", c.loop.initial_pressure_pa, 0, kInf, true);
   read(s.section("envelope"), c.loop.envelope);
   read(s.section("charge"), c.loop.charge);
-  read(s.section("objective"), c.loop.objective, file);
+  read(s.section("objective"), c.loop.objective);
   read(s.section("optimiser"), c.loop.optimiser);
   read(s.section("estimator"), c.loop.estimator);
   s.finish();
@@ -293,7 +313,7 @@ HilConfig parse_hil_config(const std::string& text, const std::string& file) {
   top.word("tray_scene", c.tray_scene);
   top.integer("tray", c.tray, 0, 4294967295.0);
   read(top.section("dds"), c.dds);
-  read(top.section("controller"), c.control, file);
+  read(top.section("controller"), c.control);
   read(top.section("valves"), c.valves);
   top.finish();
 

@@ -75,7 +75,8 @@ int run_control(const HilConfig& cfg) {
         const dds::TransportMeasurement& s = taken[i];
         if (s.tray != cfg.tray || s.time_ns <= last_issue_ns) continue;
         if (!m || s.time_ns > m->time_ns)
-          m = controller::Measurement{s.time_ns, s.rate_kg_per_s_per_m, s.quality};
+          m = controller::Measurement{s.time_ns, s.rate_kg_per_s_per_m, s.quality, s.delay_s,
+                                      s.pressure_pa};
       }
     const controller::Decision d = loop.step(m);
     const controller::Plan& p = d.plan;

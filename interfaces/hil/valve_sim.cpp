@@ -12,7 +12,7 @@
 //   4. regulate  the pressure follows the setpoint: dp/dt = (p_set - p) / tau
 //   5. plant     when every source of a plan has fired, the plant's rate at the delay and the
 //                pressure actually delivered: gain_factor x its own reduced model, with seeded
-//                noise, published as a TransportMeasurement
+//                noise, published as a TransportMeasurement with the delay and pressure fired
 #include <time.h>
 
 #include <cmath>
@@ -255,6 +255,8 @@ int run_valve_sim(const HilConfig& cfg) {
       m.time_ns = now;
       m.rate_kg_per_s_per_m = rate;
       m.quality = std::isfinite(rate) ? 1.0 : 0.0;
+      m.delay_s = delay;
+      m.pressure_pa = pressure;
       measurements.write(m);
       firings.count = -1000;  // this plan is measured
     }

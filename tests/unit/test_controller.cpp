@@ -309,10 +309,12 @@ Trajectory closed_loop(const reduced::Model& controller_model, const reduced::Mo
   return t;
 }
 
-TEST(Controller, estimator_converges_to_a_plant_twenty_percent_off_in_gain) {
+TEST(Controller, gain_estimator_converges_to_a_plant_twenty_percent_off_in_gain) {
   const reduced::Model m = model_of("continuum");
-  std::printf("plant = continuum model x 1.2, target 150 kg/s/m:\n");
-  const Trajectory t = closed_loop(m, m, 1.2, 150.0, 15, 0.05, true);
+  ControllerConfig c;
+  c.estimator.kind = EstimatorKind::gain;
+  std::printf("gain estimator, plant = continuum model x 1.2, target 150 kg/s/m:\n");
+  const Trajectory t = closed_loop(m, m, 1.2, 150.0, 15, 0.05, true, c);
   std::printf("gain %.5f after 15 cycles; within 5 %% from cycle %d\n", t.final_gain, t.settled_at);
   EXPECT_NEAR(t.final_gain, 1.2, 1e-3);
   EXPECT_GE(t.settled_at, 1);
@@ -320,24 +322,101 @@ TEST(Controller, estimator_converges_to_a_plant_twenty_percent_off_in_gain) {
   EXPECT_LE(std::abs(t.final_error), 0.01);
 }
 
-// Disabled while the loop does not reach it on the refitted calibrations (docs/controller.md,
-// "The mismatched plant"): the particles' settled rate is 1.3-5x the continuum's read value and
-// the ratio varies across the plans, so one gain does not follow it; targets 100 and 150 end at
-// the gain bound 5 (+247 %, +144 %), 250 settles at cycle 16 (-4.4 %).
-TEST(Controller, DISABLED_closed_loop_settles_on_the_particle_calibrated_plant) {
+TEST(Controller, modifier_loop_settles_on_a_plant_twenty_percent_off_in_gain) {
   const reduced::Model m = model_of("continuum");
-  const reduced::Model plant = model_of("particles");
-  // Started at 3 bar.
-  ControllerConfig c;
-  c.initial_pressure_pa = 3.0e5;
   for (double target : {100.0, 150.0, 250.0}) {
-    std::printf("plant = particles calibration, target %.0f kg/s/m:\n", target);
-    const Trajectory t = closed_loop(m, plant, 1.0, target, 20, 0.05, true, c);
-    std::printf("within 5 %% from cycle %d (of 20); final error %+.2f %%, gain %.4f\n",
-                t.settled_at, 100 * t.final_error, t.final_gain);
+    std::printf("modifier (default), plant = continuum model x 1.2, target %.0f kg/s/m:\n",
+                target);
+    const Trajectory t = closed_loop(m, m, 1.2, target, 20, 0.05, true);
+    std::printf("within 5 %% from cycle %d (of 20); final error %+.2f %%\n", t.settled_at,
+                100 * t.final_error);
     EXPECT_GE(t.settled_at, 1);
     EXPECT_LE(t.settled_at, 10);
   }
+}
+
+// The harder mismatch: the plant is the particle model's calibration, whose rate rises with the
+// pressure where the continuum's (the controller's model) falls (docs/controller.md, "The
+// mismatched plant"). A gain cannot follow a slope of the other sign; the modifier's does.
+TEST(Controller, modifier_loop_settles_on_the_particle_calibrated_plant) {
+  const reduced::Model m = model_of("continuum");
+  const reduced::Model plant = model_of("particles");
+  ControllerConfig c;
+  c.initial_pressure_pa = 3.0e5;  // scenes/hil.yaml's start
+  for (double target : {60.0, 100.0, 150.0, 250.0, 400.0}) {
+    std::printf("modifier (default), plant = particles calibration, target %.0f kg/s/m:\n",
+                target);
+    const Trajectory t = closed_loop(m, plant, 1.0, target, 20, 0.05, true, c);
+    std::printf("within 5 %% from cycle %d (of 20); final error %+.2f %%\n", t.settled_at,
+                100 * t.final_error);
+    EXPECT_GE(t.settled_at, 1);
+    EXPECT_LE(t.settled_at, 10);
+  }
+}
+
+// The gain estimator on the same plant, as the record of why the modifier is the default: the
+// gain runs to its bound where the slopes disagree.
+TEST(Controller, gain_estimator_does_not_settle_on_the_particle_calibrated_plant) {
+  const reduced::Model m = model_of("continuum");
+  const reduced::Model plant = model_of("particles");
+  ControllerConfig c;
+  c.initial_pressure_pa = 3.0e5;
+  c.estimator.kind = EstimatorKind::gain;
+  const Trajectory t = closed_loop(m, plant, 1.0, 100.0, 20, 0.05, false, c);
+  std::printf("gain estimator, target 100: final error %+.2f %%, gain %.4f\n",
+              100 * t.final_error, t.final_gain);
+  EXPECT_EQ(t.settled_at, -1);
+  EXPECT_EQ(t.final_gain, c.estimator.gain_max);
+}
+
+// On a plant whose error against the model is affine in the plan, e = a + c . u, two orthogonal
+// steps give the modifier the error's value and both slopes exactly (the secant along each).
+TEST(Controller, modifier_meets_an_affine_error_in_value_and_slope_after_two_orthogonal_steps) {
+  EstimatorConfig c;
+  c.kind = EstimatorKind::modifier;
+  const Envelope env;
+  Estimator est(c, 100.0, env);
+  const double a = 40.0, c_delay = -3000.0, c_pressure = 2.0e-4;  // kg/s/m, per s, per Pa
+  const auto plant = [&](double r, double d, double p) { return r + a + c_delay * d + c_pressure * p; };
+  const double plans[3][2] = {{0.03, 4.0e5}, {0.04, 4.0e5}, {0.04, 5.0e5}};
+  const double model_rates[3] = {120.0, 90.0, 110.0};
+  for (int k = 0; k < 3; ++k) {
+    const auto [d, p] = plans[k];
+    EXPECT_EQ(est.update({k, plant(model_rates[k], d, p), 1.0}, model_rates[k], d, p),
+              Update::used);
+  }
+  const Correction k = est.correction();
+  std::printf("slopes %.6g per s, %.6g per Pa (plant %.6g, %.6g); bias %.6g at (%.3f, %.0f)\n",
+              k.slope_delay, k.slope_pressure, c_delay, c_pressure, k.bias_kg_per_s_per_m,
+              k.anchor_delay_s, k.anchor_pressure_pa);
+  EXPECT_NEAR(k.slope_delay, c_delay, 1e-9 * std::abs(c_delay));
+  EXPECT_NEAR(k.slope_pressure, c_pressure, 1e-9 * std::abs(c_pressure));
+  // Anywhere in the envelope the corrected model is the plant.
+  for (double d : {0.01, 0.035, 0.06})
+    for (double p : {2.0e5, 6.5e5}) {
+      const double r = 75.0;
+      const double corrected = k.gain * r + k.bias_kg_per_s_per_m +
+                               k.slope_delay * (d - k.anchor_delay_s) +
+                               k.slope_pressure * (p - k.anchor_pressure_pa);
+      EXPECT_NEAR(corrected, plant(r, d, p), 1e-9 * 100.0);
+    }
+}
+
+// A step shorter than slope_min_step leaves the slopes alone (the difference of two noisy
+// measurements so close says nothing), while the bias follows every measurement.
+TEST(Controller, modifier_keeps_its_slopes_over_steps_below_slope_min_step) {
+  EstimatorConfig c;
+  c.kind = EstimatorKind::modifier;
+  c.slope_min_step = 0.02;
+  const Envelope env;  // spans 0.05 s, 6e5 Pa: a step of 0.01 of both is 0.014 < 0.02
+  Estimator est(c, 100.0, env);
+  est.update({0, 150.0, 1.0}, 100.0, 0.03, 4.0e5);
+  est.update({1, 157.0, 1.0}, 100.0, 0.03 + 0.0005, 4.0e5 + 6000.0);
+  const Correction k = est.correction();
+  EXPECT_EQ(k.slope_delay, 0.0);
+  EXPECT_EQ(k.slope_pressure, 0.0);
+  EXPECT_DOUBLE_EQ(k.bias_kg_per_s_per_m, 57.0);
+  EXPECT_EQ(k.anchor_delay_s, 0.03 + 0.0005);
 }
 
 TEST(Controller, loop_allocates_nothing_after_the_first_cycle) {
@@ -486,28 +565,29 @@ TEST(Controller, bad_configurations_are_refused_naming_the_field) {
 
 TEST(Controller, estimator_ignores_bad_measurements_and_stays_in_range) {
   EstimatorConfig c;
-  Estimator est(c, 100.0);
-  EXPECT_EQ(est.update({0, std::nan(""), 1.0}, 100.0), Update::not_finite);
-  EXPECT_EQ(est.update({0, 120.0, 1.0}, std::nan("")), Update::not_finite);
-  EXPECT_EQ(est.update({0, 0.0, 1.0}, 100.0), Update::zero);
-  EXPECT_EQ(est.update({0, 120.0, 0.2}, 100.0), Update::low_quality);
-  EXPECT_EQ(est.update({0, 120.0, 1.0}, 0.0), Update::no_information);
+  c.kind = EstimatorKind::gain;
+  Estimator est(c, 100.0, Envelope{});
+  EXPECT_EQ(est.update({0, std::nan(""), 1.0}, 100.0, 0.03, 5e5), Update::not_finite);
+  EXPECT_EQ(est.update({0, 120.0, 1.0}, std::nan(""), 0.03, 5e5), Update::not_finite);
+  EXPECT_EQ(est.update({0, 0.0, 1.0}, 100.0, 0.03, 5e5), Update::zero);
+  EXPECT_EQ(est.update({0, 120.0, 0.2}, 100.0, 0.03, 5e5), Update::low_quality);
+  EXPECT_EQ(est.update({0, 120.0, 1.0}, 0.0, 0.03, 5e5), Update::no_information);
   EXPECT_EQ(est.correction().gain, 1.0);
   EXPECT_EQ(est.ignored(), 5);
-  EXPECT_EQ(est.update({0, 1e9, 1.0}, 100.0), Update::used);
+  EXPECT_EQ(est.update({0, 1e9, 1.0}, 100.0, 0.03, 5e5), Update::used);
   EXPECT_EQ(est.correction().gain, c.gain_max);
-  EXPECT_EQ(est.update({0, -1e9, 1.0}, 100.0), Update::used);
+  EXPECT_EQ(est.update({0, -1e9, 1.0}, 100.0, 0.03, 5e5), Update::used);
   EXPECT_EQ(est.correction().gain, c.gain_min);
-  for (int k = 0; k < 30; ++k) est.update({k, 130.0, 1.0}, 100.0);
+  for (int k = 0; k < 30; ++k) est.update({k, 130.0, 1.0}, 100.0, 0.03, 5e5);
   std::printf("gain after 30 measurements of a plant 1.3 x the model: %.6f\n",
               est.correction().gain);
   EXPECT_NEAR(est.correction().gain, 1.3, 1e-4);  // the error shrinks as lambda^n
   // With a bias: a plant y = 0.9 r + 20 seen at two operating points.
   c.estimate_bias = true;
-  Estimator eb(c, 100.0);
+  Estimator eb(c, 100.0, Envelope{});
   for (int k = 0; k < 60; ++k) {
     const double r = k % 2 ? 50.0 : 150.0;
-    eb.update({k, 0.9 * r + 20.0, 1.0}, r);
+    eb.update({k, 0.9 * r + 20.0, 1.0}, r, 0.03, 5e5);
   }
   std::printf("gain %.5f, bias %.4f kg/s/m (plant 0.9, 20)\n", eb.correction().gain,
               eb.correction().bias_kg_per_s_per_m);
