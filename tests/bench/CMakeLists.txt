@@ -19,3 +19,7 @@ add_executable(bench_controller bench_controller.cpp)
 target_link_libraries(bench_controller PRIVATE pinblast_controller pinblast_reduced_io
                                                benchmark::benchmark)
 target_compile_definitions(bench_controller PRIVATE PINBLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Where the reduced model stops being plausible: a map, not a benchmark (docs/reduced-model.md).
+add_executable(reduced_plausibility_map reduced_plausibility_map.cpp)
+target_link_libraries(reduced_plausibility_map PRIVATE pinblast_reduced_io)
+target_include_directories(reduced_plausibility_map PRIVATE ${PROJECT_SOURCE_DIR})

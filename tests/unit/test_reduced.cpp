@@ -15,8 +15,10 @@
 
 #include "interfaces/reduced/calibration_file.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
+#include "reduced/calibration.hpp"
 #include "reduced/from_scene.hpp"
 #include "reduced/predictor.hpp"
+#include "sim/core/scene.hpp"
 #include "tests/count_allocations.hpp"  // predict() must make none
 #include "tests/temp_dir_test.hpp"
 
@@ -310,6 +312,76 @@ TEST(Reduced, shipped_calibrations_load_and_predict_the_paper_scene) {
     EXPECT_EQ(st, Status::ok);
     EXPECT_TRUE(std::isfinite(p.transported_mass_kg_per_m));
   }
+}
+
+// Wherever `pinblast predict` answers with a shipped calibration (inside its box, or within the
+// margin with a warning), the prediction is finite and bounded: no more transported than lies
+// between the two sources, no negative loss or ejection (docs/reduced-model.md, "Outside the
+// box"; the map over the same planes: tests/bench/reduced_plausibility_map.cpp).
+TEST(Reduced, shipped_calibrations_stay_finite_and_bounded_wherever_predict_answers) {
+  const Operating base = operating_of(paper());
+  const double spacing = std::abs(base.x_m[1] - base.x_m[0]);
+  for (const char* name : {"continuum", "particles"}) {
+    const Calibration c = load_calibration(std::string(PINBLAST_SOURCE_DIR) +
+                                           "/reduced/calibration/" + name + ".yaml");
+    const Model m(c.tray, c.coefficients, c.settings);
+    Workspace ws(c.settings.cells);
+    const double bulk = c.tray.grain_density_kg_m3 * (1.0 - c.tray.porosity);
+    int answered = 0, refused = 0;
+    double worst = 0.0;
+    for (int i = 0; i < 25; ++i)
+      for (int j = 0; j < 25; ++j)
+        for (int k = 0; k <= 9; ++k) {  // and the paper's layer, which the particles hold fixed
+          Operating op = base;
+          op.delay_s = 0.002 * std::pow(100.0, i / 24.0);
+          op.pressure_pa = 1.1e5 * std::pow(2.0e6 / 1.1e5, j / 24.0);
+          op.energy_j =
+              chamber_energy_j(8.7e-5, op.pressure_pa, c.tray.ambient_pa, c.tray.gamma);
+          op.layer_height_m = k < 9 ? 0.02 * std::pow(25.0, k / 8.0) : base.layer_height_m;
+          if (!outside_box(c.box, op).empty()) {
+            ++refused;
+            continue;
+          }
+          ++answered;
+          Prediction p;
+          const Status st = m.predict(op, ws, p);
+          ASSERT_TRUE(st == Status::ok || st == Status::not_settled) << status_text(st);
+          ASSERT_TRUE(std::isfinite(p.transported_mass_kg_per_m));
+          ASSERT_TRUE(std::isfinite(p.ejection_height_m));
+          EXPECT_GE(p.lost_kg_per_m, 0.0);
+          EXPECT_GE(p.ejection_height_m, 0.0);
+          worst = std::max(worst, std::abs(p.transported_mass_kg_per_m) /
+                                      (bulk * op.layer_height_m * spacing));
+        }
+    std::printf("%s: %d points answered, %d refused; largest |transported| / layer between the "
+                "sources = %.3f\n",
+                name, answered, refused, worst);
+    EXPECT_GT(answered, 0);
+    EXPECT_GT(refused, 0);
+    EXPECT_LE(worst, 1.0);
+  }
+}
+
+TEST_F(ReducedFiles, predict_warns_within_the_margin_and_refuses_beyond_it) {
+  const std::string scene = std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml";
+  const std::string cal =
+      std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml";
+  // The box's delays are [0.01, 0.06]: the margin reaches 0.085 s.
+  const Output inside = run("predict " + scene + " --calibration " + cal, dir_);
+  ASSERT_EQ(inside.code, 0) << inside.err;
+  EXPECT_EQ(inside.err.find("outside the calibration"), std::string::npos) << inside.err;
+  const Output margin =
+      run("predict " + scene + " --calibration " + cal + " --set sources.delay_s=0.075", dir_);
+  ASSERT_EQ(margin.code, 0) << margin.err;
+  EXPECT_NE(margin.err.find("outside the calibration's box"), std::string::npos) << margin.err;
+  EXPECT_NE(margin.out.find("transported"), std::string::npos) << margin.out;
+  const Output beyond =
+      run("predict " + scene + " --calibration " + cal + " --set sources.delay_s=0.1", dir_);
+  EXPECT_EQ(beyond.code, 2);
+  EXPECT_NE(beyond.err.find("box: refused, too far outside the calibration: delay_s = 0.1"),
+            std::string::npos)
+      << beyond.err;
+  EXPECT_EQ(beyond.out, "");
 }
 
 TEST_F(ReducedFiles, run_of_a_reduced_scene_writes_its_prediction) {
