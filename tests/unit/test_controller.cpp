@@ -431,11 +431,39 @@ TEST(Controller, loop_allocates_nothing_after_the_first_cycle) {
     loop.set_mode(k % 10 < 5 ? Mode::track_target : Mode::maximise_rate);
     loop.set_target(100.0 + k);
     y = k % 7 == 3 ? std::numeric_limits<double>::quiet_NaN() : 90.0 + k;
-    loop.step(Measurement{k, y, k % 5 == 0 ? 0.1 : 1.0});
+    // Every other measurement carries the pulses as fired: the model is asked there.
+    const Plan& p = loop.plan();
+    loop.step(k % 2 ? Measurement{k, y, k % 5 == 0 ? 0.1 : 1.0, p.delay_s * 1.01,
+                                  p.pressure_pa * 0.98}
+                    : Measurement{k, y, k % 5 == 0 ? 0.1 : 1.0});
   }
   const long made = g_allocations.load() - before;
   std::printf("allocations in 50 control cycles: %ld\n", made);
   EXPECT_EQ(made, 0);
+}
+
+// A measurement that carries the pulses as fired (a regulator still settling delivers another
+// pressure than the plan's) is compared with the model there, not at the plan.
+TEST(Controller, loop_corrects_the_model_at_the_pulses_as_fired) {
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c;
+  Loop loop(m, paper_point(), c, wall_ns);
+  loop.step(std::nullopt);
+  const Plan planned = loop.plan();
+  const double fired_delay = planned.delay_s + 0.004, fired_pressure = planned.pressure_pa - 4e4;
+  ModelObjective model(inputs(m, c));
+  const double at_fired = model.evaluate(fired_delay, fired_pressure).model_rate_kg_per_s_per_m;
+  loop.step(Measurement{1, 120.0, 1.0, fired_delay, fired_pressure});
+  const Correction k = loop.estimator().correction();
+  EXPECT_EQ(k.anchor_delay_s, fired_delay);
+  EXPECT_EQ(k.anchor_pressure_pa, fired_pressure);
+  EXPECT_DOUBLE_EQ(k.bias_kg_per_s_per_m, 120.0 - at_fired);
+  // Without them, at the plan in effect.
+  const Plan second = loop.plan();
+  loop.step(Measurement{2, 120.0, 1.0});
+  EXPECT_EQ(loop.estimator().correction().anchor_delay_s, second.delay_s);
+  EXPECT_DOUBLE_EQ(loop.estimator().correction().bias_kg_per_s_per_m,
+                   120.0 - second.model_rate_kg_per_s_per_m);
 }
 
 TEST(Controller, out_of_envelope_plan_is_never_returned) {
