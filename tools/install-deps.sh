@@ -9,7 +9,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   libnlopt-cxx-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libsqlite3-dev sqlite3
+  libsqlite3-dev sqlite3 openssl
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy python3-vtk9
 )
