@@ -1,5 +1,6 @@
 #include "interfaces/dds/dds.hpp"
 
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <string>
@@ -79,6 +80,43 @@ void release_domain(int domain_id) noexcept {
   }
 }
 
+// The DDS Security identity of each domain's secured participants in this process. Cyclone
+// 0.10.2's access-control plugin holds one permissions document per domain and process (the first
+// participant's), so a second identity would silently act with the first one's permissions.
+struct SecuredDomain {
+  std::string identity;
+  int participants = 0;
+};
+std::map<int, SecuredDomain> secured_domains;
+
+std::string identity_of(const SecurityConfig& s) {
+  std::string key;
+  for (const std::string* f : {&s.identity_ca, &s.permissions_ca, &s.governance,
+                               &s.identity.certificate, &s.identity.private_key,
+                               &s.identity.permissions})
+    key += std::filesystem::absolute(*f).lexically_normal().string() + '\n';
+  return key;
+}
+
+void acquire_identity(int domain_id, const SecurityConfig& security) {
+  const std::lock_guard lock(domains_mutex);
+  SecuredDomain& d = secured_domains[domain_id];
+  const std::string identity = identity_of(security);
+  if (d.participants > 0 && d.identity != identity)
+    throw std::invalid_argument(
+        "DDS configuration: security: domain " + std::to_string(domain_id) +
+        " has a secured participant with another identity in this process (Cyclone's access "
+        "control holds one permissions document per domain and process)");
+  d.identity = identity;
+  ++d.participants;
+}
+
+void release_identity(int domain_id) noexcept {
+  const std::lock_guard lock(domains_mutex);
+  const auto it = secured_domains.find(domain_id);
+  if (it != secured_domains.end() && --it->second.participants == 0) secured_domains.erase(it);
+}
+
 void check_config(const DdsConfig& config) {
   const std::vector<ConfigProblem> problems = validate(config);
   if (!problems.empty()) {
@@ -96,8 +134,23 @@ Participant::Participant(const DdsConfig& config) : config_(config) {
     acquire_domain(config_.domain_id, xml);
     owns_domain_ref_ = true;
   }
+  if (config_.security.enabled()) {
+    try {
+      acquire_identity(config_.domain_id, config_.security);
+    } catch (...) {
+      release();
+      throw;
+    }
+    owns_identity_ = true;
+  }
+  // Security as the participant's QoS properties: its identity is its own, not the domain's.
+  // A refusal (a bad certificate, a document not signed by the CA, no grant for the subject) is
+  // only DDS_RETCODE_ERROR here; Cyclone logs the reason.
+  Qos qos;
+  for (const auto& [name, value] : security_properties(config_.security))
+    dds_qset_prop(qos.get(), name.c_str(), value.c_str());
   const dds_entity_t h =
-      dds_create_participant(static_cast<dds_domainid_t>(config_.domain_id), nullptr, nullptr);
+      dds_create_participant(static_cast<dds_domainid_t>(config_.domain_id), qos.get(), nullptr);
   if (h < 0) {
     release();
     throw DdsError("dds_create_participant", h);
@@ -108,7 +161,8 @@ Participant::Participant(const DdsConfig& config) : config_(config) {
 Participant::Participant(Participant&& other) noexcept
     : Entity(std::move(other)),
       config_(std::move(other.config_)),
-      owns_domain_ref_(std::exchange(other.owns_domain_ref_, false)) {}
+      owns_domain_ref_(std::exchange(other.owns_domain_ref_, false)),
+      owns_identity_(std::exchange(other.owns_identity_, false)) {}
 
 Participant& Participant::operator=(Participant&& other) noexcept {
   if (this != &other) {
@@ -117,6 +171,7 @@ Participant& Participant::operator=(Participant&& other) noexcept {
     Entity::operator=(std::move(other));
     config_ = std::move(other.config_);
     owns_domain_ref_ = std::exchange(other.owns_domain_ref_, false);
+    owns_identity_ = std::exchange(other.owns_identity_, false);
   }
   return *this;
 }
@@ -128,7 +183,9 @@ Participant::~Participant() {
 
 void Participant::release() noexcept {
   if (owns_domain_ref_) release_domain(config_.domain_id);
+  if (owns_identity_) release_identity(config_.domain_id);
   owns_domain_ref_ = false;
+  owns_identity_ = false;
 }
 
 void Participant::assert_liveliness() const {

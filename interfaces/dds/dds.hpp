@@ -86,6 +86,10 @@ class Entity {
 // first bad key). With config.loopback or config.cyclone_xml the domain is created from
 // domain_xml(config), whatever CYCLONEDDS_URI says; participants of one process on one domain
 // share that domain and must ask for the same configuration (std::invalid_argument otherwise).
+// With config.security the participant is secured with that identity (QoS properties); the
+// secured participants of one process on one domain must hold the same identity
+// (std::invalid_argument otherwise: Cyclone 0.10.2 would give them all the first one's
+// permissions). An unsecured participant never matches a secured one.
 class Participant : public Entity {
  public:
   explicit Participant(const DdsConfig& config);
@@ -102,6 +106,7 @@ class Participant : public Entity {
   void release() noexcept;
   DdsConfig config_;
   bool owns_domain_ref_ = false;
+  bool owns_identity_ = false;
 };
 
 // Writer and reader QoS of a topic, with the participant's partition.

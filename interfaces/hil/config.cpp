@@ -126,6 +126,12 @@ class Section {
   }
 
   const YAML::Mark mark() const { return node_ ? node_.Mark() : YAML::Mark::null_mark(); }
+  // Where the key's value is, the section's own place when the key is absent.
+  const YAML::Mark mark_of(const char* key) const {
+    const YAML::Node n = get(key);
+    return n ? n.Mark() : mark();
+  }
+  bool has(const char* key) const { return static_cast<bool>(get(key)); }
 
  private:
   YAML::Node get(const char* key) const {
@@ -217,13 +223,67 @@ void read(Section s, controller::EstimatorConfig& e) {
   s.finish();
 }
 
-void read(Section s, dds::DdsConfig& d) {
+std::string resolved(const std::string& file, const std::string& path) {
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
+}
+
+// A file key: resolved against the configuration's folder, and refused at its place when the
+// file does not exist.
+void existing_file(Section& s, const std::string& file, const char* key, const std::string& path,
+                   std::string& out) {
+  s.word(key, out);
+  if (out.empty()) return;
+  out = resolved(file, out);
+  if (!std::filesystem::is_regular_file(out))
+    fail(file, s.mark_of(key), path + "." + key, "no such file: " + out);
+}
+
+// dds.security: the shared files and one identity per role; a role's block, when given, names
+// all three of its files, and any block needs the shared ones.
+void read_security(Section s, const std::string& file, dds::SecurityConfig& sec,
+                   HilConfig::Identities& ids) {
+  const std::string at = "dds.security";
+  existing_file(s, file, "identity_ca", at, sec.identity_ca);
+  existing_file(s, file, "permissions_ca", at, sec.permissions_ca);
+  existing_file(s, file, "governance", at, sec.governance);
+  bool any_role = false;
+  for (const auto& [name, id] : {std::pair{"controller", &ids.controller},
+                                 std::pair{"valves", &ids.valves},
+                                 std::pair{"monitor", &ids.monitor}}) {
+    if (!s.has(name)) {
+      s.section(name);
+      continue;
+    }
+    any_role = true;
+    Section r = s.section(name);
+    const std::string role = at + "." + name;
+    existing_file(r, file, "certificate", role, id->certificate);
+    existing_file(r, file, "private_key", role, id->private_key);
+    existing_file(r, file, "permissions", role, id->permissions);
+    r.finish();
+    for (const auto& [key, value] : {std::pair{"certificate", &id->certificate},
+                                     std::pair{"private_key", &id->private_key},
+                                     std::pair{"permissions", &id->permissions}})
+      if (value->empty()) fail(file, r.mark(), role + "." + key, "required (a file)");
+  }
+  s.finish();
+  if (!any_role && !sec.enabled()) return;
+  for (const auto& [key, value] : {std::pair{"identity_ca", &sec.identity_ca},
+                                   std::pair{"permissions_ca", &sec.permissions_ca},
+                                   std::pair{"governance", &sec.governance}})
+    if (value->empty())
+      fail(file, s.mark(), at + "." + key, "required with DDS Security (a file)");
+}
+
+void read(Section s, dds::DdsConfig& d, HilConfig::Identities& ids, const std::string& file) {
   s.integer("domain_id", d.domain_id, 0, 230);
   s.word("partition", d.partition);
   s.flag("loopback", d.loopback);
   s.nanoseconds("command_deadline_s", d.command_deadline_ns, 0, 3600);
   s.nanoseconds("command_lifespan_s", d.command_lifespan_ns, 0, 3600);
   s.nanoseconds("controller_lease_s", d.controller_lease_ns, 0, 3600);
+  read_security(s.section("security"), file, d.security, ids);
   s.finish();
 }
 
@@ -273,11 +333,6 @@ void read(Section s, ValveConfig& v) {
   s.finish();
 }
 
-std::string resolved(const std::string& file, const std::string& path) {
-  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(file).parent_path() / path).lexically_normal().string();
-}
-
 }  // namespace
 
 HilConfig parse_hil_config(const std::string& text, const std::string& file) {
@@ -292,7 +347,7 @@ HilConfig parse_hil_config(const std::string& text, const std::string& file) {
   Section top(file, root, "");
   top.word("tray_scene", c.tray_scene);
   top.integer("tray", c.tray, 0, 4294967295.0);
-  read(top.section("dds"), c.dds);
+  read(top.section("dds"), c.dds, c.identities, file);
   read(top.section("controller"), c.control, file);
   read(top.section("valves"), c.valves);
   top.finish();
@@ -317,11 +372,30 @@ HilConfig parse_hil_config(const std::string& text, const std::string& file) {
     // validate() says "section.field: why"; the file names it below controller.
     throw HilConfigError(file + ": controller." + e.what());
   }
-  for (const auto& p : dds::validate(c.dds)) fail(file, none, "dds." + p.key, p.message);
+  // The shared part alone: each identity is checked above, and again as its participant's.
+  dds::DdsConfig shared = c.dds;
+  shared.security = {};
+  for (const auto& p : dds::validate(shared)) fail(file, none, "dds." + p.key, p.message);
   if (c.control.control_period_s <= c.control.fire_lead_s + c.control.loop.envelope.delay_max_s)
     fail(file, none, "controller.control_period_s",
          "must exceed fire_lead_s + envelope.delay_max_s (a plan's firings end within its cycle)");
   return c;
+}
+
+dds::DdsConfig participant_config(const HilConfig& cfg, Role role) {
+  dds::DdsConfig d = cfg.dds;
+  if (!d.security.enabled()) return d;
+  const char* name = role == Role::controller ? "controller"
+                     : role == Role::valves   ? "valves"
+                                              : "monitor";
+  d.security.identity = role == Role::controller ? cfg.identities.controller
+                        : role == Role::valves   ? cfg.identities.valves
+                                                 : cfg.identities.monitor;
+  if (d.security.identity.certificate.empty())
+    throw HilConfigError(cfg.file + ": dds.security." + name +
+                         ": required: this process's identity (certificate, private_key, "
+                         "permissions)");
+  return d;
 }
 
 HilConfig load_hil_config(const std::string& path) {

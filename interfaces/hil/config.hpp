@@ -60,11 +60,19 @@ struct ValveConfig {
   PlantConfig plant;
 };
 
+// The processes, each a DDS participant with its own identity under DDS Security.
+enum class Role { controller, valves, monitor };
+
 struct HilConfig {
   std::string file;        // where it was read from
   std::string tray_scene;  // the tray's scene (sources, layer), resolved against the file's folder
   unsigned tray = 0;
+  // dds.security's shared files (CAs, governance) are in dds.security; the identities, one per
+  // role (dds.security.controller, .valves, .monitor), below. participant_config() joins them.
   dds::DdsConfig dds;
+  struct Identities {
+    dds::Identity controller, valves, monitor;
+  } identities;
   ControlConfig control;
   ValveConfig valves;
 };
@@ -73,5 +81,9 @@ struct HilConfig {
 // validate() and the DDS configuration's); throws HilConfigError.
 HilConfig load_hil_config(const std::string& path);
 HilConfig parse_hil_config(const std::string& text, const std::string& file);
+
+// The DDS configuration of `role`'s participant: cfg.dds with that role's identity when
+// dds.security is set. Throws HilConfigError when the file gives no identity for the role.
+dds::DdsConfig participant_config(const HilConfig& cfg, Role role);
 
 }  // namespace pinblast::hil

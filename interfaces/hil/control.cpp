@@ -42,7 +42,7 @@ int run_control(const HilConfig& cfg) {
   controller::Loop loop(model, tray_point, cfg.control.loop, plant_now_ns);
   const controller::Envelope& envelope = cfg.control.loop.envelope;
 
-  dds::Participant participant(cfg.dds);
+  dds::Participant participant(participant_config(cfg, Role::controller));
   dds::Topic<dds::ValveSetpoint> setpoint_topic(participant);
   dds::Topic<dds::PulsePlan> plan_topic(participant);
   dds::Topic<dds::ControllerStatus> status_topic(participant);

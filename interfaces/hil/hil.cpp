@@ -87,8 +87,10 @@ int hil_command(const std::vector<std::string>& args) {
     return 2;
   }
   HilConfig cfg;
+  dds::DdsConfig monitor;  // this process only listens: the monitor's identity when secured
   try {
     cfg = load_hil_config(config_path);
+    monitor = participant_config(cfg, Role::monitor);
   } catch (const HilConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
@@ -98,7 +100,7 @@ int hil_command(const std::vector<std::string>& args) {
   std::ofstream csv(std::filesystem::path(out) / "loop.csv");
   csv << "t,target_rate,delay_s,pressure_pa,predicted_rate,measured_rate,valves_safe,fallback\n";
 
-  dds::Participant participant(cfg.dds);
+  dds::Participant participant(monitor);
   dds::Topic<dds::ControllerStatus> status_topic(participant);
   dds::Topic<dds::PulsePlan> plan_topic(participant);
   dds::Topic<dds::TransportMeasurement> measurement_topic(participant);

@@ -101,7 +101,7 @@ int run_valve_sim(const HilConfig& cfg) {
     return source < valves.size() ? &valves[source] : nullptr;
   };
 
-  dds::Participant participant(cfg.dds);
+  dds::Participant participant(participant_config(cfg, Role::valves));
   dds::Topic<dds::ValveSetpoint> setpoint_topic(participant);
   dds::Topic<dds::ValveState> state_topic(participant);
   dds::Topic<dds::TransportMeasurement> measurement_topic(participant);
