@@ -13,9 +13,15 @@
 //     writes a ValveState for source 1 whose state is past the enumeration's last value, then a
 //     valid one for source 2, and stays for LIFETIME_S (the states are transient-local: a reader
 //     that comes later still gets them).
+//   dds_peer command DOMAIN PARTITION LIFETIME_S PRESSURE_PA [CA GOVERNANCE CERT KEY PERMISSIONS]
+//     writes a valid ValveSetpoint for source 0 every 20 ms for LIFETIME_S (sequence numbers
+//     from 1001, fire time 20 ms ahead, valid 0.5 s), under DDS Security when the five files are
+//     given (CA both identity and permissions CA); then prints "wrote N matched M", M the most
+//     readers its writer matched at once.
 //
 // Prints "ready" on stdout once its endpoints exist. The lifetime bounds it even when the process
 // that started it dies first.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -99,16 +105,50 @@ int bad_state(const DdsConfig& config, Clock::time_point end) {
   return 0;
 }
 
+int command(const DdsConfig& config, Clock::time_point end, double pressure_pa) {
+  const Participant participant(config);
+  const Topic<ValveSetpoint> setpoints(participant);
+  const Writer<ValveSetpoint> writer(participant, setpoints);
+  std::printf("ready\n");
+  std::fflush(stdout);
+  const auto now_ns = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+        .count();
+  };
+  ValveSetpoint s{};
+  s.source = 0;
+  s.open_duration_ns = 5'000'000;
+  s.pressure_pa = pressure_pa;
+  s.sequence_number = 1000;
+  std::uint32_t matched = 0;
+  while (Clock::now() < end) {
+    ++s.sequence_number;
+    s.plan_id = s.sequence_number;
+    s.issued_at_ns = now_ns();
+    s.fire_time_ns = s.issued_at_ns + 20'000'000;
+    s.valid_until_ns = s.issued_at_ns + 500'000'000;
+    writer.write(s);
+    matched = std::max(matched, writer.matched_readers());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::printf("wrote %llu matched %u\n", static_cast<unsigned long long>(s.sequence_number - 1000),
+              matched);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (argc < 5 || (mode != "echo" && mode != "publish" && mode != "bad-state") ||
-      (mode == "publish" && argc < 7)) {
+  if (argc < 5 || (mode != "echo" && mode != "publish" && mode != "bad-state" && mode != "command") ||
+      (mode == "publish" && argc < 7) ||
+      (mode == "command" && argc != 6 && argc != 11)) {
     std::fprintf(stderr,
                  "usage: dds_peer echo DOMAIN PARTITION LIFETIME_S\n"
                  "       dds_peer publish DOMAIN PARTITION LIFETIME_S LEASE_NS write|assert\n"
-                 "       dds_peer bad-state DOMAIN PARTITION LIFETIME_S\n");
+                 "       dds_peer bad-state DOMAIN PARTITION LIFETIME_S\n"
+                 "       dds_peer command DOMAIN PARTITION LIFETIME_S PRESSURE_PA "
+                 "[CA GOVERNANCE CERT KEY PERMISSIONS]\n");
     return 2;
   }
   DdsConfig config;
@@ -118,7 +158,13 @@ int main(int argc, char** argv) {
       Clock::now() + std::chrono::duration_cast<Clock::duration>(
                          std::chrono::duration<double>(std::atof(argv[4])));
   if (mode == "publish") config.controller_lease_ns = std::atoll(argv[5]);
+  if (mode == "command" && argc == 11) {
+    config.security.identity_ca = config.security.permissions_ca = argv[6];
+    config.security.governance = argv[7];
+    config.security.identity = {argv[8], argv[9], argv[10]};
+  }
   try {
+    if (mode == "command") return command(config, end, std::atof(argv[5]));
     if (mode == "echo") return echo(config, end);
     if (mode == "bad-state") return bad_state(config, end);
     return publish(config, end, std::string(argv[6]) == "assert");

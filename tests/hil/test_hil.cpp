@@ -2,100 +2,34 @@
 // the loop settles against a plant 20 % off in gain, the valves go safe when the controller is
 // killed and resume when it is restarted, injected faults are reported, a bad key is refused.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
-#include <thread>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
 
 #include "interfaces/dds/dds.hpp"
 #include "interfaces/dds/topics.hpp"
 #include "interfaces/hil/config.hpp"
 #include "interfaces/hil/processes.hpp"
-
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <string>
-#include <vector>
+#include "tests/hil/harness.hpp"
 
 namespace {
 
-const std::string kSource = PINBLAST_SOURCE_DIR;
+using pinblast::test::config;
+using pinblast::test::run;
 
-// scenes/hil.yaml with its paths made absolute, a partition of the test's own and `replace`
-// applied (pairs of exact text and its replacement).
-std::string config(const std::string& name,
-                   const std::vector<std::pair<std::string, std::string>>& replace = {}) {
-  std::ifstream in(kSource + "/scenes/hil.yaml");
-  std::stringstream s;
-  s << in.rdbuf();
-  std::string text = s.str();
-  const auto sub = [&](const std::string& a, const std::string& b) {
-    const std::size_t at = text.find(a);
-    ASSERT_NE(at, std::string::npos) << a;
-    text.replace(at, a.size(), b);
-  };
-  sub("tray_scene: paper-fig2.yaml", "tray_scene: " + kSource + "/scenes/paper-fig2.yaml");
-  sub("calibration: ../reduced", "calibration: " + kSource + "/reduced");
-  sub("partition: pinblast_hil", "partition: hil_test_" + std::to_string(::getpid()) + "_" + name);
-  for (const auto& [a, b] : replace) sub(a, b);
-  const std::string dir = "/tmp/pinblast_hil_" + std::to_string(::getpid()) + "_" + name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/hil.yaml") << text;
-  return dir;
-}
-
-std::string run(const std::string& command, int* status = nullptr) {
-  std::string out;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int st = ::pclose(p);
-  if (status) *status = WEXITSTATUS(st);
-  std::printf("%s", out.c_str());
-  return out;
-}
-
-struct Row {
-  double t, target, delay, pressure, predicted, measured;
-  int safe, fallback;
-};
-std::vector<Row> rows(const std::string& dir) {
-  std::ifstream in(dir + "/out/loop.csv");
-  std::string line;
-  std::getline(in, line);
-  std::vector<Row> r;
-  while (std::getline(in, line)) {
-    Row x{};
-    std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%d,%d", &x.t, &x.target, &x.delay,
-                &x.pressure, &x.predicted, &x.measured, &x.safe, &x.fallback);
-    r.push_back(x);
-  }
-  return r;
-}
-
-std::string hil(const std::string& dir, const std::string& options) {
-  return run(std::string(PINBLAST_CLI) + " hil " + dir + "/hil.yaml --out " + dir + "/out " +
-             options);
-}
+using pinblast::test::hil;
+using pinblast::test::Row;
+using pinblast::test::rows;
 
 TEST(Hil, loop_settles_within_five_percent_in_ten_cycles_on_a_plant_twenty_percent_off) {
   const std::string dir = config("settle");
   hil(dir, "--seconds 3");
   const std::vector<Row> r = rows(dir);
   ASSERT_GE(r.size(), 20u);
-  // The measurement in row k is of the plan of row k-1: the first within the band from which
-  // every later one stays in it.
-  std::size_t settled = r.size();
-  for (std::size_t k = r.size(); k-- > 0;) {
-    if (!(std::fabs(r[k].measured - r[k].target) <= 0.05 * r[k].target)) break;
-    settled = k;
-  }
+  const std::size_t settled = pinblast::test::settled_from(r, 0.05);
   std::printf("within 5 %% of %.0f from cycle %zu of %zu; last measured %.2f\n", r[0].target,
               settled, r.size(), r.back().measured);
   EXPECT_LE(settled, 10u);
@@ -140,33 +74,20 @@ TEST(Hil, valves_refuse_bad_commands_and_report_injected_faults) {
   using namespace pinblast;
   const std::string dir = config("refuse", {{"stuck_closed: []", "stuck_closed: [1]"}});
   const hil::HilConfig cfg = hil::load_hil_config(dir + "/hil.yaml");
-  const pid_t valves = ::fork();
-  if (valves == 0) {
-    ::execl(PINBLAST_CLI, PINBLAST_CLI, "valve-sim", (dir + "/hil.yaml").c_str(),
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  ASSERT_GT(valves, 0);
-  struct Reap {
-    pid_t pid;
-    ~Reap() {
-      ::kill(pid, SIGTERM);
-      ::waitpid(pid, nullptr, 0);
-    }
-  } reap{valves};
+  const test::Child valves("valve-sim", dir + "/hil.yaml");
+  ASSERT_TRUE(valves.started());
+  const auto started = std::chrono::steady_clock::now();
   dds::Participant p(cfg.dds);
   dds::Topic<dds::ValveSetpoint> sp_topic(p);
   dds::Topic<dds::ValveState> st_topic(p);
   dds::Writer<dds::ValveSetpoint> writer(p, sp_topic);
   dds::Reader<dds::ValveState> reader(p, st_topic, 64);
   dds::SampleBuffer<dds::ValveState> got(64);
-  const auto deadline = [](double s) {
-    return std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(s * 1e3));
-  };
-  for (auto until = deadline(10); writer.matched_readers() == 0 || reader.matched_writers() == 0;) {
-    ASSERT_LT(std::chrono::steady_clock::now(), until) << "the valve simulator never matched";
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  ASSERT_TRUE(test::wait_for(10, [&] {
+    return writer.matched_readers() > 0 && reader.matched_writers() > 0;
+  })) << "the valve simulator never matched";
+  std::printf("unsecured: matched %.3f s after the valve simulator was started\n",
+              test::seconds_since(started));
   // Writes `sp` and waits for the source's state to report `want` (and, when given, to have
   // taken sequence number `executed` as its last), or 3 s.
   const auto expect_fault = [&](dds::ValveSetpoint sp, pinblast_ValveFault want, const char* what,
@@ -177,18 +98,16 @@ TEST(Hil, valves_refuse_bad_commands_and_report_injected_faults) {
     if (sp.fire_time_ns == 0) sp.fire_time_ns = now + 50'000'000;
     ASSERT_TRUE(writer.write(sp));
     const auto t0 = std::chrono::steady_clock::now();
-    bool seen = false;
-    for (auto until = deadline(3); !seen && std::chrono::steady_clock::now() < until;) {
+    const bool seen = test::wait_for(3, [&] {
+      bool hit = false;
       const std::size_t n = reader.take(got.span());
       for (std::size_t i = 0; i < n; ++i)
-        seen = seen || (got[i].source == sp.source && got[i].fault_code == want &&
-                        (executed == 0 || got[i].last_sequence_number == executed));
-      if (!seen) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
+        hit = hit || (got[i].source == sp.source && got[i].fault_code == want &&
+                      (executed == 0 || got[i].last_sequence_number == executed));
+      return hit;
+    });
     std::printf("%-40s fault %d %s after %.0f ms\n", what, static_cast<int>(want),
-                seen ? "reported" : "NOT reported",
-                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                    .count());
+                seen ? "reported" : "NOT reported", 1e3 * test::seconds_since(t0));
     EXPECT_TRUE(seen) << what;
   };
   dds::ValveSetpoint good{};
@@ -224,7 +143,7 @@ TEST(Hil, valves_refuse_bad_commands_and_report_injected_faults) {
   stuck.sequence_number = 100;
   expect_fault(stuck, pinblast_FAULT_STUCK_CLOSED, "source 1 stuck closed, commanded open");
   // Still alive after all of it: the simulator has not crashed.
-  EXPECT_EQ(::waitpid(valves, nullptr, WNOHANG), 0);
+  EXPECT_TRUE(valves.running());
 }
 
 }  // namespace
