@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,24 +28,14 @@ namespace {
 using namespace pinblast;
 using test::config;
 
-// The dds.security block of a configuration whose files are in its folder's `sec/`.
-const std::string kSecurityBlock = R"(loopback: true
-  security:
-    identity_ca: sec/ca.pem
-    permissions_ca: sec/ca.pem
-    governance: sec/governance.p7s
-    controller:
-      certificate: sec/controller.pem
-      private_key: sec/controller.key
-      permissions: sec/controller-permissions.p7s
-    valves:
-      certificate: sec/valves.pem
-      private_key: sec/valves.key
-      permissions: sec/valves-permissions.p7s
-    monitor:
-      certificate: sec/monitor.pem
-      private_key: sec/monitor.key
-      permissions: sec/monitor-permissions.p7s)";
+// "loopback: true" followed by tools/dds-security.yaml, the dds.security block of a
+// configuration whose folder holds the script's files in sec/ (the block docs/dds.md shows).
+std::string security_block() {
+  std::ifstream in(test::kSource + "/tools/dds-security.yaml");
+  std::stringstream s;
+  s << in.rdbuf();
+  return "loopback: true\n" + s.str();
+}
 
 // Runs the script into `out`; false (with its output printed) when it fails.
 bool make_security(const std::string& out) {
@@ -61,7 +52,7 @@ struct Secured {
 };
 Secured secured(const std::string& name) {
   Secured s;
-  s.dir = config(name, {{"loopback: true", kSecurityBlock}});
+  s.dir = config(name, {{"loopback: true", security_block()}});
   EXPECT_TRUE(make_security(s.dir + "/sec"));
   s.cfg = hil::load_hil_config(s.dir + "/hil.yaml");
   return s;
@@ -269,18 +260,18 @@ TEST(HilSecurity, secured_loop_settles_within_five_percent_in_ten_cycles) {
 
 TEST(HilSecurity, missing_security_file_is_refused_with_its_key_and_position) {
   // The block without the script's files.
-  const std::string dir = config("sec_missing", {{"loopback: true", kSecurityBlock}});
+  const std::string dir = config("sec_missing", {{"loopback: true", security_block()}});
   int status = 0;
   const std::string out =
       test::run(std::string(PINBLAST_CLI) + " valve-sim " + dir + "/hil.yaml", &status);
   EXPECT_EQ(status, 2);
-  EXPECT_NE(out.find("hil.yaml:17:18: dds.security.identity_ca: no such file: " + dir +
+  EXPECT_NE(out.find("hil.yaml:21:18: dds.security.identity_ca: no such file: " + dir +
                      "/sec/ca.pem"),
             std::string::npos);
 }
 
 TEST(HilSecurity, unknown_security_key_is_refused_with_the_nearest_key) {
-  std::string block = kSecurityBlock;
+  std::string block = security_block();
   block.replace(block.find("private_key: sec/valves.key"), 11, "privat_key");
   const std::string dir = config("sec_badkey", {{"loopback: true", block}});
   ASSERT_TRUE(make_security(dir + "/sec"));
