@@ -140,9 +140,9 @@ int command(const DdsConfig& config, Clock::time_point end, double pressure_pa) 
 
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (argc < 5 || (mode != "echo" && mode != "publish" && mode != "bad-state" && mode != "command") ||
-      (mode == "publish" && argc < 7) ||
-      (mode == "command" && argc != 6 && argc != 11)) {
+  if (argc < 5 ||
+      (mode != "echo" && mode != "publish" && mode != "bad-state" && mode != "command") ||
+      (mode == "publish" && argc < 7) || (mode == "command" && argc != 6 && argc != 11)) {
     std::fprintf(stderr,
                  "usage: dds_peer echo DOMAIN PARTITION LIFETIME_S\n"
                  "       dds_peer publish DOMAIN PARTITION LIFETIME_S LEASE_NS write|assert\n"

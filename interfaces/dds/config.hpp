@@ -74,6 +74,7 @@ std::string domain_xml(const DdsConfig& config);
 // The participant's QoS properties of config.security: the three plugins
 // (dds.sec.{auth,access,crypto}.library.{path,init,finalize}) and its files as "file:" URIs of
 // absolute paths. Empty without security.
-std::vector<std::pair<std::string, std::string>> security_properties(const SecurityConfig& security);
+std::vector<std::pair<std::string, std::string>> security_properties(
+    const SecurityConfig& security);
 
 }  // namespace pinblast::dds

@@ -91,9 +91,9 @@ std::map<int, SecuredDomain> secured_domains;
 
 std::string identity_of(const SecurityConfig& s) {
   std::string key;
-  for (const std::string* f : {&s.identity_ca, &s.permissions_ca, &s.governance,
-                               &s.identity.certificate, &s.identity.private_key,
-                               &s.identity.permissions})
+  for (const std::string* f :
+       {&s.identity_ca, &s.permissions_ca, &s.governance, &s.identity.certificate,
+        &s.identity.private_key, &s.identity.permissions})
     key += std::filesystem::absolute(*f).lexically_normal().string() + '\n';
   return key;
 }

@@ -248,9 +248,9 @@ void read_security(Section s, const std::string& file, dds::SecurityConfig& sec,
   existing_file(s, file, "permissions_ca", at, sec.permissions_ca);
   existing_file(s, file, "governance", at, sec.governance);
   bool any_role = false;
-  for (const auto& [name, id] : {std::pair{"controller", &ids.controller},
-                                 std::pair{"valves", &ids.valves},
-                                 std::pair{"monitor", &ids.monitor}}) {
+  for (const auto& [name, id] :
+       {std::pair{"controller", &ids.controller}, std::pair{"valves", &ids.valves},
+        std::pair{"monitor", &ids.monitor}}) {
     if (!s.has(name)) {
       s.section(name);
       continue;
@@ -262,18 +262,17 @@ void read_security(Section s, const std::string& file, dds::SecurityConfig& sec,
     existing_file(r, file, "private_key", role, id->private_key);
     existing_file(r, file, "permissions", role, id->permissions);
     r.finish();
-    for (const auto& [key, value] : {std::pair{"certificate", &id->certificate},
-                                     std::pair{"private_key", &id->private_key},
-                                     std::pair{"permissions", &id->permissions}})
+    for (const auto& [key, value] :
+         {std::pair{"certificate", &id->certificate}, std::pair{"private_key", &id->private_key},
+          std::pair{"permissions", &id->permissions}})
       if (value->empty()) fail(file, r.mark(), role + "." + key, "required (a file)");
   }
   s.finish();
   if (!any_role && !sec.enabled()) return;
-  for (const auto& [key, value] : {std::pair{"identity_ca", &sec.identity_ca},
-                                   std::pair{"permissions_ca", &sec.permissions_ca},
-                                   std::pair{"governance", &sec.governance}})
-    if (value->empty())
-      fail(file, s.mark(), at + "." + key, "required with DDS Security (a file)");
+  for (const auto& [key, value] :
+       {std::pair{"identity_ca", &sec.identity_ca},
+        std::pair{"permissions_ca", &sec.permissions_ca}, std::pair{"governance", &sec.governance}})
+    if (value->empty()) fail(file, s.mark(), at + "." + key, "required with DDS Security (a file)");
 }
 
 void read(Section s, dds::DdsConfig& d, HilConfig::Identities& ids, const std::string& file) {

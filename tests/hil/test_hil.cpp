@@ -114,8 +114,8 @@ TEST(Hil, valves_refuse_bad_commands_and_report_injected_faults) {
   good.tray = cfg.tray;
   good.source = 0;
   good.open_duration_ns = 5'000'000;
-  good.pressure_pa = 0.5 * (cfg.control.loop.envelope.pressure_min_pa +
-                            cfg.control.loop.envelope.pressure_max_pa);
+  good.pressure_pa =
+      0.5 * (cfg.control.loop.envelope.pressure_min_pa + cfg.control.loop.envelope.pressure_max_pa);
   good.plan_id = 1;
   good.sequence_number = 100;
   expect_fault(good, pinblast_FAULT_NONE, "a valid command, accepted", 100);

@@ -65,8 +65,8 @@ dds::ValveSetpoint setpoint(const hil::HilConfig& cfg, std::uint64_t sequence) {
   sp.source = 0;
   sp.fire_time_ns = now + 20'000'000;
   sp.open_duration_ns = 5'000'000;
-  sp.pressure_pa = 0.5 * (cfg.control.loop.envelope.pressure_min_pa +
-                          cfg.control.loop.envelope.pressure_max_pa);
+  sp.pressure_pa =
+      0.5 * (cfg.control.loop.envelope.pressure_min_pa + cfg.control.loop.envelope.pressure_max_pa);
   sp.plan_id = sequence;
   sp.sequence_number = sequence;
   sp.issued_at_ns = now;
@@ -106,9 +106,8 @@ struct Station {
   }
   // True once the writer and the reader both matched the valve simulator, within `seconds`.
   bool matched(double seconds) {
-    return test::wait_for(seconds, [&] {
-      return writer->matched_readers() > 0 && reader.matched_writers() > 0;
-    });
+    return test::wait_for(
+        seconds, [&] { return writer->matched_readers() > 0 && reader.matched_writers() > 0; });
   }
 };
 
@@ -148,10 +147,11 @@ void expect_no_command_accepted(const Secured& s, const std::string& security_fi
   const std::size_t at = out.find("wrote ");
   ASSERT_NE(at, std::string::npos) << "the intruder did not run";
   std::sscanf(out.c_str() + at, "wrote %llu matched %u", &wrote, &matched);
-  std::printf("the intruder wrote %llu setpoints over %.1f s: at most %u matched readers; the "
-              "valve's highest executed sequence %llu, %d valve states seen meanwhile\n",
-              wrote, kIntruderLifetimeS, matched,
-              static_cast<unsigned long long>(controller.highest_executed), controller.states);
+  std::printf(
+      "the intruder wrote %llu setpoints over %.1f s: at most %u matched readers; the "
+      "valve's highest executed sequence %llu, %d valve states seen meanwhile\n",
+      wrote, kIntruderLifetimeS, matched,
+      static_cast<unsigned long long>(controller.highest_executed), controller.states);
   EXPECT_GT(wrote, 20u);
   EXPECT_EQ(matched, 0u);
   EXPECT_EQ(controller.highest_executed, 0u);
@@ -175,9 +175,10 @@ TEST(HilSecurity, controller_identity_commands_a_secured_valve) {
   ASSERT_TRUE(controller.writer->write(setpoint(s.cfg, 100)));
   const auto written = std::chrono::steady_clock::now();
   const bool executed = controller.executed(100, 3);
-  std::printf("secured: matched %.3f s after the valve simulator was started; sequence 100 "
-              "%s after %.1f ms\n",
-              matched_s, executed ? "executed" : "NOT executed", 1e3 * test::seconds_since(written));
+  std::printf(
+      "secured: matched %.3f s after the valve simulator was started; sequence 100 "
+      "%s after %.1f ms\n",
+      matched_s, executed ? "executed" : "NOT executed", 1e3 * test::seconds_since(written));
   EXPECT_TRUE(executed);
   EXPECT_EQ(controller.writer->matched_readers(), 1u);
 }
@@ -265,9 +266,9 @@ TEST(HilSecurity, missing_security_file_is_refused_with_its_key_and_position) {
   const std::string out =
       test::run(std::string(PINBLAST_CLI) + " valve-sim " + dir + "/hil.yaml", &status);
   EXPECT_EQ(status, 2);
-  EXPECT_NE(out.find("hil.yaml:21:18: dds.security.identity_ca: no such file: " + dir +
-                     "/sec/ca.pem"),
-            std::string::npos);
+  EXPECT_NE(
+      out.find("hil.yaml:21:18: dds.security.identity_ca: no such file: " + dir + "/sec/ca.pem"),
+      std::string::npos);
 }
 
 TEST(HilSecurity, unknown_security_key_is_refused_with_the_nearest_key) {
