@@ -24,7 +24,7 @@
 #   any other topic and any other action is denied (<default>DENY</default>)
 #
 # Apart from the keys, the signatures and the certificates' validity (from the moment they are
-# made, 20 years), every file is the same on every run. Takes about 0.1 s (openssl only).
+# made, 20 years), every file is the same on every run. About 0.5 s of CPU (openssl only).
 #
 # The traps of Cyclone DDS 0.10.2's plugins that this script avoids (checked): the documents must
 # be S/MIME signed with `-text` (without it, or in DER, they are refused); the subject names in
