@@ -1,9 +1,10 @@
 // Who may fire a valve (docs/dds.md): the controller, the valve simulator and the hil monitor
 // under DDS Security, each with its own identity made at test time by tools/make-dds-security.sh.
-// A real `pinblast valve-sim` process holds the valves' identity; this process writes setpoints
-// as the controller would, or as an intruder would, and watches the valves' state with the
-// monitor's identity. An intruder is judged by the valve's reports and the match counts, not by
-// return codes: a remote refusal is silent on the writer's side.
+// A real `pinblast valve-sim` process holds the valves' identity; this process, with the
+// controller's identity (the monitor's in its own test), writes setpoints and watches the
+// valves' state, and an intruder is a second process (tests/dds_peer command). An intruder is
+// judged by the valve's reports and the match counts, not by return codes: a remote refusal is
+// silent on the writer's side.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,7 +39,7 @@ std::string security_block() {
   return "loopback: true\n" + s.str();
 }
 
-// Runs the script into `out`; false (with its output printed) when it fails.
+// Runs the script into `out`; false (its errors printed) when it fails.
 bool make_security(const std::string& out) {
   int status = -1;
   test::run("bash " + test::kSource + "/tools/make-dds-security.sh " + out + " >/dev/null",
