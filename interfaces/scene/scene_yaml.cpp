@@ -297,6 +297,7 @@ constexpr Range kGravity{0, 100};
 constexpr Range kFrictionAngle{0, 60};
 constexpr Range kCycles{1, 1e6};
 constexpr Range kFrictionalExponent{0, 20};
+constexpr Range kPerCell{1, 1024};  // perfect squares: a rule of the mapping
 
 struct Flag {};
 constexpr Flag kFlag;
@@ -334,6 +335,8 @@ constexpr Names<FiringOrder> kFiringOrders[] = {{"forward", FiringOrder::forward
 constexpr Names<DragLaw> kDragLaws[] = {{"seed", DragLaw::seed}, {"ergun", DragLaw::ergun}};
 constexpr Names<Friction> kFrictions[] = {{"none", Friction::none},
                                           {"mohr_coulomb", Friction::mohr_coulomb}};
+constexpr Names<ParticleRepresentation> kRepresentations[] = {
+    {"cellular", ParticleRepresentation::cellular}, {"pic", ParticleRepresentation::pic}};
 
 enum class Need { optional, required };
 
@@ -474,6 +477,21 @@ void describe(V& v, LayerSpec& l) {
 }
 
 template <class V>
+void describe(V& v, ParticlesSpec& p) {
+  v.field("representation", p.representation, kRepresentations);
+  v.field("per_cell", p.per_cell, kPerCell);
+  const int n = static_cast<int>(std::lround(std::sqrt(static_cast<double>(p.per_cell))));
+  v.require("per_cell", n * n == p.per_cell, [&] {
+    return "must be a perfect square n^2 (1, 4, 9, 16, ...: an n x n sub-lattice of each cell; "
+           "got " + number_text(p.per_cell) + ")";
+  });
+  v.require("per_cell", p.representation == ParticleRepresentation::pic || p.per_cell == 1, [&] {
+    return "the cellular representation has one lump a cell: must be 1 (got " +
+           number_text(p.per_cell) + "; set representation: pic for more)";
+  });
+}
+
+template <class V>
 void describe(V& v, SourcesSpec& s) {
   v.field("x_m", s.x_m, kCoordinate);  // inside the tray: a rule across sections
   v.field("pressure_pa", s.pressure_pa, kChargePressure);
@@ -523,14 +541,16 @@ void describe(V& v, OutputSpec& o) {
 // the bytes written per frame (a series row about 200; an ASCII VTK snapshot up to 200 a cell, the
 // continuum's; a probe row 200), each rounded up. particles.csv, unknown before the packing, is
 // left out.
-double bytes_per_cell(Model model) {
-  switch (model) {
+// Particle-in-cell's extra particles (particles.per_cell) add about 150 bytes each (their arrays,
+// the contact list and the collision cell list: an estimate, not measured), over every cell.
+double bytes_per_cell(const Scene& s) {
+  switch (s.model) {
     case Model::gas:
       return 300.0;
     case Model::continuum:
       return 1000.0;
     default:
-      return 1200.0;
+      return 1200.0 + 150.0 * (s.particles.per_cell - 1);
   }
 }
 constexpr double kSeriesRowBytes = 250.0;
@@ -565,6 +585,7 @@ void describe(V& v, Scene& s) {
   v.section("gas", s.gas);
   v.section("boundaries", s.boundaries);
   v.section("layer", s.layer);
+  v.section("particles", s.particles);
   v.section("sources", s.sources);
   v.section("initial", s.initial);
   v.section("physics", s.physics);
@@ -645,6 +666,14 @@ void describe(V& v, Scene& s) {
   v.require("layer.height_m", !gas || s.layer.height_m == 0, [&] { return ignored("layer"); });
   v.require("sources.x_m", !gas || s.sources.x_m.empty(), [&] { return ignored("sources"); });
   v.require("output.probes", !gas || s.output.probes.empty(), [&] { return ignored("probes"); });
+  // Only the particle model has particles to represent.
+  v.require("particles.representation",
+            s.model == Model::particles ||
+                s.particles.representation == ParticleRepresentation::cellular,
+            [] {
+              return std::string("only the particle model has particles (set model: particles, "
+                                 "or remove it)");
+            });
   // The reduced model predicts a layer's transport by its sources: nothing else to predict.
   const bool reduced = s.model == Model::reduced;
   v.require("sources.x_m", !reduced || (s.layer.height_m > 0 && !s.sources.x_m.empty()), [&] {
@@ -667,10 +696,10 @@ void describe(V& v, Scene& s) {
   });
 
   const double cells = static_cast<double>(s.grid.nx) * s.grid.ny;
-  const double need = bytes_per_cell(s.model) * cells, have = machine_memory_bytes();
+  const double need = bytes_per_cell(s) * cells, have = machine_memory_bytes();
   v.require("grid", have <= 0 || need <= have, [&] {
     return "the run needs about " + short_number(need / 1e9) + " GB of memory (" +
-           short_number(cells) + " cells, about " + short_number(bytes_per_cell(s.model)) +
+           short_number(cells) + " cells, about " + short_number(bytes_per_cell(s)) +
            " bytes each), more than this machine's " + short_number(have / 1e9) + " GB";
   });
   const TimeSpec& t = s.time;

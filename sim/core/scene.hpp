@@ -186,6 +186,22 @@ struct LayerSpec {
   bool operator==(const LayerSpec&) const = default;
 };
 
+// How the particle model's particles give their mass to the grid and read its fields
+// (sim/particles/remap.hpp, docs/model-particles.md "Representation").
+enum class ParticleRepresentation {
+  cellular,  // the seed's cellular-continuous lumps: a cell-sized box over up to 4 cells
+  pic,       // classic particle-in-cell: per_cell particles a cell, nearest grid point (NGP)
+};
+
+struct ParticlesSpec {
+  ParticleRepresentation representation = ParticleRepresentation::cellular;
+  // pic: particles per cell of the initial packing, a perfect square n^2 on an n x n sub-lattice
+  // of each cell, each of the cell's mass / n^2; cellular: 1 (the packing's about one a cell).
+  int per_cell = 1;
+
+  bool operator==(const ParticlesSpec&) const = default;
+};
+
 enum class FiringOrder { forward, reverse };
 
 // Gas sources at the bottom of the layer, fired as a travelling wave.
@@ -279,6 +295,7 @@ struct Scene {
   Numerics numerics;
   OutputSpec output;
   LayerSpec layer;
+  ParticlesSpec particles;
   SourcesSpec sources;
   PhysicsSpec physics;
 

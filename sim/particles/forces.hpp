@@ -119,8 +119,9 @@ inline void cell_velocity_update(const Grid& g, const ParticleForceConstants& c,
 
 // One particle's velocity (u, v) over the step; uc, vc: the cells' mean solid velocity at the start
 // of the step (read only where relax < 1, cells with grains, so the fictitious cells' boundary
-// values never enter).
-inline void advance_particle_velocity(const PartWeights& parts, const CellVelocityUpdate& c,
+// values never enter). Parts: a cellular lump's PartWeights or a particle-in-cell NearestCell.
+template <class Parts>
+inline void advance_particle_velocity(const Parts& parts, const CellVelocityUpdate& c,
                                       const Field& uc, const Field& vc, double& u, double& v) {
   const double u0 = u, v0 = v;
   u = u0 + gather(parts, [&](int i, int j) {

@@ -43,7 +43,78 @@ PackedBox pack_box(const PackingInfo& packing, const Grid& g, double x0, double 
   return b;
 }
 
+namespace {
+
+struct Seat {
+  double x, y, mass, r;
+};
+
+// Adds a row's seats (in increasing x) from the box's centre outward, the left one of each
+// mirrored pair first: the collision stage resolves contacts in the order of the particles
+// (collisions.hpp), and a numbering from one side to the other would carry its impulses toward
+// that side. skip(x, y): a place another box owns.
+template <class Skip>
+void add_from_centre(Particles& p, const std::vector<Seat>& row, std::vector<int>& order,
+                     Skip&& skip) {
+  const int n = static_cast<int>(row.size());
+  order.resize(n);
+  for (int k = 0; k < n; ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [n](int a, int c) {
+    return std::abs(2 * a - (n - 1)) < std::abs(2 * c - (n - 1));
+  });
+  for (const int k : order) {
+    const Seat& q = row[k];
+    if (!skip(q.x, q.y)) p.add(q.x, q.y, 0.0, 0.0, q.mass, q.r);
+  }
+}
+
+bool in_region(const Region& r, double x, double y) {
+  return x >= r.box_m[0] && x < r.box_m[2] && y >= r.box_m[1] && y < r.box_m[3];
+}
+
+// Particle-in-cell: n x n particles on a sub-lattice of every cell with grains (see the header).
+Particles lattice_particles(const Scene& scene, const Grid& g) {
+  const int n = lattice_side(scene.particles.per_cell);
+  const double a2_layer = 1.0 - scene.layer.porosity;
+  const double cell_grains = scene.layer.grain_density_kg_m3 * g.cell_volume();
+  const double radius = pic_radius(g, n);
+  Particles p;
+  p.reserve(static_cast<std::size_t>(g.nx) * g.ny * n * n);
+  std::vector<Seat> row;
+  std::vector<int> order;
+  for (int j = 1; j <= g.ny; ++j) {
+    for (int b = 0; b < n; ++b) {
+      row.clear();
+      for (int i = 1; i <= g.nx; ++i) {
+        // The cell's solid fraction as the continuum paints it (initial_state.cpp): the layer, then
+        // each region with grains over the cells whose centre it holds.
+        double a2 = g.yc(j) < scene.layer.height_m ? a2_layer : 0.0;
+        for (const Region& r : scene.initial.regions) {
+          if (r.solid && in_region(r, g.xc(i), g.yc(j))) a2 = r.solid->alpha_solid;
+        }
+        if (!(a2 > 0.0)) continue;
+        const double m = a2 * cell_grains / (n * n);
+        const double y = (j - 1 + (b + 0.5) / n) * g.dy;
+        for (int a = 0; a < n; ++a) row.push_back({(i - 1 + (a + 0.5) / n) * g.dx, y, m, radius});
+      }
+      add_from_centre(p, row, order, [](double, double) { return false; });
+    }
+  }
+  return p;
+}
+
+}  // namespace
+
+int lattice_side(int per_cell) {
+  return static_cast<int>(std::lround(std::sqrt(static_cast<double>(per_cell))));
+}
+
+double pic_radius(const Grid& g, int n) { return 0.5 * std::min(g.dx, g.dy) / n; }
+
 Particles initial_particles(const Scene& scene, const Grid& g) {
+  if (scene.particles.representation == ParticleRepresentation::pic) {
+    return lattice_particles(scene, g);
+  }
   const PackingInfo packing = packing_for_porosity(scene.layer.porosity);
   const double rho = scene.layer.grain_density_kg_m3, t = g.thickness;
   Particles p;
@@ -54,13 +125,7 @@ Particles initial_particles(const Scene& scene, const Grid& g) {
     const double m = rho * a2 * t * (x1 - x0) * (y1 - y0) / (b.columns * b.rows);
     const double rr = b.radius + b.half_radius;
     const double half_rise = std::sqrt(rr * rr - b.half_radius * b.half_radius);
-    // A row's particles in increasing x, then added from the box's centre outward, the left one of
-    // each mirrored pair first: the collision stage resolves contacts in the order of the
-    // particles (collisions.hpp), and a numbering from one side to the other would carry its
-    // impulses toward that side.
-    struct Seat {
-      double x, y, mass, r;
-    };
+    // A row's particles in increasing x, then added from the box's centre outward.
     std::vector<Seat> row;
     std::vector<int> order;
     for (int j = 0; j < b.rows; ++j) {
@@ -81,26 +146,14 @@ Particles initial_particles(const Scene& scene, const Grid& g) {
         for (int k = 1; k < b.columns; ++k) row.push_back({x0 + k * b.spacing, y, full, b.radius});
         row.push_back({x1 - b.half_radius, yh, end, b.half_radius});
       }
-      const int n = static_cast<int>(row.size());
-      order.resize(n);
-      for (int k = 0; k < n; ++k) order[k] = k;
-      std::stable_sort(order.begin(), order.end(), [n](int a, int c) {
-        return std::abs(2 * a - (n - 1)) < std::abs(2 * c - (n - 1));
-      });
-      for (const int k : order) {
-        const Seat& q = row[k];
-        if (!skip(q.x, q.y)) p.add(q.x, q.y, 0.0, 0.0, q.mass, q.r);
-      }
+      add_from_centre(p, row, order, skip);
     }
-  };
-  auto in_box = [](const Region& r, double x, double y) {
-    return x >= r.box_m[0] && x < r.box_m[2] && y >= r.box_m[1] && y < r.box_m[3];
   };
   if (scene.layer.height_m > 0.0) {
     pack(0.0, 0.0, g.nx * g.dx, scene.layer.height_m, 1.0 - scene.layer.porosity,
          [&](double x, double y) {
            for (const Region& r : scene.initial.regions) {
-             if (r.solid && in_box(r, x, y)) return true;
+             if (r.solid && in_region(r, x, y)) return true;
            }
            return false;
          });

@@ -70,8 +70,27 @@ struct PackedBox {
 PackedBox pack_box(const PackingInfo& packing, const Grid& g, double x0, double y0, double x1,
                    double y1);
 
+// Particle-in-cell (particles.representation: pic, per_cell = n^2): every cell the continuum
+// paints with grains (the layer where the cell's centre is below layer.height_m, then each
+// solid region over the cells whose centre it holds) gets n x n particles at the centres of its
+// n x n sub-cells, ((i - 1 + (a + 1/2)/n) dx, (j - 1 + (b + 1/2)/n) dy), each of the cell's mass
+// over n^2: the deposit is then the poured layer's field as the continuum paints it (before it
+// compacts it under gravity), uniform in the layer bit for bit.
+// A particle's contact radius follows its mass as a disc's area does, R = (min(dx, dy)/2)
+// sqrt(m / M_cell) = min(dx, dy) / (2n): a particle holding a whole cell's grains (n = 1) is the
+// disc touching its neighbours one cell away along the shorter side, and the sub-lattice starts
+// touching along that side without overlap at any n (the cellular lumps' R = s/2, above, is the
+// same rule for their spacing s). Sub-lattice rows are added bottom to top, each from the centre
+// outward like the lumps' rows.
+//
+// n of per_cell = n^2.
+int lattice_side(int per_cell);
+// The contact radius min(dx, dy) / (2n) of particle-in-cell's particles.
+double pic_radius(const Grid& g, int n);
+
 // The initial particles of a scene: the layer (y < layer.height_m) and every initial region with
-// packed grains, on the grid's cells; at rest.
+// packed grains, on the grid's cells; at rest. Cellular lumps as above, or particle-in-cell's
+// sub-lattice (particles.representation).
 Particles initial_particles(const Scene& scene, const Grid& g);
 
 }  // namespace pinblast

@@ -21,13 +21,15 @@ CollisionOptions model_collision_options(const LayerSpec& layer) {
 
 }  // namespace
 
-ParticleParm particle_parm(const Scene& scene) {
-  return {particle_force_constants(scene), scene.physics.drag, scene.time.courant};
+ParticleParm particle_parm(const Scene& scene, const Grid& g) {
+  return {particle_force_constants(scene), scene.physics.drag, scene.time.courant,
+          scene.particles.representation,
+          std::min(g.dx, g.dy) / lattice_side(scene.particles.per_cell)};
 }
 
 ParticleSolver::ParticleSolver(const Grid& g, const Scene& scene)
     : grid_(g),
-      parm_(particle_parm(scene)),
+      parm_(particle_parm(scene, g)),
       p_(initial_particles(scene, g)),
       collisions_(particle_box(scene), model_collision_options(scene.layer)),
       dep_(g),
@@ -56,7 +58,7 @@ TwoFluidState ParticleSolver::initial_state(const Scene& scene) {
 }
 
 void ParticleSolver::deposit(SolidState& s) {
-  pinblast::deposit(grid_, collisions_.box(), p_, dep_);
+  pinblast::deposit(grid_, collisions_.box(), p_, dep_, parm_.representation);
   cell_solid(grid_, dep_, parm_.forces.rho_grain, s.alpha, s.u, s.v);
 }
 
@@ -68,9 +70,22 @@ void ParticleSolver::move(double dt, const TwoFluidState& before, const Field& u
   } else {
     cell_velocity_update<DragLaw::seed>(g, parm_.forces, dt, before, u2, v2, dep_, cells_, src);
   }
+  if (parm_.representation == ParticleRepresentation::pic) {
+    move_as<ParticleRepresentation::pic>(dt, before);
+  } else {
+    move_as<ParticleRepresentation::cellular>(dt, before);
+  }
+  deposit(after);
+}
+
+// The step's particle stages after the cells' velocity update, in one representation: velocity,
+// move, collisions, contact stress, transport, removal of the escaped.
+template <ParticleRepresentation R>
+void ParticleSolver::move_as(double dt, const TwoFluidState& before) {
+  const Grid& g = grid_;
   const std::size_t n = p_.size();
   for (std::size_t k = 0; k < n; ++k) {
-    const PartWeights parts = part_weights(g, collisions_.box(), p_.x[k], p_.y[k]);
+    const auto parts = particle_parts<R>(g, collisions_.box(), p_.x[k], p_.y[k]);
     advance_particle_velocity(parts, cells_, before.solid.u, before.solid.v, p_.u[k], p_.v[k]);
     p_.x[k] += dt * p_.u[k];
     p_.y[k] += dt * p_.v[k];
@@ -81,7 +96,7 @@ void ParticleSolver::move(double dt, const TwoFluidState& before, const Field& u
   // next frame asks for the stress.
   for (std::size_t k = 0; k < n; ++k) {
     if (contacts_.xx[k] == 0.0 && contacts_.yy[k] == 0.0 && contacts_.xy[k] == 0.0) continue;
-    for_parts(part_weights(g, collisions_.box(), p_.x[k], p_.y[k]), [&](int i, int j, double w) {
+    for_parts(particle_parts<R>(g, collisions_.box(), p_.x[k], p_.y[k]), [&](int i, int j, double w) {
       sxx_sum_(i, j) += w * contacts_.xx[k];
       syy_sum_(i, j) += w * contacts_.yy[k];
       sxy_sum_(i, j) += w * contacts_.xy[k];
@@ -102,9 +117,8 @@ void ParticleSolver::move(double dt, const TwoFluidState& before, const Field& u
   mass_out_ += remove_escaped(p_, box, 0.5 * g.dx, 0.5 * g.dy);
   if (plane_) {
     out_plus_ += out_plus;
-    transported_ = plane_sign_ * (mass_beyond_plane() + out_plus_ - plane_origin_);
+    transported_ = plane_sign_ * (mass_beyond_plane_as<R>() + out_plus_ - plane_origin_);
   }
-  deposit(after);
 }
 
 double ParticleSolver::stable_dt() const {
@@ -116,14 +130,27 @@ double ParticleSolver::stable_dt() const {
   if (!(vmax > 0.0)) return dt;
   // A particle moves at most a Courant fraction of a cell per step: the collision stage then
   // never lets one pass through another.
-  return std::min(dt, parm_.courant * std::min(grid_.dx, grid_.dy) / vmax);
+  return std::min(dt, parm_.courant * parm_.spacing / vmax);
 }
 
 double ParticleSolver::mass_beyond_plane() const {
+  return parm_.representation == ParticleRepresentation::pic
+             ? mass_beyond_plane_as<ParticleRepresentation::pic>()
+             : mass_beyond_plane_as<ParticleRepresentation::cellular>();
+}
+
+// The mass the gas sees beyond the plane: each particle's share of its box there (cellular), or
+// the whole particle once its centre has crossed (pic).
+template <ParticleRepresentation R>
+double ParticleSolver::mass_beyond_plane_as() const {
   double m = 0.0;
   const double h = grid_.dx;
   for (std::size_t k = 0; k < p_.size(); ++k) {
-    m += p_.mass[k] * std::clamp((p_.x[k] + 0.5 * h - plane_x_) / h, 0.0, 1.0);
+    if constexpr (R == ParticleRepresentation::cellular) {
+      m += p_.mass[k] * std::clamp((p_.x[k] + 0.5 * h - plane_x_) / h, 0.0, 1.0);
+    } else {
+      m += p_.x[k] >= plane_x_ ? p_.mass[k] : 0.0;
+    }
   }
   return m;
 }

@@ -42,10 +42,14 @@ namespace pinblast {
 struct ParticleParm {
   ParticleForceConstants forces;
   DragLaw drag;
-  double courant;  // a particle moves at most this fraction of a cell per step
+  double courant;  // a particle moves at most this fraction of its lattice spacing per step
+  ParticleRepresentation representation;
+  // The initial packing's spacing in the shorter direction: min(dx, dy) / n for n^2 particles a
+  // cell (particle-in-cell), min(dx, dy) for the cellular lumps.
+  double spacing;
 };
 
-ParticleParm particle_parm(const Scene& scene);
+ParticleParm particle_parm(const Scene& scene, const Grid& g);
 
 struct ParticleTotals {
   double mass_gas_injected = 0.0;  // kg (from the mixture gas)
@@ -93,6 +97,10 @@ class ParticleSolver final : private SolidMover {
  private:
   void move(double dt, const TwoFluidState& before, const Field& u2, const Field& v2, Field& src,
             SolidState& after) override;
+  template <ParticleRepresentation R>
+  void move_as(double dt, const TwoFluidState& before);
+  template <ParticleRepresentation R>
+  double mass_beyond_plane_as() const;
   void deposit(SolidState& s);
   TwoFluidState initial_state(const Scene& scene);
   double mass_beyond_plane() const;

@@ -7,8 +7,10 @@
 
 namespace pinblast {
 
-void deposit(const Grid& g, const ParticleBox& box, const Particles& p, ParticleDeposit& d) {
-  for (Field* f : {&d.mass, &d.px, &d.py, &d.ke}) f->setZero();
+namespace {
+
+template <ParticleRepresentation R>
+void deposit_as(const Grid& g, const ParticleBox& box, const Particles& p, ParticleDeposit& d) {
   // Serial on purpose: particles scatter into shared cells, and a fixed order of the additions
   // keeps the result reproducible bit for bit.
   const std::size_t n = p.size();
@@ -21,12 +23,24 @@ void deposit(const Grid& g, const ParticleBox& box, const Particles& p, Particle
     }
     const double m = p.mass[k], u = p.u[k], v = p.v[k];
     const double mu = m * u, mv = m * v, e = m * (u * u + v * v);
-    for_parts(part_weights(g, box, x, y), [&](int i, int j, double w) {
+    for_parts(particle_parts<R>(g, box, x, y), [&](int i, int j, double w) {
       d.mass(i, j) += w * m;
       d.px(i, j) += w * mu;
       d.py(i, j) += w * mv;
       d.ke(i, j) += w * e;
     });
+  }
+}
+
+}  // namespace
+
+void deposit(const Grid& g, const ParticleBox& box, const Particles& p, ParticleDeposit& d,
+             ParticleRepresentation rep) {
+  for (Field* f : {&d.mass, &d.px, &d.py, &d.ke}) f->setZero();
+  if (rep == ParticleRepresentation::pic) {
+    deposit_as<ParticleRepresentation::pic>(g, box, p, d);
+  } else {
+    deposit_as<ParticleRepresentation::cellular>(g, box, p, d);
   }
 }
 

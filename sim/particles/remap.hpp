@@ -42,8 +42,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 
 #include "sim/core/grid.hpp"
+#include "sim/core/scene.hpp"
 #include "sim/particles/particles.hpp"
 
 namespace pinblast {
@@ -147,11 +149,52 @@ inline void for_parts(const PartWeights& p, F&& f) {
   row(w.y.next, w.y.w_next);
 }
 
+// Classic particle-in-cell (particles.representation: pic): a particle is a point whose whole
+// mass belongs to the cell its centre lies in, and which reads that cell's fields,
+//
+//   M_(i,j) += M   for the cell (i, j) containing (x, y)     deposit (NGP)
+//   q(x, y) = q_(i,j)                                          gather
+//
+// the nearest-grid-point weighting of the first particle-in-cell codes (Harlow's PIC for fluids,
+// 1955-64; Hockney and Eastwood, "Computer Simulation Using Particles", ch. 5: NGP is the
+// zeroth-order assignment, cloud-in-cell the first). A particle's mass jumps whole from one cell
+// to the next as its centre crosses a face: the jumps that the cellular-continuous box (above)
+// smooths into a continuous transfer. The cell is the one of the centre, the domain's and the
+// fictitious cells alike (a centre beyond an open side gives its mass to the fictitious cell,
+// outside the domain; the walls keep the centres of the particles inside them).
+struct NearestCell {
+  int i;
+  int j;
+};
+
+// The cell containing coordinate x, in 0..n+1 (the fictitious cells included), clamped in double
+// before the cast like own_cell.
+inline int nearest_cell(double x, double h, int n) {
+  return static_cast<int>(
+      std::fmin(std::fmax(std::floor(x / h) + 1.0, 0.0), static_cast<double>(n + 1)));
+}
+
+template <class F>
+inline void for_parts(const NearestCell& c, F&& f) {
+  f(c.i, c.j, 1.0);
+}
+
+// A particle's parts in a representation, chosen once per loop (the stages are templates on it).
+template <ParticleRepresentation R>
+inline auto particle_parts(const Grid& g, const ParticleBox& box, double x, double y) {
+  if constexpr (R == ParticleRepresentation::cellular) {
+    return part_weights(g, box, x, y);
+  } else {
+    return NearestCell{nearest_cell(x, g.dx, g.nx), nearest_cell(y, g.dy, g.ny)};
+  }
+}
+
 // A cell quantity at a particle: sum over the parts of weight q(i, j), q a callable of the cell
-// (it may depend on the particle too). Bilinear between the cell centres where no side folds, so
-// exact for a linear field.
-template <class Q>
-inline double gather(const PartWeights& p, Q&& q) {
+// (it may depend on the particle too). Cellular: bilinear between the cell centres where no side
+// folds, so exact for a linear field; pic: the value of the particle's cell.
+template <class W, class Q>
+  requires std::invocable<Q&, int, int>
+inline double gather(const W& p, Q&& q) {
   double s = 0.0;
   for_parts(p, [&](int i, int j, double w) { s += w * q(i, j); });
   return s;
@@ -169,10 +212,11 @@ struct ParticleDeposit {
       : mass(g.make_field()), px(g.make_field()), py(g.make_field()), ke(g.make_field()) {}
 };
 
-// Deposits the particles through their parts. Throws std::out_of_range for a particle whose box
-// leaves the ghost layer (or whose position is not finite): it should have been removed as escaped
-// before the deposit.
-void deposit(const Grid& g, const ParticleBox& box, const Particles& p, ParticleDeposit& d);
+// Deposits the particles through their parts in representation rep. Throws std::out_of_range for
+// a particle whose box leaves the ghost layer (or whose position is not finite): it should have
+// been removed as escaped before the deposit.
+void deposit(const Grid& g, const ParticleBox& box, const Particles& p, ParticleDeposit& d,
+             ParticleRepresentation rep = ParticleRepresentation::cellular);
 
 // On the interior cells: the solid fraction alpha2 = M_cell / (rho2^0 V_calc), so the porosity
 // alpha1 = 1 - alpha2, and the solid's mass-mean velocity (px, py) / M_cell (0 in a cell without

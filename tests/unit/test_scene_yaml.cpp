@@ -51,7 +51,7 @@ consteval std::size_t member_count() {
 
 // A new member fails here first: give it a non-default value in kFull and full_scene() (every key
 // read) and in emitted_scene_round_trips_exactly, then count it.
-static_assert(member_count<Scene>() == 12);
+static_assert(member_count<Scene>() == 13);
 static_assert(member_count<Domain>() == 3);
 static_assert(member_count<GridSpec>() == 2);
 static_assert(member_count<TimeSpec>() == 8);
@@ -66,6 +66,7 @@ static_assert(member_count<Numerics>() == 6);
 static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
 static_assert(member_count<LayerSpec>() == 22);
+static_assert(member_count<ParticlesSpec>() == 2);
 static_assert(member_count<SourcesSpec>() == 9);
 static_assert(member_count<PhysicsSpec>() == 8);
 
@@ -111,6 +112,7 @@ layer:
   frictional_exponent_n: 3.0
   frictional_exponent_p: 4.0
   wall_friction_angle_deg: 20.0
+particles: {representation: pic, per_cell: 16}
 sources:
   {x_m: [0.425, 0.575], pressure_pa: 6.0e5, energy_j: 50.0, delay_s: 0.02, first_fire_s: 0.01,
    order: reverse, T_k: 400.0, cycles: 3, chamber_volume_m3: 1.0e-4}
@@ -207,6 +209,7 @@ Scene full_scene() {
              .frictional_exponent_n = 3.0,
              .frictional_exponent_p = 4.0,
              .wall_friction_angle_deg = 20.0};
+  s.particles = {.representation = ParticleRepresentation::pic, .per_cell = 16};
   s.sources = {.x_m = {0.425, 0.575},
                .pressure_pa = 6.0e5,
                .energy_j = 50.0,
@@ -245,7 +248,8 @@ TEST(SceneYaml, every_documented_key_is_read) {
                expected.gas == d.gas || expected.boundaries == d.boundaries ||
                expected.initial == d.initial || expected.numerics == d.numerics ||
                expected.output == d.output || expected.layer == d.layer ||
-               expected.sources == d.sources || expected.physics == d.physics);
+               expected.sources == d.sources || expected.physics == d.physics ||
+               expected.particles == d.particles);
 }
 
 TEST(SceneYaml, every_model_name_is_accepted) {
@@ -307,6 +311,29 @@ TEST(SceneYaml, missing_key_is_reported_at_its_parent) {
             "x.yaml:4:12: initial.regions[0].gas.p_pa: required key is missing");
   EXPECT_EQ(error_of("initial:\n  regions:\n    - gas: {T_k: 300, p_pa: 1}\n"),
             "x.yaml:3:7: initial.regions[0].box_m: required key is missing");
+}
+
+TEST(SceneYaml, particle_representation_is_validated) {
+  const Scene pic =
+      parse_scene("model: particles\nparticles: {representation: pic, per_cell: 64}\n", "x.yaml");
+  EXPECT_EQ(pic.particles.representation, ParticleRepresentation::pic);
+  EXPECT_EQ(pic.particles.per_cell, 64);
+  EXPECT_EQ(error_of("model: particles\nparticles: {representation: pic, per_cell: 8}\n"),
+            "x.yaml:2:44: particles.per_cell: must be a perfect square n^2 (1, 4, 9, 16, ...: an n "
+            "x n sub-lattice of each cell; got 8)");
+  EXPECT_EQ(error_of("model: particles\nparticles:\n  representation: pic\n  per_cell: 0\n"),
+            "x.yaml:4:13: particles.per_cell: must be an integer in [1, 1024] (got 0)");
+  EXPECT_EQ(error_of("model: particles\nparticles: {representation: pic, per_cell: 2048}\n"),
+            "x.yaml:2:44: particles.per_cell: must be an integer in [1, 1024] (got 2048)");
+  EXPECT_EQ(error_of("model: particles\nparticles: {representation: ngp}\n"), "x.yaml:2:29: particles.representation: must be one of cellular, pic (got ngp)");
+  EXPECT_EQ(error_of("model: particles\nparticles: {per_cell: 4}\n"), "x.yaml:2:23: particles.per_cell: the cellular representation has one lump a cell: must "
+            "be 1 (got 4; set representation: pic for more)");
+  EXPECT_EQ(error_of("model: continuum\nparticles: {representation: pic, per_cell: 4}\n"),
+            "x.yaml:2:29: particles.representation: only the particle model has particles (set "
+            "model: particles, or remove it)");
+  EXPECT_EQ(error_of("model: particles\nparticles: {per_cel: 4}\n"), "x.yaml:2:13: particles.per_cel: unknown key; did you mean 'per_cell'?");
+  EXPECT_EQ(error_of("model: particles\n", {"particles.per_cell=3"}), "--set particles.per_cell=3: particles.per_cell: must be a perfect square n^2 (1, 4, 9, "
+            "16, ...: an n x n sub-lattice of each cell; got 3)");
 }
 
 TEST(SceneYaml, zero_grid_is_rejected) {
