@@ -96,11 +96,12 @@ void ParticleSolver::move_as(double dt, const TwoFluidState& before) {
   // next frame asks for the stress.
   for (std::size_t k = 0; k < n; ++k) {
     if (contacts_.xx[k] == 0.0 && contacts_.yy[k] == 0.0 && contacts_.xy[k] == 0.0) continue;
-    for_parts(particle_parts<R>(g, collisions_.box(), p_.x[k], p_.y[k]), [&](int i, int j, double w) {
-      sxx_sum_(i, j) += w * contacts_.xx[k];
-      syy_sum_(i, j) += w * contacts_.yy[k];
-      sxy_sum_(i, j) += w * contacts_.xy[k];
-    });
+    for_parts(particle_parts<R>(g, collisions_.box(), p_.x[k], p_.y[k]),
+              [&](int i, int j, double w) {
+                sxx_sum_(i, j) += w * contacts_.xx[k];
+                syy_sum_(i, j) += w * contacts_.yy[k];
+                sxy_sum_(i, j) += w * contacts_.xy[k];
+              });
   }
   bottom_impulse_ += c.bottom_impulse;
   // Transport: the change of the particles' mass on the plane's +x side, each particle's share
@@ -128,8 +129,8 @@ double ParticleSolver::stable_dt() const {
   }
   const double dt = mix_.stable_dt();
   if (!(vmax > 0.0)) return dt;
-  // A particle moves at most a Courant fraction of a cell per step: the collision stage then
-  // never lets one pass through another.
+  // A particle moves at most a Courant fraction of its lattice spacing per step (of a cell for the
+  // cellular lumps): the collision stage then never lets one pass through another.
   return std::min(dt, parm_.courant * parm_.spacing / vmax);
 }
 

@@ -1,6 +1,9 @@
 // The particle model of the seed's section 2: the transported mass as discrete spherical lumps of
 // grains in an Euler gas, in the cellular-continuous representation (remap.hpp), with inelastic
-// collisions (collisions.hpp). docs/model-particles.md has the derivations.
+// collisions (collisions.hpp). docs/model-particles.md has the derivations. The representation is
+// the scene's (particles.representation): the cellular lumps, or classic particle-in-cell (n^2
+// particles a cell, nearest grid point) to measure the seed's claim against (docs/pic-noise.md);
+// every stage that maps particles to cells is a template on it, dispatched once a step.
 //
 // The gas is the mixture gas of the continuum model (two_fluid.hpp) with the cell's solid given by
 // the particles: alpha2 is their deposited mass over rho2^0 V_calc, and the solid's cell velocity

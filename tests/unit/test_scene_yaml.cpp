@@ -325,15 +325,19 @@ TEST(SceneYaml, particle_representation_is_validated) {
             "x.yaml:4:13: particles.per_cell: must be an integer in [1, 1024] (got 0)");
   EXPECT_EQ(error_of("model: particles\nparticles: {representation: pic, per_cell: 2048}\n"),
             "x.yaml:2:44: particles.per_cell: must be an integer in [1, 1024] (got 2048)");
-  EXPECT_EQ(error_of("model: particles\nparticles: {representation: ngp}\n"), "x.yaml:2:29: particles.representation: must be one of cellular, pic (got ngp)");
-  EXPECT_EQ(error_of("model: particles\nparticles: {per_cell: 4}\n"), "x.yaml:2:23: particles.per_cell: the cellular representation has one lump a cell: must "
-            "be 1 (got 4; set representation: pic for more)");
+  EXPECT_EQ(error_of("model: particles\nparticles: {representation: ngp}\n"),
+            "x.yaml:2:29: particles.representation: must be one of cellular, pic (got ngp)");
+  EXPECT_EQ(error_of("model: particles\nparticles: {per_cell: 4}\n"),
+            "x.yaml:2:23: particles.per_cell: the cellular representation has one lump a cell: "
+            "must be 1 (got 4; set representation: pic for more)");
   EXPECT_EQ(error_of("model: continuum\nparticles: {representation: pic, per_cell: 4}\n"),
             "x.yaml:2:29: particles.representation: only the particle model has particles (set "
             "model: particles, or remove it)");
-  EXPECT_EQ(error_of("model: particles\nparticles: {per_cel: 4}\n"), "x.yaml:2:13: particles.per_cel: unknown key; did you mean 'per_cell'?");
-  EXPECT_EQ(error_of("model: particles\n", {"particles.per_cell=3"}), "--set particles.per_cell=3: particles.per_cell: must be a perfect square n^2 (1, 4, 9, "
-            "16, ...: an n x n sub-lattice of each cell; got 3)");
+  EXPECT_EQ(error_of("model: particles\nparticles: {per_cel: 4}\n"),
+            "x.yaml:2:13: particles.per_cel: unknown key; did you mean 'per_cell'?");
+  EXPECT_EQ(error_of("model: particles\n", {"particles.per_cell=3"}),
+            "--set particles.per_cell=3: particles.per_cell: must be a perfect square n^2 (1, 4, "
+            "9, 16, ...: an n x n sub-lattice of each cell; got 3)");
 }
 
 TEST(SceneYaml, zero_grid_is_rejected) {
