@@ -36,7 +36,7 @@ for run in cellular:1 pic:1 pic:4 pic:16 pic:64; do
     --set time.output_every_s=0.0005 --set particles.representation="$rep" \
     --set particles.per_cell="$n" "${extra[@]}" --out "$dir" > "$out/$name.log" 2>&1 || code=$?
   wall=$(python3 -c "import time; print(f'{time.time() - $start:.1f}')")
-  steps=$(tail -n 1 "$dir/series.csv" | cut -d, -f2)
+  steps=$(tail -n 1 "$dir/series.csv" 2>/dev/null | cut -d, -f2 || true)
   echo "$name,$rep,$n,$code,$wall,$steps" >> "$runs.part"
   echo "$name: exit $code, $steps steps, $wall s"
   # The largest particle speed over the frames, then particles.csv goes (100 MB at 64 a cell).

@@ -26,7 +26,6 @@ Prints a table of the numbers the record quotes.
 """
 import argparse
 import csv
-import math
 import os
 import sys
 
@@ -54,7 +53,7 @@ def rms(v):
 
 def measure(x, y, a, layer_rows, x0, x1):
     r = neighbour_deviation(a)
-    xc, yc = 0.5 * (x[:-1] + x[1:]), 0.5 * (y[:-1] + y[1:])
+    xc = 0.5 * (x[:-1] + x[1:])
     # Rows 2 .. NL - 2 (1-based) of the layer: indices 1 .. NL - 3.
     rows = np.zeros(a.shape, bool)
     rows[1:layer_rows - 2, :] = True
