@@ -1,6 +1,9 @@
 // The particle model of the seed's section 2: the transported mass as discrete spherical lumps of
 // grains in an Euler gas, in the cellular-continuous representation (remap.hpp), with inelastic
-// collisions (collisions.hpp). docs/model-particles.md has the derivations.
+// collisions (collisions.hpp). docs/model-particles.md has the derivations. The representation is
+// the scene's (particles.representation): the cellular lumps, or classic particle-in-cell (n^2
+// particles a cell, nearest grid point) to measure the seed's claim against (docs/pic-noise.md);
+// every stage that maps particles to cells is a template on it, dispatched once a step.
 //
 // The gas is the mixture gas of the continuum model (two_fluid.hpp) with the cell's solid given by
 // the particles: alpha2 is their deposited mass over rho2^0 V_calc, and the solid's cell velocity
@@ -42,10 +45,14 @@ namespace pinblast {
 struct ParticleParm {
   ParticleForceConstants forces;
   DragLaw drag;
-  double courant;  // a particle moves at most this fraction of a cell per step
+  double courant;  // a particle moves at most this fraction of its lattice spacing per step
+  ParticleRepresentation representation;
+  // The initial packing's spacing in the shorter direction: min(dx, dy) / n for n^2 particles a
+  // cell (particle-in-cell), min(dx, dy) for the cellular lumps.
+  double spacing;
 };
 
-ParticleParm particle_parm(const Scene& scene);
+ParticleParm particle_parm(const Scene& scene, const Grid& g);
 
 struct ParticleTotals {
   double mass_gas_injected = 0.0;  // kg (from the mixture gas)
@@ -93,6 +100,10 @@ class ParticleSolver final : private SolidMover {
  private:
   void move(double dt, const TwoFluidState& before, const Field& u2, const Field& v2, Field& src,
             SolidState& after) override;
+  template <ParticleRepresentation R>
+  void move_as(double dt, const TwoFluidState& before);
+  template <ParticleRepresentation R>
+  double mass_beyond_plane_as() const;
   void deposit(SolidState& s);
   TwoFluidState initial_state(const Scene& scene);
   double mass_beyond_plane() const;
