@@ -305,10 +305,15 @@ Decision Optimiser::decide(Problem& p, const Plan& last, const Clock& clock) noe
     d.solve_time_s = 1e-9 * static_cast<double>(clock() - t0);
   } catch (...) {
   }
-  // The cap follows the machine: each decision's time per evaluation enters a running mean.
+  // The cap follows the machine: each decision's time per evaluation enters a running mean,
+  // at most the time that still leaves kMinEvaluationsToLearn in the budget. A stall inside one
+  // decision (the process descheduled for a second) otherwise drives the cap below three, and a
+  // decision that makes no evaluation never learns again: every later one fell back.
+  const double most = c_.budget_fraction * c_.time_budget_s / kMinEvaluationsToLearn;
   if (run.evals >= kMinEvaluationsToLearn)
-    seconds_per_eval_ = std::max(
-        1e-9, (1.0 - kLearnRate) * seconds_per_eval_ + kLearnRate * d.solve_time_s / run.evals);
+    seconds_per_eval_ =
+        std::max(1e-9, (1.0 - kLearnRate) * seconds_per_eval_ +
+                           kLearnRate * std::min(most, d.solve_time_s / run.evals));
   if (ok && run.have_best) {
     Plan q;
     q.delay_s = run.best_d;

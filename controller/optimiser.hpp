@@ -94,8 +94,9 @@ class Optimiser {
 
   // Times `samples` evaluations spread over the envelope on `clock`; sets the time per
   // evaluation the evaluation cap is derived from (the median of five rounds' means). Each
-  // decision of five or more evaluations then updates it: s <- 0.7 s + 0.3 (its time / its
-  // evaluations), so the cap follows a machine that slows down or speeds up.
+  // decision of five or more evaluations then updates it: s <- 0.7 s + 0.3 min(its time / its
+  // evaluations, budget_fraction time_budget_s / 5), so the cap follows a machine that slows
+  // down or speeds up, and one stalled decision leaves it at five or more (never stuck below).
   double measure(Problem& p, const Clock& clock, int samples = 12);
   void set_seconds_per_evaluation(double s);
   double seconds_per_evaluation() const { return seconds_per_eval_; }

@@ -198,12 +198,13 @@ TEST(Controller, decision_keeps_the_time_budget_on_a_slow_clock) {
 // An objective that fails after a number of good evaluations.
 class Failing final : public Problem {
  public:
-  enum Kind { throws, nan, infinite };
+  enum Kind { throws, throws_other, nan, infinite };
   Failing(ModelObjective& inner, Kind k, int after) : inner_(inner), kind_(k), after_(after) {}
   Evaluation evaluate(double d, double p) override {
     Evaluation e = inner_.evaluate(d, p);
     if (++calls_ <= after_) return e;
     if (kind_ == throws) throw std::runtime_error("model failure");
+    if (kind_ == throws_other) throw 42;  // not even a std::exception
     e.cost = kind_ == nan ? std::numeric_limits<double>::quiet_NaN()
                           : std::numeric_limits<double>::infinity();
     return e;
@@ -215,13 +216,28 @@ class Failing final : public Problem {
   int after_, calls_ = 0;
 };
 
-TEST(Controller, failing_objective_falls_back_to_the_last_good_plan) {
-  const reduced::Model m = model_of("continuum");
+// A decision that fell back for `why`: the last good plan, unchanged.
+void expect_fallback(const Decision& d, Reason why, const Plan& last) {
+  EXPECT_TRUE(d.fallback);
+  EXPECT_EQ(d.reason, why) << reason_text(d.reason);
+  EXPECT_EQ(d.plan.delay_s, last.delay_s);
+  EXPECT_EQ(d.plan.pressure_pa, last.pressure_pa);
+}
+
+// An optimiser on the unlimited configuration after one good decision: the plan a failure must
+// fall back to.
+struct AfterAGoodDecision {
+  reduced::Model m = model_of("continuum");
   ControllerConfig c = unlimited();
-  ModelObjective obj(inputs(m, c));
-  Optimiser opt(c.optimiser, c.envelope, c.charge);
-  const Clock clock = wall_ns;
-  const Decision good = opt.decide(obj, Plan{}, clock);
+  ModelObjective obj{inputs(m, c)};
+  Optimiser opt{c.optimiser, c.envelope, c.charge};
+  Clock clock = wall_ns;
+  Decision good = opt.decide(obj, Plan{}, clock);
+};
+
+TEST(Controller, failing_objective_falls_back_to_the_last_good_plan) {
+  AfterAGoodDecision a;
+  auto& [m, c, obj, opt, clock, good] = a;
   ASSERT_FALSE(good.fallback);
   for (auto [kind, reason] : {std::pair{Failing::throws, Reason::objective_error},
                               std::pair{Failing::nan, Reason::not_finite},
@@ -232,13 +248,114 @@ TEST(Controller, failing_objective_falls_back_to_the_last_good_plan) {
       std::printf("failure after %d evaluations: fallback %d (%s), plan (%.4f s, %.0f Pa)\n", after,
                   d.fallback, std::string(reason_text(d.reason)).c_str(), d.plan.delay_s,
                   d.plan.pressure_pa);
-      EXPECT_TRUE(d.fallback);
-      EXPECT_EQ(d.reason, reason);
-      EXPECT_EQ(d.plan.delay_s, good.plan.delay_s);
-      EXPECT_EQ(d.plan.pressure_pa, good.plan.pressure_pa);
+      expect_fallback(d, reason, good.plan);
     }
   // And the next good decision proceeds from there.
   EXPECT_FALSE(opt.decide(obj, good.plan, clock).fallback);
+}
+
+// Rate limits below a double's resolution at the plan collapse the box to the plan itself: NLopt
+// takes a fixed dimension out of the search (lb == ub is no failure), so the decision is the plan
+// itself, found without a fallback. (No configuration makes NLopt return a failure code here:
+// the box is never inverted, NaN or empty, the warm start is clipped into it, and BOBYQA's step
+// fits it; the nlopt_failure fallback guards NLopt's own errors, such as running out of memory.)
+TEST(Controller, rate_limits_below_a_doubles_resolution_keep_the_plan_without_a_fallback) {
+  AfterAGoodDecision a;
+  auto& [m, c, obj, opt, clock, good] = a;
+  ASSERT_FALSE(good.fallback);
+  c.optimiser.max_delay_step_s = 1e-300;
+  c.optimiser.max_pressure_step_pa = 1e-300;
+  for (const auto& [global, local] : {std::pair{"GN_DIRECT_L", "none"},
+                                      std::pair{"none", "LN_BOBYQA"},
+                                      std::pair{"GN_DIRECT_L", "LN_BOBYQA"}}) {
+    c.optimiser.global_algorithm = global;
+    c.optimiser.local_algorithm = local;
+    Optimiser collapsed(c.optimiser, c.envelope, c.charge);
+    const Decision d = collapsed.decide(obj, good.plan, clock);
+    std::printf("%s + %s on a collapsed box: nlopt_result %d, fallback %d (%s)\n", global, local,
+                d.nlopt_result, d.fallback, std::string(reason_text(d.reason)).c_str());
+    EXPECT_GT(d.nlopt_result, 0);
+    EXPECT_FALSE(d.fallback);
+    EXPECT_EQ(d.plan.delay_s, good.plan.delay_s);
+    EXPECT_EQ(d.plan.pressure_pa, good.plan.pressure_pa);
+  }
+}
+
+// An exception escaping the objective while NLopt runs, in its global stage or in its local
+// polish, of any type, or from the injected clock, never crosses NLopt's C code: the search
+// stops and the last good plan stands.
+TEST(Controller, exception_inside_either_nlopt_stage_falls_back_to_the_last_good_plan) {
+  AfterAGoodDecision a;
+  auto& [m, c, obj, opt, clock, good] = a;
+  ASSERT_FALSE(good.fallback);
+  const Decision ref = opt.decide(obj, good.plan, clock);  // the same search, unbroken
+  ASSERT_FALSE(ref.fallback);
+  ASSERT_GT(ref.global_evaluations, 5);
+  ASSERT_GT(ref.local_evaluations, 3);
+  // After the warm start and 5 global evaluations; after every global one and 3 local ones.
+  for (const auto kind : {Failing::throws, Failing::throws_other})
+    for (const int after : {1 + 5, 1 + ref.global_evaluations + 3}) {
+      Failing bad(obj, kind, after);
+      const Decision d = opt.decide(bad, good.plan, clock);
+      std::printf("%s after %d evaluations: %d global, %d local; fallback %d (%s)\n",
+                  kind == Failing::throws ? "std::runtime_error" : "an int", after,
+                  d.global_evaluations, d.local_evaluations, d.fallback,
+                  std::string(reason_text(d.reason)).c_str());
+      expect_fallback(d, Reason::objective_error, good.plan);
+      EXPECT_EQ(d.global_evaluations, after == 6 ? 5 : ref.global_evaluations);
+      EXPECT_EQ(d.local_evaluations, after == 6 ? 0 : 3);
+    }
+  // A clock that throws: at the decision's start, and in the middle of the global stage.
+  for (const int on_read : {1, 10}) {
+    int reads = 0;
+    const Clock failing = [&]() -> std::int64_t {
+      if (++reads == on_read) throw std::runtime_error("clock failure");
+      return wall_ns();
+    };
+    const Decision d = opt.decide(obj, good.plan, failing);
+    std::printf("clock throwing on read %d: fallback %d (%s)\n", on_read, d.fallback,
+                std::string(reason_text(d.reason)).c_str());
+    expect_fallback(d, Reason::objective_error, good.plan);
+  }
+}
+
+// The loop as the controller process runs it, on an injected clock: a decision overrun (the
+// clock jumps a second in the middle of the search, as a process descheduled would see) or a
+// clock that throws leaves the loop on its last good plan with the fallback flagged, and the
+// next decision on a sound clock proceeds from that plan.
+TEST(Controller, loop_keeps_its_last_good_plan_through_an_overrun_and_a_failing_clock) {
+  const reduced::Model m = model_of("continuum");
+  ControllerConfig c;
+  c.optimiser.time_budget_s = 0.015;
+  SimClock sim;
+  int reads = 0, jump_on = -1, throw_on = -1;
+  Loop loop(m, paper_point(), c, [&]() -> std::int64_t {
+    ++reads;
+    if (reads == throw_on) throw std::runtime_error("clock failure");
+    sim.now += reads == jump_on ? 1'000'000'000 : 1'000;  // 1 us a read, or a second
+    return sim.now;
+  });
+  const Decision first = loop.step(std::nullopt);
+  ASSERT_FALSE(first.fallback) << reason_text(first.reason);
+  const Plan good = loop.plan();
+  jump_on = reads + 20;
+  const Decision overrun = loop.step(std::nullopt);
+  throw_on = reads + 3;  // the first global evaluation (after the start and the warm start)
+  const Decision thrown = loop.step(std::nullopt);
+  const Decision next = loop.step(std::nullopt);
+  std::printf("overrun: fallback %d (%s) after %.3f s; throwing clock: fallback %d (%s); next: "
+              "fallback %d, (%.4f s, %.0f Pa) from (%.4f s, %.0f Pa)\n",
+              overrun.fallback, std::string(reason_text(overrun.reason)).c_str(),
+              overrun.solve_time_s, thrown.fallback,
+              std::string(reason_text(thrown.reason)).c_str(), next.fallback, next.plan.delay_s,
+              next.plan.pressure_pa, good.delay_s, good.pressure_pa);
+  expect_fallback(overrun, Reason::timeout, good);
+  expect_fallback(thrown, Reason::objective_error, good);
+  EXPECT_EQ(loop.plan().delay_s, next.plan.delay_s);
+  EXPECT_FALSE(next.fallback) << reason_text(next.reason);
+  EXPECT_LE(std::abs(next.plan.delay_s - good.delay_s), c.optimiser.max_delay_step_s * (1 + 1e-9));
+  EXPECT_LE(std::abs(next.plan.pressure_pa - good.pressure_pa),
+            c.optimiser.max_pressure_step_pa * (1 + 1e-9));
 }
 
 TEST(Controller, rate_limits_hold_on_every_decision) {
@@ -407,10 +524,7 @@ TEST(Controller, out_of_envelope_plan_is_never_returned) {
   const Decision d = opt.decide(greedy, last, wall_ns);
   std::printf("every plan over the gas limit: fallback %d (%s)\n", d.fallback,
               std::string(reason_text(d.reason)).c_str());
-  EXPECT_TRUE(d.fallback);
-  EXPECT_EQ(d.reason, Reason::outside_envelope);
-  EXPECT_EQ(d.plan.delay_s, last.delay_s);
-  EXPECT_EQ(d.plan.pressure_pa, last.pressure_pa);
+  expect_fallback(d, Reason::outside_envelope, last);
 }
 
 TEST(Controller, envelope_check_names_each_violation) {
