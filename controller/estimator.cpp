@@ -10,28 +10,23 @@
 namespace pinblast::controller {
 
 using detail::require;
-
-namespace {}  // namespace
+using detail::require_in;
+using detail::require_non_negative;
+using detail::require_positive;
 
 void EstimatorConfig::validate() const {
-  require(std::isfinite(forgetting) && forgetting > 0.0 && forgetting <= 1.0,
-          "estimator.forgetting", "must lie in (0, 1]");
-  require(std::isfinite(gain_min) && gain_min > 0.0, "estimator.gain_min",
-          "must be finite and > 0");
+  require_in(forgetting, 0.0, 1.0, true, "estimator.forgetting");
+  require_positive(gain_min, "estimator.gain_min");
   require(std::isfinite(gain_max) && gain_max > gain_min, "estimator.gain_max",
           "must be finite and exceed gain_min (bounds inverted or empty)");
   require(std::isfinite(initial_gain) && initial_gain >= gain_min && initial_gain <= gain_max,
           "estimator.initial_gain", "must lie in [gain_min, gain_max]");
-  require(std::isfinite(bias_max_kg_per_s_per_m) && bias_max_kg_per_s_per_m >= 0.0,
-          "estimator.bias_max_kg_per_s_per_m", "must be finite and >= 0");
-  require(std::isfinite(initial_covariance) && initial_covariance > 0.0,
-          "estimator.initial_covariance", "must be finite and > 0");
+  require_non_negative(bias_max_kg_per_s_per_m, "estimator.bias_max_kg_per_s_per_m");
+  require_positive(initial_covariance, "estimator.initial_covariance");
   require(std::isfinite(max_covariance) && max_covariance >= initial_covariance,
           "estimator.max_covariance", "must be finite and >= initial_covariance");
-  require(std::isfinite(min_quality) && min_quality >= 0.0 && min_quality <= 1.0,
-          "estimator.min_quality", "must lie in [0, 1]");
-  require(std::isfinite(min_regressor) && min_regressor >= 0.0, "estimator.min_regressor",
-          "must be finite and >= 0");
+  require_in(min_quality, 0.0, 1.0, false, "estimator.min_quality");
+  require_non_negative(min_regressor, "estimator.min_regressor");
 }
 
 std::string_view update_text(Update u) {

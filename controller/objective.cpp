@@ -13,24 +13,21 @@ namespace pinblast::controller {
 
 using detail::positive;
 using detail::require;
+using detail::require_non_negative;
+using detail::require_positive;
 
 void Charge::validate() const {
-  require(positive(chamber_volume_m3), "charge.chamber_volume_m3", "must be finite and > 0");
-  require(positive(gas_constant_j_per_kg_k), "charge.gas_constant_j_per_kg_k",
-          "must be finite and > 0");
-  require(positive(temperature_k), "charge.temperature_k", "must be finite and > 0");
+  require_positive(chamber_volume_m3, "charge.chamber_volume_m3");
+  require_positive(gas_constant_j_per_kg_k, "charge.gas_constant_j_per_kg_k");
+  require_positive(temperature_k, "charge.temperature_k");
 }
 
 void ObjectiveConfig::validate() const {
-  require(positive(target_rate_kg_per_s_per_m), "objective.target_rate_kg_per_s_per_m",
-          "must be finite and > 0");
-  require(positive(rate_scale_kg_per_s_per_m), "objective.rate_scale_kg_per_s_per_m",
-          "must be finite and > 0");
-  require(std::isfinite(gas_weight) && gas_weight >= 0.0, "objective.gas_weight",
-          "must be finite and >= 0");
-  require(positive(penalty_weight), "objective.penalty_weight", "must be finite and > 0");
-  require(std::isfinite(move_weight) && move_weight >= 0.0, "objective.move_weight",
-          "must be finite and >= 0");
+  require_positive(target_rate_kg_per_s_per_m, "objective.target_rate_kg_per_s_per_m");
+  require_positive(rate_scale_kg_per_s_per_m, "objective.rate_scale_kg_per_s_per_m");
+  require_non_negative(gas_weight, "objective.gas_weight");
+  require_positive(penalty_weight, "objective.penalty_weight");
+  require_non_negative(move_weight, "objective.move_weight");
 }
 
 double charge_energy_j(const Charge& c, double pressure_pa, double ambient_pa, double gamma) {

@@ -13,6 +13,8 @@ namespace pinblast::controller {
 
 using detail::positive;
 using detail::require;
+using detail::require_in;
+using detail::require_positive;
 
 namespace {
 
@@ -80,12 +82,10 @@ void OptimiserConfig::validate() const {
   require(global_maxeval + local_maxeval > 0, "optimiser.local_maxeval",
           "global_maxeval + local_maxeval must be > 0");
   require(positive(xtol) && xtol < 1.0, "optimiser.xtol", "must lie in (0, 1)");
-  require(positive(time_budget_s), "optimiser.time_budget_s", "must be finite and > 0");
-  require(positive(budget_fraction) && budget_fraction <= 1.0, "optimiser.budget_fraction",
-          "must lie in (0, 1]");
-  require(positive(max_delay_step_s), "optimiser.max_delay_step_s", "must be finite and > 0");
-  require(positive(max_pressure_step_pa), "optimiser.max_pressure_step_pa",
-          "must be finite and > 0");
+  require_positive(time_budget_s, "optimiser.time_budget_s");
+  require_in(budget_fraction, 0.0, 1.0, true, "optimiser.budget_fraction");
+  require_positive(max_delay_step_s, "optimiser.max_delay_step_s");
+  require_positive(max_pressure_step_pa, "optimiser.max_pressure_step_pa");
 }
 
 std::string_view reason_text(Reason r) {
