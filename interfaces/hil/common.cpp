@@ -1,8 +1,13 @@
 #include <signal.h>
 
+#include <time.h>
+
 #include <csignal>
 #include <ctime>
+#include <iostream>
+#include <stdexcept>
 
+#include "interfaces/hil/config.hpp"
 #include "interfaces/hil/processes.hpp"
 
 namespace pinblast::hil {
@@ -18,6 +23,14 @@ std::int64_t plant_now_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+void sleep_until_ns(std::int64_t t) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(t % 1'000'000'000);
+  while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0 && !stop_requested())
+    ;
+}
+
 bool stop_requested() { return g_stop != 0; }
 
 void install_stop_handlers() {
@@ -26,6 +39,33 @@ void install_stop_handlers() {
   ::sigemptyset(&sa.sa_mask);
   ::sigaction(SIGTERM, &sa, nullptr);
   ::sigaction(SIGINT, &sa, nullptr);
+}
+
+int run_process(const char* name, const std::vector<std::string>& args,
+                int (*body)(const HilConfig&)) {
+  if (args.size() != 1) {
+    std::cerr << "usage: pinblast " << name << " CONFIG\n";
+    return 2;
+  }
+  install_stop_handlers();
+  HilConfig cfg;
+  try {
+    cfg = load_hil_config(args[0]);
+    return body(cfg);
+  } catch (const HilConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    // The controller's own checks, once the tray is known (its sources in valid_sources).
+    std::cerr << "error: "
+              << (cfg.file.empty() ? args[0] + ": " + e.what()
+                                   : controller_config_error(cfg, e.what()))
+              << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
 }
 
 }  // namespace pinblast::hil

@@ -21,30 +21,40 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+std::string position(const std::string& file, const YAML::Mark& m) {
+  if (m.line < 0) return file;
+  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
 [[noreturn]] void fail(const std::string& file, const YAML::Mark& m, const std::string& key,
                        const std::string& why) {
-  if (m.line < 0) throw HilConfigError(file + ": " + key + ": " + why);
-  throw HilConfigError(file + ":" + std::to_string(m.line + 1) + ":" +
-                       std::to_string(m.column + 1) + ": " + key + ": " + why);
+  throw HilConfigError(position(file, m) + ": " + key + ": " + why);
 }
+
+using Positions = std::map<std::string, std::string>;
 
 // One mapping: every key read is recorded, and finish() refuses the keys never asked for.
 class Section {
  public:
-  Section(const std::string& file, const YAML::Node& node, std::string path)
-      : file_(file), node_(node), path_(std::move(path)) {
+  // Records where each key it reads is (a key left out: where this section is) in `positions`.
+  Section(const std::string& file, const YAML::Node& node, std::string path, Positions& positions,
+          const std::string& where)
+      : file_(file), node_(node), path_(std::move(path)), positions_(positions) {
     if (node_ && !node_.IsNull() && !node_.IsMap())
       fail(file_, node_.Mark(), path_.empty() ? "(file)" : path_, "must be a mapping");
+    where_ = node_ && node_.Mark().line >= 0 ? position(file_, node_.Mark()) : where;
+    positions_[path_] = where_;
   }
 
   Section section(const char* key) {
-    known_.emplace_back(key);
-    return Section(file_, get(key), at(key));
+    const YAML::Node n = get(key);
+    note(key, n);
+    return Section(file_, n, at(key), positions_, where_);
   }
 
   void number(const char* key, double& out, double lo, double hi, bool lo_open = false) {
-    known_.emplace_back(key);
     const YAML::Node n = get(key);
+    note(key, n);
     if (!n) return;
     double v = 0;
     bool ok = n.IsScalar();
@@ -79,8 +89,8 @@ class Section {
   }
 
   void flag(const char* key, bool& out) {
-    known_.emplace_back(key);
     const YAML::Node n = get(key);
+    note(key, n);
     if (!n) return;
     try {
       out = n.as<bool>();
@@ -90,16 +100,16 @@ class Section {
   }
 
   void word(const char* key, std::string& out) {
-    known_.emplace_back(key);
     const YAML::Node n = get(key);
+    note(key, n);
     if (!n) return;
     if (!n.IsScalar()) fail(file_, n.Mark(), at(key), "must be a text");
     out = n.as<std::string>();
   }
 
   void sources(const char* key, std::vector<int>& out) {
-    known_.emplace_back(key);
     const YAML::Node n = get(key);
+    note(key, n);
     if (!n) return;
     if (!n.IsSequence()) fail(file_, n.Mark(), at(key), "must be a list of source ids");
     out.clear();
@@ -125,9 +135,17 @@ class Section {
     }
   }
 
-  const YAML::Mark mark() const { return node_ ? node_.Mark() : YAML::Mark::null_mark(); }
+  // Refuses the value of a key read before, at its position.
+  [[noreturn]] void refuse(const char* key, const std::string& why) const {
+    throw HilConfigError(positions_.at(at(key)) + ": " + at(key) + ": " + why);
+  }
 
  private:
+  // A key known (finish() accepts it) and where it is.
+  void note(const char* key, const YAML::Node& n) {
+    known_.emplace_back(key);
+    positions_[at(key)] = n && n.Mark().line >= 0 ? position(file_, n.Mark()) : where_;
+  }
   YAML::Node get(const char* key) const {
     if (!node_ || !node_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     return node_[key];
@@ -149,6 +167,8 @@ class Section {
   const std::string& file_;
   YAML::Node node_;
   std::string path_;
+  Positions& positions_;
+  std::string where_;
   std::vector<std::string_view> known_;
 };
 
@@ -169,7 +189,7 @@ void read(Section s, controller::Charge& c) {
   s.finish();
 }
 
-void read(Section s, controller::ObjectiveConfig& o, const std::string& file) {
+void read(Section s, controller::ObjectiveConfig& o) {
   std::string mode = o.mode == controller::Mode::track_target ? "track_target" : "maximise_rate";
   s.word("mode", mode);
   if (mode == "track_target")
@@ -177,8 +197,7 @@ void read(Section s, controller::ObjectiveConfig& o, const std::string& file) {
   else if (mode == "maximise_rate")
     o.mode = controller::Mode::maximise_rate;
   else
-    fail(file, s.mark(), "controller.objective.mode",
-         "must be one of track_target, maximise_rate (got '" + mode + "')");
+    s.refuse("mode", "must be one of track_target, maximise_rate (got '" + mode + "')");
   s.number("target_rate_kg_per_s_per_m", o.target_rate_kg_per_s_per_m, 0, kInf, true);
   s.number("rate_scale_kg_per_s_per_m", o.rate_scale_kg_per_s_per_m, 0, kInf, true);
   s.number("gas_weight", o.gas_weight, 0, kInf);
@@ -227,7 +246,7 @@ void read(Section s, dds::DdsConfig& d) {
   s.finish();
 }
 
-void read(Section s, ControlConfig& c, const std::string& file) {
+void read(Section s, ControlConfig& c) {
   s.word("calibration", c.calibration);
   s.number("control_period_s", c.control_period_s, 0.001, 10);
   s.number("fire_lead_s", c.fire_lead_s, 0, 10);
@@ -236,7 +255,7 @@ void read(Section s, ControlConfig& c, const std::string& file) {
   s.number("initial_pressure_pa", c.loop.initial_pressure_pa, 0, kInf, true);
   read(s.section("envelope"), c.loop.envelope);
   read(s.section("charge"), c.loop.charge);
-  read(s.section("objective"), c.loop.objective, file);
+  read(s.section("objective"), c.loop.objective);
   read(s.section("optimiser"), c.loop.optimiser);
   read(s.section("estimator"), c.loop.estimator);
   s.finish();
@@ -280,6 +299,35 @@ std::string resolved(const std::string& file, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// The position of a key, else of its nearest enclosing section, else of the file.
+std::string where(const HilConfig& c, const std::string& key) {
+  for (std::string k = key;; k = k.substr(0, k.rfind('.'))) {
+    const auto at = c.positions.find(k);
+    if (at != c.positions.end()) return at->second;
+    if (k.find('.') == std::string::npos) break;
+  }
+  const auto root = c.positions.find("");
+  return root != c.positions.end() ? root->second : c.file;
+}
+
+}  // namespace
+
+std::string config_error(const HilConfig& c, const std::string& key, const std::string& why) {
+  return where(c, key) + ": " + key + ": " + why;
+}
+
+std::string controller_config_error(const HilConfig& c, const std::string& message) {
+  const std::size_t colon = message.find(": ");
+  if (colon == std::string::npos) return config_error(c, "controller", message);
+  const std::string fields = message.substr(0, colon);
+  const std::string first = "controller." + fields.substr(0, fields.find(", "));
+  // Not a key of the file (the tray's scene, say): the file alone.
+  if (!c.positions.count(first)) return c.file + ": " + message;
+  return c.positions.at(first) + ": controller." + message;
+}
+
 HilConfig parse_hil_config(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
@@ -289,38 +337,41 @@ HilConfig parse_hil_config(const std::string& text, const std::string& file) {
   }
   HilConfig c;
   c.file = file;
-  Section top(file, root, "");
+  Section top(file, root, "", c.positions, file);
   top.word("tray_scene", c.tray_scene);
   top.integer("tray", c.tray, 0, 4294967295.0);
   read(top.section("dds"), c.dds);
-  read(top.section("controller"), c.control, file);
+  read(top.section("controller"), c.control);
   read(top.section("valves"), c.valves);
   top.finish();
 
-  const YAML::Mark none = YAML::Mark::null_mark();
-  if (c.tray_scene.empty()) fail(file, none, "tray_scene", "required (the tray's scene file)");
+  const auto refuse = [&](const std::string& key, const std::string& why) {
+    throw HilConfigError(config_error(c, key, why));
+  };
+  if (c.tray_scene.empty()) refuse("tray_scene", "required (the tray's scene file)");
   if (c.control.calibration.empty())
-    fail(file, none, "controller.calibration", "required (a calibration file)");
+    refuse("controller.calibration", "required (a calibration file)");
   c.tray_scene = resolved(file, c.tray_scene);
   c.control.calibration = resolved(file, c.control.calibration);
   c.valves.plant.calibration = resolved(file, c.valves.plant.calibration);
-  for (const auto* p : {&c.tray_scene, &c.control.calibration, &c.valves.plant.calibration})
-    if (!p->empty() && !std::filesystem::exists(*p))
-      fail(file, none,
-           p == &c.tray_scene            ? "tray_scene"
-           : p == &c.control.calibration ? "controller.calibration"
-                                         : "valves.plant.calibration",
-           "no such file: " + *p);
+  for (const auto& [key, path] : {std::pair{"tray_scene", &c.tray_scene},
+                                  std::pair{"controller.calibration", &c.control.calibration},
+                                  std::pair{"valves.plant.calibration", &c.valves.plant.calibration}})
+    if (!path->empty() && !std::filesystem::exists(*path)) refuse(key, "no such file: " + *path);
   try {
     c.control.loop.validate();
   } catch (const std::invalid_argument& e) {
-    // validate() says "section.field: why"; the file names it below controller.
-    throw HilConfigError(file + ": controller." + e.what());
+    throw HilConfigError(controller_config_error(c, e.what()));
   }
-  for (const auto& p : dds::validate(c.dds)) fail(file, none, "dds." + p.key, p.message);
+  // The DDS configuration names its fields in nanoseconds, the file its keys in seconds.
+  for (const auto& p : dds::validate(c.dds)) {
+    std::string key = p.key;
+    if (key.size() > 3 && key.compare(key.size() - 3, 3, "_ns") == 0) key.replace(key.size() - 3, 3, "_s");
+    refuse("dds." + key, p.message);
+  }
   if (c.control.control_period_s <= c.control.fire_lead_s + c.control.loop.envelope.delay_max_s)
-    fail(file, none, "controller.control_period_s",
-         "must exceed fire_lead_s + envelope.delay_max_s (a plan's firings end within its cycle)");
+    refuse("controller.control_period_s",
+           "must exceed fire_lead_s + envelope.delay_max_s (a plan's firings end within its cycle)");
   return c;
 }
 

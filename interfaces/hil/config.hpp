@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,7 +68,18 @@ struct HilConfig {
   dds::DdsConfig dds;
   ControlConfig control;
   ValveConfig valves;
+  // Where each key was read, "FILE:LINE:COL" by its dotted path ("controller.envelope"), a key
+  // left out at its section's position.
+  std::map<std::string, std::string> positions;
 };
+
+// "FILE:LINE:COL: KEY: WHY": an error about a key of the file, at the key's position, else its
+// nearest enclosing section's, else the file's alone.
+std::string config_error(const HilConfig& c, const std::string& key, const std::string& why);
+// The same for a controller validation message "FIELD: WHY" (FIELD below controller., several
+// fields separated by ", ": the first one's position); "FILE: MESSAGE" when FIELD is no key of
+// the file.
+std::string controller_config_error(const HilConfig& c, const std::string& message);
 
 // Reads, resolves the paths against the file's folder, and validates (the controller's own
 // validate() and the DDS configuration's); throws HilConfigError.

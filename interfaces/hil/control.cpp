@@ -8,11 +8,8 @@
 //                PulsePlan and the ControllerStatus; every write asserts the liveliness
 //   5. sleep     until the next period (absolute time: no drift); no call here ever waits on a
 //                peer, so a lost or slow valve never blocks the loop
-#include <time.h>
-
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <optional>
 
 #include "controller/loop.hpp"
@@ -26,14 +23,6 @@
 namespace pinblast::hil {
 
 namespace {
-
-void sleep_until_ns(std::int64_t t) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t % 1'000'000'000);
-  while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) != 0 && !stop_requested())
-    ;
-}
 
 int run_control(const HilConfig& cfg) {
   const reduced::Calibration cal = reduced::load_calibration(cfg.control.calibration);
@@ -59,7 +48,8 @@ int run_control(const HilConfig& cfg) {
   const auto lead_ns = static_cast<std::int64_t>(std::llround(cfg.control.fire_lead_s * 1e9));
   const auto open_ns = static_cast<std::int64_t>(std::llround(cfg.control.open_duration_s * 1e9));
   // Sequence numbers and plan ids start from the plant clock in microseconds, so those of a
-  // restarted controller are above every one its predecessor issued.
+  // restarted controller are above every one its predecessor issued. Every source's sequence
+  // number grows by one per plan published: a valve reads a gap as setpoints lost on the way.
   const std::int64_t start_ns = plant_now_ns();
   std::uint64_t sequence = static_cast<std::uint64_t>(start_ns / 1000);
   std::uint64_t plan_id = sequence;
@@ -84,6 +74,7 @@ int run_control(const HilConfig& cfg) {
     const std::int64_t now = plant_now_ns();
     if (inside) {
       ++plan_id;
+      ++sequence;
       const auto delay_ns = static_cast<std::int64_t>(std::llround(p.delay_s * 1e9));
       dds::PulsePlan& plan = plan_sample[0];
       plan.tray = cfg.tray;
@@ -101,7 +92,7 @@ int run_control(const HilConfig& cfg) {
         sp.open_duration_ns = open_ns;
         sp.pressure_pa = p.pressure_pa;
         sp.plan_id = plan_id;
-        sp.sequence_number = ++sequence;
+        sp.sequence_number = sequence;
         sp.issued_at_ns = now;
         sp.valid_until_ns = now + period_ns;
         setpoints.write(sp);
@@ -139,23 +130,7 @@ int run_control(const HilConfig& cfg) {
 }  // namespace
 
 int control_command(const std::vector<std::string>& args) {
-  if (args.size() != 1) {
-    std::cerr << "usage: pinblast control CONFIG\n";
-    return 2;
-  }
-  install_stop_handlers();
-  try {
-    return run_control(load_hil_config(args[0]));
-  } catch (const HilConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << args[0] << ": " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  return run_process("control", args, run_control);
 }
 
 }  // namespace pinblast::hil

@@ -189,9 +189,7 @@ int hil_command(const std::vector<std::string>& args) {
       csv << line;
       csv.flush();
     }
-    const std::int64_t wake = now + 2'000'000;
-    timespec ts{static_cast<time_t>(wake / 1'000'000'000), static_cast<long>(wake % 1'000'000'000)};
-    ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    sleep_until_ns(now + 2'000'000);
   }
   stop(controller, SIGTERM);
   stop(valves, SIGTERM);

@@ -1,23 +1,29 @@
 // `pinblast valve-sim CONFIG`: the tray's source valves and the plant behind them, stepped every
 // tick_s of the plant clock:
-//   1. take      every waiting ValveSetpoint (non-blocking); some dropped when fault injection
-//                asks; each checked before it is kept (check_setpoint): a refused one is reported
-//                in the source's ValveState fault code and changes nothing else
-//   2. guard     the controller lost (its liveliness, or no accepted command for
+//   1. regulate  over the tick just past, the expected pressure follows the setpoint in force:
+//                dp/dt = (p_set - p) / tau, exact over the tick (a step reaches 1 - 1/e = 63 %
+//                after tau); the measured pressure is it, or (1 - sag_fraction) of it; measured
+//                more than kSagTolerance below expected is a pressure sag (a fault that stays)
+//   2. take      every waiting ValveSetpoint (non-blocking); some dropped when fault injection
+//                asks (each drop printed, the ground truth for tests); each checked before it is
+//                kept (check_setpoint): a refused one is reported in the source's ValveState
+//                fault code and changes nothing else. The controller numbers each source's
+//                setpoints consecutively, so sequence numbers skipped between the highest one
+//                seen and a new one were lost on the way: counted in missed_commands and
+//                reported as FAULT_MISSED_COMMAND (not counted across the valves going safe:
+//                a restarted controller starts higher)
+//   3. guard     the controller lost (its liveliness, or no accepted command for
 //                safe_timeout_s): every valve goes safe, its pending firing cancelled; only a
 //                command issued after that moment is accepted again
-//   3. valves    dead time, opening lag and seeded jitter from the fire time to open, closed
-//                after the open duration; stuck closed / stuck open valves and a sagging
-//                regulator are detected against the command and reported as faults
-//   4. regulate  the pressure follows the setpoint: dp/dt = (p_set - p) / tau
+//   4. valves    dead time, opening lag and seeded jitter from the fire time to open, closed
+//                after the open duration; detected against the command and reported once as
+//                faults that stay: stuck closed (commanded open, still closed at its open time),
+//                stuck open (still open at its close time)
 //   5. plant     when every source of a plan has fired, the plant's rate at the delay and the
-//                pressure actually delivered: gain_factor x its own reduced model, with seeded
+//                pressure measured at each opening: gain_factor x its own reduced model, with seeded
 //                noise, published as a TransportMeasurement
-#include <time.h>
-
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <random>
 #include <vector>
 
@@ -33,6 +39,9 @@ namespace pinblast::hil {
 
 namespace {
 
+// A measured pressure this far below the expected response is a sagging regulator.
+constexpr double kSagTolerance = 0.1;
+
 bool listed(const std::vector<int>& sources, int s) {
   for (const int x : sources)
     if (x == s) return true;
@@ -42,11 +51,14 @@ bool listed(const std::vector<int>& sources, int s) {
 struct Valve {
   int source = 0;
   bool stuck_closed = false, stuck_open = false, sag = false;
-  std::uint64_t last_sequence = 0;
+  std::uint64_t last_sequence = 0;  // executed
+  std::uint64_t highest_seen = 0;   // of every setpoint received, executed or refused
+  std::uint64_t missed = 0;         // sequence numbers skipped, never received
+  bool rebase = false;              // safe since: the next executed command starts a new count
   bool armed = false, open = false;
   std::int64_t open_at = 0, close_at = 0;
   std::uint64_t plan_id = 0;
-  double pressure_set = 0.0, pressure = 0.0;
+  double pressure_set = 0.0, pressure = 0.0, measured = 0.0;  // expected, measured
   pinblast_ValveStateKind state = pinblast_VALVE_IDLE;
   pinblast_ValveFault fault = pinblast_FAULT_NONE;
   std::int64_t last_report = 0;
@@ -120,7 +132,8 @@ int run_valve_sim(const HilConfig& cfg) {
     s.source = static_cast<std::uint32_t>(v.source);
     s.state = v.state;
     s.last_sequence_number = v.last_sequence;
-    s.measured_pressure_pa = v.pressure;
+    s.missed_commands = v.missed;
+    s.measured_pressure_pa = v.measured;
     s.fault_code = code;
     s.stamp_ns = now;
     states.write(s);
@@ -144,15 +157,40 @@ int run_valve_sim(const HilConfig& cfg) {
 
   while (!stop_requested()) {
     const std::int64_t now = plant_now_ns();
-    // 1. take
+    // 1. regulate
+    const double relax =
+        1.0 - std::exp(-static_cast<double>(now - prev) * 1e-9 / vc.regulator_time_constant_s);
+    for (Valve& v : valves) {
+      v.pressure += (v.pressure_set - v.pressure) * relax;
+      v.measured = v.sag ? v.pressure * (1.0 - vc.faults.sag_fraction) : v.pressure;
+      if (v.fault == pinblast_FAULT_NONE && v.measured < (1.0 - kSagTolerance) * v.pressure) {
+        v.fault = pinblast_FAULT_PRESSURE_SAG;
+        v.state = pinblast_VALVE_FAULT;
+        report(v, v.fault, now);
+      }
+    }
+    // 2. take
     for (std::size_t n; (n = setpoints.take(taken.span())) > 0;)
       for (std::size_t i = 0; i < n; ++i) {
         const dds::ValveSetpoint& sp = taken[i];
-        if (vc.faults.drop_fraction > 0.0 && uniform(drops) < vc.faults.drop_fraction) continue;
+        if (vc.faults.drop_fraction > 0.0 && uniform(drops) < vc.faults.drop_fraction) {
+          std::printf("dropped setpoint source %u sequence %llu (fault injection)\n", sp.source,
+                      static_cast<unsigned long long>(sp.sequence_number));
+          std::fflush(stdout);
+          continue;
+        }
         Valve* v = valve_of(sp.source);
         pinblast_ValveFault why = check_setpoint(sp, v, cfg, now);
         if (why == pinblast_FAULT_NONE && safe && sp.issued_at_ns <= safe_since)
           why = pinblast_FAULT_STALE;  // a command from before the valves went safe
+        bool gap = false;
+        if (v && sp.sequence_number > v->highest_seen) {
+          if (v->highest_seen != 0 && !v->rebase && sp.sequence_number > v->highest_seen + 1) {
+            v->missed += sp.sequence_number - v->highest_seen - 1;
+            gap = true;
+          }
+          v->highest_seen = sp.sequence_number;
+        }
         if (why != pinblast_FAULT_NONE) {
           if (v) {
             report(*v, why, now);
@@ -171,6 +209,7 @@ int run_valve_sim(const HilConfig& cfg) {
         }
         had_controller = true;
         last_command = now;
+        v->rebase = false;
         v->last_sequence = sp.sequence_number;
         v->armed = true;
         v->plan_id = sp.plan_id;
@@ -179,10 +218,10 @@ int run_valve_sim(const HilConfig& cfg) {
         v->open_at = sp.fire_time_ns + ns(vc.dead_time_s + vc.opening_lag_s + jitter);
         v->close_at = v->open_at + sp.open_duration_ns;
         if (v->state != pinblast_VALVE_FAULT) v->state = pinblast_VALVE_ARMED;
-        report(*v, v->fault, now);
+        report(*v, gap ? pinblast_FAULT_MISSED_COMMAND : v->fault, now);
       }
 
-    // 2. guard
+    // 3. guard
     const dds::LivelinessStatus live = setpoints.liveliness();
     const bool lost = (had_controller && live.alive_count == 0) ||
                       (had_controller && now - last_command > ns(vc.safe_timeout_s));
@@ -191,18 +230,15 @@ int run_valve_sim(const HilConfig& cfg) {
       safe_since = now;
       for (Valve& v : valves) {
         v.armed = false;
+        v.rebase = true;
         if (!v.stuck_open) v.open = false;
         v.state = pinblast_VALVE_SAFE;
         report(v, v.fault, now);
       }
     }
 
-    // 3. valves, 4. regulate
-    const double dt = static_cast<double>(now - prev) * 1e-9;
-    const double relax = 1.0 - std::exp(-dt / vc.regulator_time_constant_s);
+    // 4. valves
     for (Valve& v : valves) {
-      v.pressure += (v.pressure_set - v.pressure) * relax;
-      const double delivered = v.sag ? v.pressure * (1.0 - vc.faults.sag_fraction) : v.pressure;
       bool changed = false;
       if (v.armed && now >= v.open_at) {
         v.armed = false;
@@ -212,20 +248,16 @@ int run_valve_sim(const HilConfig& cfg) {
         } else {
           v.open = true;
           v.state = v.fault != pinblast_FAULT_NONE ? pinblast_VALVE_FAULT : pinblast_VALVE_FIRING;
-          if (delivered < 0.9 * v.pressure_set) {
-            v.fault = pinblast_FAULT_PRESSURE_SAG;
-            v.state = pinblast_VALVE_FAULT;
-          }
           if (v.plan_id != firings.plan_id)
             firings = Firings{v.plan_id, 0, v.open_at, v.open_at, 0.0};
           firings.count += 1;
           firings.first = std::min(firings.first, v.open_at);
           firings.last = std::max(firings.last, v.open_at);
-          firings.pressure_sum += delivered;
+          firings.pressure_sum += v.measured;
         }
         changed = true;
       }
-      if (v.open && now >= v.close_at) {
+      if (v.open && now >= v.close_at && v.fault != pinblast_FAULT_STUCK_OPEN) {
         if (v.stuck_open) {
           v.fault = pinblast_FAULT_STUCK_OPEN;  // commanded closed, position still open
           v.state = pinblast_VALVE_FAULT;
@@ -259,9 +291,7 @@ int run_valve_sim(const HilConfig& cfg) {
       firings.count = -1000;  // this plan is measured
     }
     prev = now;
-    const std::int64_t wake = now + ns(vc.tick_s);
-    timespec ts{static_cast<time_t>(wake / 1'000'000'000), static_cast<long>(wake % 1'000'000'000)};
-    ::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    sleep_until_ns(now + ns(vc.tick_s));
   }
   return 0;
 }
@@ -269,20 +299,7 @@ int run_valve_sim(const HilConfig& cfg) {
 }  // namespace
 
 int valve_sim_command(const std::vector<std::string>& args) {
-  if (args.size() != 1) {
-    std::cerr << "usage: pinblast valve-sim CONFIG\n";
-    return 2;
-  }
-  install_stop_handlers();
-  try {
-    return run_valve_sim(load_hil_config(args[0]));
-  } catch (const HilConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  return run_process("valve-sim", args, run_valve_sim);
 }
 
 }  // namespace pinblast::hil
