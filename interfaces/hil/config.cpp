@@ -354,9 +354,10 @@ HilConfig parse_hil_config(const std::string& text, const std::string& file) {
   c.tray_scene = resolved(file, c.tray_scene);
   c.control.calibration = resolved(file, c.control.calibration);
   c.valves.plant.calibration = resolved(file, c.valves.plant.calibration);
-  for (const auto& [key, path] : {std::pair{"tray_scene", &c.tray_scene},
-                                  std::pair{"controller.calibration", &c.control.calibration},
-                                  std::pair{"valves.plant.calibration", &c.valves.plant.calibration}})
+  using Path = std::pair<const char*, const std::string*>;
+  for (const auto& [key, path] : {Path{"tray_scene", &c.tray_scene},
+                                  Path{"controller.calibration", &c.control.calibration},
+                                  Path{"valves.plant.calibration", &c.valves.plant.calibration}})
     if (!path->empty() && !std::filesystem::exists(*path)) refuse(key, "no such file: " + *path);
   try {
     c.control.loop.validate();
@@ -366,12 +367,14 @@ HilConfig parse_hil_config(const std::string& text, const std::string& file) {
   // The DDS configuration names its fields in nanoseconds, the file its keys in seconds.
   for (const auto& p : dds::validate(c.dds)) {
     std::string key = p.key;
-    if (key.size() > 3 && key.compare(key.size() - 3, 3, "_ns") == 0) key.replace(key.size() - 3, 3, "_s");
+    if (key.size() > 3 && key.compare(key.size() - 3, 3, "_ns") == 0)
+      key.replace(key.size() - 3, 3, "_s");
     refuse("dds." + key, p.message);
   }
   if (c.control.control_period_s <= c.control.fire_lead_s + c.control.loop.envelope.delay_max_s)
     refuse("controller.control_period_s",
-           "must exceed fire_lead_s + envelope.delay_max_s (a plan's firings end within its cycle)");
+           "must exceed fire_lead_s + envelope.delay_max_s (a plan's firings end within its "
+           "cycle)");
   return c;
 }
 

@@ -20,8 +20,8 @@
 //                faults that stay: stuck closed (commanded open, still closed at its open time),
 //                stuck open (still open at its close time)
 //   5. plant     when every source of a plan has fired, the plant's rate at the delay and the
-//                pressure measured at each opening: gain_factor x its own reduced model, with seeded
-//                noise, published as a TransportMeasurement
+//                pressure measured at each opening: gain_factor x its own reduced model, with
+//                seeded noise, published as a TransportMeasurement
 #include <cmath>
 #include <cstdio>
 #include <random>

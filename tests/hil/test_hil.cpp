@@ -150,7 +150,8 @@ std::string position_of(const std::string& dir, const std::string& what, std::si
   const std::size_t at = text.find(what);
   EXPECT_NE(at, std::string::npos) << what;
   if (at == std::string::npos) return "(not in the file)";
-  const std::size_t line_start = text.rfind('\n', at) == std::string::npos ? 0 : text.rfind('\n', at) + 1;
+  const std::size_t newline = text.rfind('\n', at);
+  const std::size_t line_start = newline == std::string::npos ? 0 : newline + 1;
   const long line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
   return "hil.yaml:" + std::to_string(line) + ":" + std::to_string(at + skip - line_start + 1);
 }
@@ -168,7 +169,8 @@ TEST(Hil, bad_configuration_values_are_refused_naming_the_key_at_its_position) {
   const std::vector<Case> cases = {
       {"inverted", "pressure_min_pa: 2.0e5", "pressure_min_pa: 9.0e5",
        "controller.envelope.pressure_max_pa", "pressure_max_pa: 8.0e5", 17},
-      {"algorithm", "  objective:\n", "  optimiser:\n    global_algorithm: GN_DIRCET_L\n  objective:\n",
+      {"algorithm", "  objective:\n",
+       "  optimiser:\n    global_algorithm: GN_DIRCET_L\n  objective:\n",
        "controller.optimiser.global_algorithm", "GN_DIRCET_L", 0},
       {"no_calibration", "  " + cal + "\n", "", "controller.calibration", "control_period_s", 0},
       {"no_calibration_file", "continuum.yaml", "continum.yaml", "controller.calibration",
@@ -357,7 +359,8 @@ TEST_F(ValveSim, valves_refuse_bad_commands_and_report_injected_faults) {
   broken.pressure_pa = std::nan("");
   broken.open_duration_ns = -1;
   expect_fault(broken, pinblast_FAULT_OUT_OF_ENVELOPE, "a NaN pressure, a negative duration");
-  expect_fault(command(1, 100), pinblast_FAULT_STUCK_CLOSED, "source 1 stuck closed, commanded open");
+  expect_fault(command(1, 100), pinblast_FAULT_STUCK_CLOSED,
+               "source 1 stuck closed, commanded open");
 }
 
 // Source 1 stays open past its close time; source 0, commanded alike, closes and reports nothing.
@@ -365,7 +368,7 @@ TEST_F(ValveSim, valve_stuck_open_is_reported_as_fault) {
   start("stuck_open", {{"stuck_open: []", "stuck_open: [1]"}});
   write(command(0, 10));
   const std::optional<State> stuck =
-      expect_fault(command(1, 10), pinblast_FAULT_STUCK_OPEN, "source 1 stuck open, commanded shut");
+      expect_fault(command(1, 10), pinblast_FAULT_STUCK_OPEN, "source 1 stuck open, shut");
   ASSERT_TRUE(stuck);
   EXPECT_EQ(stuck->state, pinblast_VALVE_FAULT);
   EXPECT_EQ(stuck->last_sequence_number, 10u);
@@ -513,8 +516,9 @@ TEST_F(ValveSim, regulator_reaches_sixty_three_percent_of_a_step_after_its_time_
 TEST_F(ValveSim, valve_opens_after_dead_time_and_lag_with_the_configured_jitter) {
   // Open 0.2 s and no periodic states: the state reporting an opening stays the newest until the
   // next round's command (keep-last 1), however late this process takes it.
-  start("jitter", {{"jitter_s: 0.0002", "jitter_s: 0.01\n  tick_s: 0.0005\n  max_open_duration_s: 0.5"},
-                   kNoPeriodicStates});
+  start("jitter",
+        {{"jitter_s: 0.0002", "jitter_s: 0.01\n  tick_s: 0.0005\n  max_open_duration_s: 0.5"},
+         kNoPeriodicStates});
   constexpr double sigma = 0.01, tick = 0.0005;
   const double delay = cfg_.valves.dead_time_s + cfg_.valves.opening_lag_s;
   std::vector<double> late;
