@@ -468,40 +468,42 @@ TEST_F(ValveSim, dropped_setpoints_are_counted_by_the_valve) {
   EXPECT_EQ(last->missed_commands, between);  // and nothing else was lost
 }
 
-// The regulator is a first-order lag: after a step from 0 taken at t = 0 (the state reporting
-// the command), the measured pressure is P (1 - exp(-t / tau)), 63 % of the step at t = tau
-// (tau 0.1 s, a state every 10 ms, each stamped with the tick it was sampled in).
+// The regulator is a first-order lag: after a step from 0 at t0 (the tick the command was taken
+// in) the measured pressure is P (1 - exp(-(t - t0) / tau)), 63 % of the step at t0 + tau
+// (tau 0.1 s, a state every 10 ms, each stamped with the tick it was sampled in). ValveState is
+// keep-last 1, so t0 is not read off the state reporting the command (a later one may replace it
+// before this process takes it) but implied by the first state taken; every later one must agree.
 TEST_F(ValveSim, regulator_reaches_sixty_three_percent_of_a_step_after_its_time_constant) {
   start("regulator", {{"regulator_time_constant_s: 0.02", "regulator_time_constant_s: 0.1\n  "
                                                            "state_period_s: 0.01"}});
   constexpr double tau = 0.1;
   const Setpoint step = command(0, 10);
-  write(step);
-  std::int64_t t0 = -1;
-  double worst = 0.0, share_near_tau = -1.0, t_near_tau = 1.0;
-  int samples = 0;
+  const std::int64_t written = write(step);
+  std::vector<std::pair<std::int64_t, double>> states;  // stamp, share of the step
   wait_for(
       [&](const State& s) {
         if (s.source != 0 || s.last_sequence_number != 10) return false;
-        if (t0 < 0) {
-          EXPECT_EQ(s.measured_pressure_pa, 0.0) << "the state reporting the command was missed";
-          t0 = s.stamp_ns;
-        }
-        const double t = static_cast<double>(s.stamp_ns - t0) * 1e-9;
-        const double share = s.measured_pressure_pa / step.pressure_pa;
-        worst = std::max(worst, std::abs(share - (1.0 - std::exp(-t / tau))));
-        if (std::abs(t - tau) < std::abs(t_near_tau - tau)) {
-          t_near_tau = t;
-          share_near_tau = share;
-        }
-        ++samples;
-        return t > 3 * tau;
+        states.emplace_back(s.stamp_ns, s.measured_pressure_pa / step.pressure_pa);
+        return static_cast<double>(s.stamp_ns - states[0].first) * 1e-9 > 3 * tau;
       },
       2.0);
-  std::printf("%d states over 3 tau: largest deviation from 1 - exp(-t/tau) %.2g of the step; "
-              "at t = %.1f ms (tau %.0f ms) %.4f of the step\n",
-              samples, worst, 1e3 * t_near_tau, 1e3 * tau, share_near_tau);
-  EXPECT_GE(samples, 10);
+  ASSERT_GE(states.size(), 10u);
+  const double t0 =
+      static_cast<double>(states[0].first) * 1e-9 + tau * std::log1p(-states[0].second);
+  double worst = 0.0, share_near_tau = -1.0, t_near_tau = 1.0;
+  for (const auto& [stamp, share] : states) {
+    const double t = static_cast<double>(stamp) * 1e-9 - t0;
+    worst = std::max(worst, std::abs(share - (1.0 - std::exp(-t / tau))));
+    if (std::abs(t - tau) < std::abs(t_near_tau - tau)) {
+      t_near_tau = t;
+      share_near_tau = share;
+    }
+  }
+  std::printf("%zu states over 3 tau, the step %.2f ms after the write: largest deviation from "
+              "1 - exp(-t/tau) %.2g of the step; at t = %.1f ms (tau %.0f ms) %.4f of the step\n",
+              states.size(), 1e3 * (t0 - static_cast<double>(written) * 1e-9), worst,
+              1e3 * t_near_tau, 1e3 * tau, share_near_tau);
+  EXPECT_GE(t0, static_cast<double>(written) * 1e-9 - 1e-6);  // taken after it was written
   EXPECT_LE(std::abs(t_near_tau - tau), 0.01);
   // 63 % at tau, give or take the steepest slope between the nearest state and tau times their
   // distance.
