@@ -75,7 +75,7 @@ def draw(method, rows, png):
     end = "2.5e-3 s" if method == "gas" else "0.04 s"
     a.set_title(f"{method}: Courant number x grid (end {end}); sN: failed at step N", fontsize=9)
     source = [r for r in rows if r["slice"] == "source"]
-    pressures = [f"{p:g}" for p in sm.PRESSURES_PA]
+    pressures = [f"{p:g}" for p in sm.METHODS[method]["pressures"]]
     if layer:
         plane(b, source, pressures, [f"{phi:g}" for phi in sm.POROSITIES],
               lambda r: r["pressure_pa"], lambda r: r["porosity"],

@@ -12,7 +12,8 @@ slices per method:
            (0, 10]) x the grid (40 x 25, 80 x 50, 160 x 100, 320 x 200: the tray's aspect);
   source:  the charge pressure (0.2 to 5 MPa) x the layer's porosity (0.26 to 0.48) at Courant
            0.4 on 80 x 50 (the gas model: the pressure of blast2d's pocket alone), with reference
-           runs on 160 x 100 at the corners and the paper's point for the transported mass.
+           runs on 160 x 100 at the paper's point and two opposite corners for the transported
+           mass.
 The scenes: gas scenes/blast2d.yaml to 2.5e-3 s (the blast has crossed the open top and sides);
 continuum and particles scenes/paper-fig2.yaml to 0.04 s (0.01 s after the second firing at
 0.03 s: before it the transported mass is the first blast's push alone).
@@ -55,8 +56,9 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 GRIDS = [(40, 25), (80, 50), (160, 100), (320, 200)]
 COURANTS = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0]
-PRESSURES_PA = [2e5, 5e5, 1e6, 2e6, 3.5e6, 5e6]
-POROSITIES = [0.26, 0.30, 0.34, 0.38, 0.43, 0.48]
+PRESSURES_PA = [2e5, 5e5, 1e6, 2e6, 5e6]
+GAS_PRESSURES_PA = [2e5, 5e5, 1e6, 2e6, 2.5e6, 3e6, 3.5e6, 5e6]  # cheap: finer near its limit
+POROSITIES = [0.26, 0.30, 0.36, 0.42, 0.48]
 SOURCE_GRID = (80, 50)
 SOURCE_REF_GRID = (160, 100)
 SOURCE_COURANT = 0.4
@@ -71,16 +73,16 @@ TRANSPORT_LIMIT = 0.20
 METHODS = {
     "gas": dict(scene="scenes/blast2d.yaml",
                 sets=["time.end_s=2.5e-3", "time.output_every_s=5e-4"],
-                pressure_key="initial.regions[0].gas.p_pa", porosity_key=None, every_point=True,
-                base_s=0.2),
+                pressure_key="initial.regions[0].gas.p_pa", pressures=GAS_PRESSURES_PA,
+                porosity_key=None, every_point=True, base_s=0.2),
     "continuum": dict(scene="scenes/paper-fig2.yaml",
                       sets=["model=continuum", "time.end_s=0.04", "time.output_every_s=0.01"],
-                      pressure_key="sources.pressure_pa", porosity_key="layer.porosity",
-                      every_point=False, base_s=5.0),
+                      pressure_key="sources.pressure_pa", pressures=PRESSURES_PA,
+                      porosity_key="layer.porosity", every_point=False, base_s=5.0),
     "particles": dict(scene="scenes/paper-fig2.yaml",
                       sets=["model=particles", "time.end_s=0.04", "time.output_every_s=0.01"],
-                      pressure_key="sources.pressure_pa", porosity_key="layer.porosity",
-                      every_point=False, base_s=6.0),
+                      pressure_key="sources.pressure_pa", pressures=PRESSURES_PA,
+                      porosity_key="layer.porosity", every_point=False, base_s=6.0),
 }
 
 FIELDS = ["method", "slice", "nx", "ny", "courant", "pressure_pa", "porosity", "outcome",
@@ -279,13 +281,13 @@ def courant_plan(done, method, gi):
 def source_points(method):
     m = METHODS[method]
     porosities = POROSITIES if m["porosity_key"] else [None]
+    pressures = m["pressures"]
     pts = [("source", *SOURCE_GRID, SOURCE_COURANT, p, phi)
-           for p in PRESSURES_PA for phi in porosities]
-    corners = {(PRESSURES_PA[0], porosities[0]), (PRESSURES_PA[0], porosities[-1]),
-               (PRESSURES_PA[-1], porosities[0]), (PRESSURES_PA[-1], porosities[-1]),
-               (5e5, 0.30 if m["porosity_key"] else None)}
-    refs = [("source_ref", *SOURCE_REF_GRID, SOURCE_COURANT, p, phi) for p, phi in sorted(
-        corners, key=lambda c: (c[0], c[1] or 0))]
+           for p in pressures for phi in porosities]
+    # The paper's point and two opposite corners (a 160 x 100 run costs eight 80 x 50 ones).
+    refs = [("source_ref", *SOURCE_REF_GRID, SOURCE_COURANT, p, phi) for p, phi in [
+        (pressures[0], porosities[-1]), (5e5, 0.30 if m["porosity_key"] else None),
+        (pressures[-1], porosities[0])]]
     return pts, refs
 
 
