@@ -8,7 +8,9 @@ usage: /usr/bin/python3 tools/plot_stability_map.py [RESULTS_CSV] [DOCS_DIR] [ME
 
 Writes DOCS_DIR/stability-<method>.png. A cell's colour is its class (stable, inaccurate, failed
 cleanly with exit 3, crashed/hung/non-finite); a failed run carries the step it failed at, an
-inaccurate one what was off; a white cell was not run (the driver's skipping rules).
+inaccurate one what was off (t: transport, m: mass balance), a stable one of the pressure slice
+without a 160 x 100 run to judge its transport "no ref"; a white cell was not run (the driver's
+skipping rules).
 """
 import os
 import sys
@@ -36,7 +38,7 @@ def label(r):
         return "m" if "mass balance" in r["why"] else "t"
     if r["class"] in ("crashed", "hung", "nonfinite"):
         return r["class"][:5]
-    return ""
+    return "" if r.get("judged", True) else "no ref"
 
 
 def plane(ax, rows, xs, ys, xkey, ykey, xfmt, yfmt):
@@ -87,8 +89,8 @@ def draw(method, rows, png):
               lambda p: f"{float(p) / 1e6:g}", str)
         b.set_xlabel("initial.regions[0].gas.p_pa (MPa): the pocket")
     gx, gy = sm.SOURCE_GRID
-    b.set_title(f"pressure x porosity: {gx}x{gy}, Courant {sm.SOURCE_COURANT:g} (t: transport, "
-                "m: mass balance off)", fontsize=9)
+    b.set_title(f"{'pressure x porosity' if layer else 'pocket pressure'}: {gx}x{gy}, Courant "
+                f"{sm.SOURCE_COURANT:g}; t, m: transport, mass balance off", fontsize=9)
     fig.legend(handles=[Patch(facecolor=c, edgecolor="#999999", label=n)
                         for c, n in zip(COLOURS, CLASSES)], loc="lower center", ncol=5,
                fontsize=8, frameon=False)
@@ -101,7 +103,7 @@ def draw(method, rows, png):
 def main():
     results = sys.argv[1] if len(sys.argv) > 1 else "out/stability/results.csv"
     docs = sys.argv[2] if len(sys.argv) > 2 else "docs"
-    rows = sm.classify(sm.read_results(results))
+    rows = [r for r in sm.classify(sm.read_results(results)) if sm.in_plan(r)]
     methods = sys.argv[3:] or [m for m in sm.METHODS if any(r["method"] == m for r in rows)]
     for m in methods:
         draw(m, rows, os.path.join(docs, f"stability-{m}.png"))

@@ -22,8 +22,8 @@ Costly corners are skipped (every skip is a rule of the data, not a guess):
   40 x 25, 80 x 50 (and every gas grid): every Courant value;
   160 x 100: ascending from 0.2 until two values have failed (0.1 costs as much as 0.2, 0.3 and
              0.4 together; it is run where it failed on 80 x 50);
-  320 x 200: ascending from the largest stable value of 160 x 100 until two values have failed
-             (its stable run nearest 0.4 is the reference of the transported mass).
+  320 x 200: 0.4 (the reference of the transported mass) and ascending from the largest stable
+             value of 160 x 100 until two values have failed.
 
 Every finished run is appended to DIR/results.csv at once; a rerun skips the points found there,
 so the map can be stopped and resumed at any time. Each run's folder is scanned for nan or inf in
@@ -275,7 +275,8 @@ def courant_plan(done, method, gi):
         return ascending_until_two_failed(done, method, grid, start)
     coarser = [k for k in COURANTS
                if outcome_at(done, method, "courant", *GRIDS[2], k) == "stable"]
-    return ascending_until_two_failed(done, method, grid, max(coarser)) if coarser else []
+    values = ascending_until_two_failed(done, method, grid, max(coarser)) if coarser else []
+    return sorted(set(values) | {REF_COURANT})
 
 
 def source_points(method):
@@ -336,7 +337,8 @@ def references(rows):
 
 def classify(rows):
     """Each row with `class` (stable, inaccurate, failed_cleanly, crashed, hung, nonfinite) and
-    `why` (what made it inaccurate, or the failure)."""
+    `why` (what made it inaccurate, or the failure); a stable row also with `judged` (whether a
+    reference run judged its transported mass)."""
     refs = references(rows)
     out = []
     for r in rows:
@@ -350,6 +352,7 @@ def classify(rows):
             slice_ = "source" if r["slice"] in ("source", "source_ref") else "courant"
             ref = refs.get((r["method"], slice_, r["pressure_pa"] if slice_ == "source" else "",
                             r["porosity"] if slice_ == "source" else ""))
+            r["judged"] = ref is not None
             if ref is not None and ref is not r and num(r, "transported") is not None:
                 t, t0 = num(r, "transported"), num(ref, "transported")
                 if t0 and abs(t - t0) > TRANSPORT_LIMIT * abs(t0):
@@ -366,11 +369,21 @@ def classify(rows):
     return out
 
 
+def in_plan(r):
+    """Whether a row is a point of the present plan's axes (an earlier plan's rows are kept)."""
+    m = METHODS.get(r["method"])
+    if m is None or r["slice"] == "courant":
+        return m is not None
+    porosities = [f"{x:g}" for x in POROSITIES] if m["porosity_key"] else [""]
+    return r["pressure_pa"] in [f"{x:g}" for x in m["pressures"]] and r["porosity"] in porosities
+
+
 def report(rows):
     """The limits table and the facts of the failures, as markdown."""
-    rows = classify(rows)
-    lines = ["| method | grid | Courant values run | largest stable | smallest failed | "
-             "first failure there (field, step, t) |", "|---|---|---|---|---|---|"]
+    rows = [r for r in classify(rows) if in_plan(r)]
+    lines = ["| method | grid | Courant values run | largest stable | inaccurate at | "
+             "smallest failed | first failure there (field, step, t) |",
+             "|---|---|---|---|---|---|---|"]
     for method in METHODS:
         for nx, ny in GRIDS:
             rs = sorted((r for r in rows if r["method"] == method and r["slice"] == "courant" and
@@ -391,18 +404,23 @@ def report(rows):
                     (first_bad["class"] + ": " + first_bad["why"] if first_bad else ""))
             extra = "" if largest is None or lim is None or largest == lim else \
                 f" (stable again at {largest:g})"
+            inaccurate = ", ".join(r["courant"] for r in rs if r["class"] == "inaccurate")
             lines.append(f"| {method} | {nx}x{ny} | {', '.join(r['courant'] for r in rs)} | "
-                         f"{'none' if lim is None else f'{lim:g}'}{extra} | "
+                         f"{'none' if lim is None else f'{lim:g}'}{extra} | {inaccurate or '-'} | "
                          f"{first_bad['courant'] if first_bad else '-'} | {fact} |")
     lines += ["", "| method | grid, Courant | pressure_pa | porosity | class | transported | "
               "mass balance % | why |", "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
+    order = list(METHODS)
+    for r in sorted(rows, key=lambda r: (order.index(r["method"]), r["slice"],
+                                         num(r, "pressure_pa") or 0, num(r, "porosity") or 0)):
         if r["slice"] in ("source", "source_ref"):
             lines.append(f"| {r['method']} | {r['nx']}x{r['ny']}, {r['courant']} | "
                          f"{r['pressure_pa']} | {r['porosity'] or '-'} | {r['class']} | "
                          f"{r['transported']} | {r['mass_balance_percent']} | {r['why']} |")
     loud = [r for r in rows if r["class"] in ("crashed", "hung", "nonfinite")]
-    lines += ["", f"crashed, hung or non-finite runs: {len(loud)}"]
+    wall = sum(num(r, "wall_s") or 0.0 for r in rows)
+    lines += ["", f"{len(rows)} runs, {wall / 60:.1f} min of wall time in all; crashed, hung or "
+              f"non-finite runs: {len(loud)}"]
     lines += [f"  {r['method']} {r['slice']} {r['nx']}x{r['ny']} Ku {r['courant']} "
               f"p {r['pressure_pa']} phi {r['porosity']}: {r['class']}: {r['why']}" for r in loud]
     return "\n".join(lines)
