@@ -25,24 +25,24 @@ namespace {
 // A method on the map's coarsest grid, with its limits as docs/stability.md records them
 // (tools/stability_map.py, the Courant x grid slice at 40 x 25).
 struct Method {
-  const char* scene;         // under scenes/
-  const char* sets;          // the map's --set keys of this method
-  double largest_stable;     // the largest Courant number that finished, below the first failure
-  double well_past;          // about twice that: fails within a few steps
+  const char* scene;      // under scenes/
+  const char* sets;       // the map's --set keys of this method
+  double largest_stable;  // the largest Courant number that finished, below the first failure
+  double well_past;       // about twice that: fails within a few steps
 };
 
 constexpr int kNx = 40, kNy = 25;
 const Method kGas{"blast2d.yaml", "--set time.end_s=2.5e-3 --set time.output_every_s=5e-4", 0.8,
                   1.5};
-const Method kContinuum{"paper-fig2.yaml",
-                        "--set model=continuum --set time.end_s=0.04 --set time.output_every_s=0.01",
-                        0.5, 1.0};
-const Method kParticles{"paper-fig2.yaml",
-                        "--set model=particles --set time.end_s=0.04 --set time.output_every_s=0.01",
-                        0.5, 1.0};
+const Method kContinuum{
+    "paper-fig2.yaml", "--set model=continuum --set time.end_s=0.04 --set time.output_every_s=0.01",
+    0.5, 1.0};
+const Method kParticles{
+    "paper-fig2.yaml", "--set model=particles --set time.end_s=0.04 --set time.output_every_s=0.01",
+    0.5, 1.0};
 
-// A run that takes longer than this has hung (they take about a second; the sanitizer build
-// about ten times as long).
+// A run that takes longer than this has hung (they take under a second; the sanitizer build
+// up to about 3 s).
 constexpr int kDeadline_s = 300;
 
 struct Result {
@@ -88,8 +88,8 @@ std::vector<std::string> nonfinite_tokens(const fs::path& dir) {
            at = text.find(token, at + 1)) {
         const bool starts = at == 0 || !word_char(text[at - 1]);
         const std::size_t end = at + 3;
-        const bool ends = end == text.size() || !word_char(text[end]) ||
-                          text.compare(end, 5, "inity") == 0;
+        const bool ends =
+            end == text.size() || !word_char(text[end]) || text.compare(end, 5, "inity") == 0;
         if (starts && ends) found.push_back(fs::relative(e.path(), dir).string() + ": " + token);
       }
     }
