@@ -161,9 +161,13 @@ def summary_numbers(path):
 
 
 def gas_energy_out(series_path):
-    with open(series_path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    return float(rows[0]["energy_gas_j"]) - float(rows[-1]["energy_gas_j"])
+    """E(0) - E(end) of series.csv, or None where the file does not hold it."""
+    try:
+        with open(series_path, newline="") as f:
+            rows = list(csv.DictReader(f))
+        return float(rows[0]["energy_gas_j"]) - float(rows[-1]["energy_gas_j"])
+    except (OSError, KeyError, IndexError, TypeError, ValueError):
+        return None
 
 
 def estimated_s(method, nx, ny, courant):
@@ -234,8 +238,9 @@ def run_point(args, method, slice_, nx, ny, courant, pressure, porosity):
             row["mass_balance_percent"] = f"{100.0 * balance:.6g}"
             if "layer.transported_mass_kg_per_m" in s:
                 row["transported"] = f"{s['layer.transported_mass_kg_per_m']:.6g}"
-        elif method == "gas" and os.path.exists(os.path.join(folder, "series.csv")):
-            row["transported"] = f"{gas_energy_out(os.path.join(folder, 'series.csv')):.6g}"
+        elif method == "gas":
+            e = gas_energy_out(os.path.join(folder, "series.csv"))
+            row["transported"] = "" if e is None else f"{e:.6g}"
         if not args.keep and row["outcome"] in ("stable", "failed_cleanly"):
             shutil.rmtree(folder)
     return row
@@ -356,7 +361,8 @@ def classify(rows):
             if ref is not None and ref is not r and num(r, "transported") is not None:
                 t, t0 = num(r, "transported"), num(ref, "transported")
                 if t0 and abs(t - t0) > TRANSPORT_LIMIT * abs(t0):
-                    reasons.append(f"transported {t:.4g} vs {t0:.4g} ({100 * (t - t0) / abs(t0):+.0f} %"
+                    off = 100 * (t - t0) / abs(t0)
+                    reasons.append(f"transported {t:.4g} vs {t0:.4g} ({off:+.0f} %"
                                    f" of {ref['nx']}x{ref['ny']} Ku {ref['courant']})")
             if reasons:
                 cls, why = "inaccurate", "; ".join(reasons)
@@ -451,8 +457,9 @@ def main():
         print(report(read_results(results)))
         return 0
     if args.plot:
-        return subprocess.call(["/usr/bin/python3", os.path.join(ROOT, "tools/plot_stability_map.py"),
-                                results, os.path.join(ROOT, "docs")] + methods)
+        plot = os.path.join(ROOT, "tools/plot_stability_map.py")
+        return subprocess.call(["/usr/bin/python3", plot, results, os.path.join(ROOT, "docs")] +
+                               methods)
     if not os.access(args.pinblast, os.X_OK):
         ap.error(f"no pinblast at {args.pinblast} (build it, or give --pinblast)")
     os.makedirs(args.out, exist_ok=True)
@@ -474,7 +481,8 @@ def main():
             row["outcome"].upper()
         loud += bool(flag)
         print(f"{pt[0]:9s} {pt[1]:10s} {pt[2]}x{pt[3]} Ku {pt[4]:<4g} p {pt[5] or '-'} "
-              f"phi {pt[6] or '-'}: {row['outcome']} ({row['wall_s']} s) {row['message'][:90]}{flag}",
+              f"phi {pt[6] or '-'}: {row['outcome']} ({row['wall_s']} s) "
+              f"{row['message'][:90]}{flag}",
               flush=True)
     if loud:
         print(f"stability_map: {loud} runs crashed, hung or wrote nan/inf", file=sys.stderr)
