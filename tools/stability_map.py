@@ -3,15 +3,16 @@
 model stop giving an answer, and how they stop.
 
 usage: python3 tools/stability_map.py [--pinblast PATH] [--out DIR] [--methods gas,continuum,...]
-                                      [--only courant|source] [--timeout-factor F] [--keep]
-                                      [--dry-run] [--report] [--plot]
+                                      [--only courant|source] [--timeout-factor F] [--nice N]
+                                      [--keep] [--dry-run] [--report] [--plot]
 
-Runs `pinblast run` (default build/interfaces/pinblast) one run at a time under `nice`, over two
-slices per method:
+Runs `pinblast run` (default build/interfaces/pinblast) one run at a time under `nice -n 10`
+(--nice), one thread each, over two slices per method:
   courant: the Courant number (0.1 to 1.0 by 0.1, then 1.2, 1.5, 2, 3, 5, 10: time.courant allows
            (0, 10]) x the grid (40 x 25, 80 x 50, 160 x 100, 320 x 200: the tray's aspect);
-  source:  the charge pressure (0.2 to 5 MPa) x the layer's porosity (0.26 to 0.48) at Courant
-           0.4 on 80 x 50 (the gas model: the pressure of blast2d's pocket alone), with reference
+  source:  the charge pressure (0.2 to 5 MPa; the energy stays the scene's 40 J) x the layer's
+           porosity (0.26 to 0.48) at Courant 0.4 on 80 x 50 (the gas model: the pressure of
+           blast2d's pocket alone, initial.regions[0].gas.p_pa), with reference
            runs on 160 x 100 at the paper's point and two opposite corners for the transported
            mass.
 The scenes: gas scenes/blast2d.yaml to 2.5e-3 s (the blast has crossed the open top and sides);
