@@ -559,6 +559,56 @@ TEST(Controller, loop_allocates_nothing_after_the_first_cycle) {
   EXPECT_EQ(made, 0);
 }
 
+// Where the loop reaches its target and what it does where it cannot (docs/controller.md, "Where
+// the loop fails"): targets across and beyond each plant's range in the envelope. Reachable ones
+// well inside the plant's range (up to a third of its largest rate) settle within 5 % in 10
+// cycles; beyond its largest rate the loop ends above half of it. The rest is measured.
+TEST(Controller, map_of_targets_reached_and_beyond_each_plant_s_range) {
+  const reduced::Model cont = model_of("continuum");
+  const reduced::Model part = model_of("particles");
+  struct PlantCase {
+    const char* name;
+    const reduced::Model* model;
+    double gain;
+  };
+  const PlantCase plants[] = {{"particles", &part, 1.0},
+                              {"continuum x 0.5", &cont, 0.5},
+                              {"continuum x 2", &cont, 2.0}};
+  ControllerConfig c;
+  c.initial_pressure_pa = 3.0e5;
+  std::printf("%-16s %8s %10s %10s %8s %10s\n", "plant", "target", "plant min", "plant max",
+              "settled", "final");
+  for (const PlantCase& pc : plants) {
+    // The plant's range over the envelope (a 41 x 41 grid).
+    ModelObjective plant(inputs(*pc.model, c));
+    double lo = 1e300, hi = -1e300;
+    for (int i = 0; i <= 40; ++i)
+      for (int j = 0; j <= 40; ++j) {
+        const Envelope& e = c.envelope;
+        const double r =
+            pc.gain * plant
+                          .evaluate(e.delay_min_s + i * (e.delay_max_s - e.delay_min_s) / 40,
+                                    e.pressure_min_pa + j * (e.pressure_max_pa - e.pressure_min_pa) / 40)
+                          .model_rate_kg_per_s_per_m;
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+      }
+    for (double target : {30.0, 100.0, 300.0, 1000.0, 3000.0, 10000.0}) {
+      const Trajectory t = closed_loop(cont, *pc.model, pc.gain, target, 20, 0.05, false, c);
+      const double final_rate = target * (1.0 + t.final_error);
+      std::printf("%-16s %8.0f %10.1f %10.1f %8d %10.1f\n", pc.name, target, lo, hi,
+                  t.settled_at, final_rate);
+      if (target <= hi / 3.0) {  // well inside the plant's range
+        EXPECT_GE(t.settled_at, 1) << pc.name << " " << target;
+        EXPECT_LE(t.settled_at, 10) << pc.name << " " << target;
+      }
+      if (target > hi) {
+        EXPECT_GT(final_rate, 0.5 * hi) << pc.name << " " << target;
+      }
+    }
+  }
+}
+
 // A measurement that carries the pulses as fired (a regulator still settling delivers another
 // pressure than the plan's) is compared with the model there, not at the plan.
 TEST(Controller, loop_corrects_the_model_at_the_pulses_as_fired) {
