@@ -12,6 +12,7 @@
 #include "interfaces/scene/scene_yaml.hpp"
 
 #include <unistd.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -226,18 +227,84 @@ struct TreeBuilder {
   }
 };
 
+// The documents of a YAML text, counted by yaml-cpp's own parser. Its LoadAll never returns on a
+// ',' outside brackets (yaml-cpp 0.7, issue 1040 there: the parser hands out the same empty
+// document again and again without reading on, each one a node more in memory); a document that
+// begins where the one before it began is that stall, and ends the count.
+struct Documents {
+  std::size_t count = 0;
+  YAML::Mark second;                  // the second's root node, when count > 1
+  std::optional<YAML::Mark> stalled;  // where the parser stopped reading on
+};
+
+// Where each document begins, and where its root node is (LoadAll's node marks).
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts, roots;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(mark);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    node(mark);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void node(const YAML::Mark& mark) {
+    if (roots.size() < starts.size()) roots.push_back(mark);
+  }
+};
+
+// Throws YAML::Exception on a syntax error, as LoadAll would.
+Documents count_documents(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts h;
+  Documents docs;
+  while (parser.HandleNextDocument(h)) {
+    const auto& s = h.starts;
+    if (s.size() > 1 && s[s.size() - 1].pos == s[s.size() - 2].pos) {
+      docs.stalled = s.back();
+      break;
+    }
+  }
+  docs.count = h.starts.size();
+  if (docs.count > 1) docs.second = h.roots.size() > 1 ? h.roots[1] : h.starts[1];
+  return docs;
+}
+
 Tree parse_tree(const std::string& text, std::string_view file) {
-  std::vector<YAML::Node> docs;
+  Documents docs;
+  YAML::Node first;
   try {
-    docs = YAML::LoadAll(text);
+    docs = count_documents(text);
+    if (docs.count > 0 && !docs.stalled) first = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     fail(position(file, e.mark), "(syntax)", e.msg);
   }
-  if (docs.size() > 1)
-    fail(position(file, docs[1].Mark()), "(document)",
-         "only one YAML document is allowed (got " + std::to_string(docs.size()) + ")");
+  if (docs.stalled) {
+    const std::size_t at = static_cast<std::size_t>(docs.stalled->pos);
+    fail(position(file, *docs.stalled), "(syntax)",
+         at < text.size() && text[at] == ','
+             ? std::string("a ',' outside [ ] or { } (a list in a line needs brackets)")
+             : std::string("not YAML from here on"));
+  }
+  if (docs.count > 1)
+    fail(position(file, docs.second), "(document)",
+         "only one YAML document is allowed (got " + std::to_string(docs.count) + ")");
   Tree root;
-  if (!docs.empty()) root = TreeBuilder{file, true}.build(docs[0], "", 0);
+  if (docs.count > 0) root = TreeBuilder{file, true}.build(first, "", 0);
   // An empty file is a scene of defaults.
   if (root.kind == Tree::Kind::null) root = Tree::empty(Tree::Kind::map, {file, 1, 1});
   return root;
@@ -1280,8 +1347,9 @@ namespace {
 // No document, or one that is null: empty, or only comments.
 bool holds_no_document(const std::string& text) {
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    return docs.empty() || (docs.size() == 1 && docs[0].IsNull());
+    const Documents docs = count_documents(text);
+    if (docs.stalled) return false;  // parse_scene reports it with its position
+    return docs.count == 0 || (docs.count == 1 && YAML::Load(text).IsNull());
   } catch (const YAML::Exception&) {
     return false;  // parse_scene reports it with its position
   }
@@ -1460,10 +1528,14 @@ void describe(V& v, CampaignDesign& d) {
     return std::string("a grid runs every combination; samples go with latin_hypercube");
   });
   for (std::size_t k = 0; k < d.vary.size(); ++k)
-    for (const auto& [key, value] : d.set)
+    for (const auto& fixed : d.set) {
+      // A named reference, not a structured binding: clang 14 (the fuzz and TSan builds) cannot
+      // capture a binding in a lambda.
+      const DesignText& key = fixed.first;
       v.require(at_key(at_item("vary", k), "key"), !(key == d.vary[k].key), [&] {
         return "is also fixed under set (line " + std::to_string(key.line) + "); give it once";
       });
+    }
   double points = lhs ? static_cast<double>(d.samples) : 1.0;
   if (!lhs)
     for (const VaryAxis& a : d.vary)

@@ -849,6 +849,14 @@ TEST(SceneYaml, wrong_node_kind_is_rejected) {
             "x.yaml:3:1: (document): only one YAML document is allowed (got 2)");
 }
 
+// yaml-cpp 0.7's LoadAll never returns on these (found by fuzzing: tests/fuzz/regressions/).
+TEST(SceneYaml, stray_comma_is_a_syntax_error_not_a_hang) {
+  EXPECT_EQ(error_of("\n,f"),
+            "x.yaml:2:1: (syntax): a ',' outside [ ] or { } (a list in a line needs brackets)");
+  EXPECT_EQ(error_of(","),
+            "x.yaml:1:1: (syntax): a ',' outside [ ] or { } (a list in a line needs brackets)");
+}
+
 TEST(SceneYaml, self_referencing_alias_is_rejected) {
   const std::string error = error_of("initial: {regions: &r [*r]}\n");
   EXPECT_EQ(error.rfind("x.yaml:", 0), 0u) << error;
