@@ -55,6 +55,9 @@ class Reader {
     if (!n.IsMap()) fail(n, path, "must be a mapping");
     std::set<std::string> seen;
     for (const auto& kv : n) {
+      if (!kv.first.IsScalar())
+        fail(kv.first, path.empty() ? "(document)" : path,
+             "keys must be plain names (got a complex key)");
       const std::string k = kv.first.as<std::string>();
       if (!seen.insert(k).second) fail(kv.first, join(path, k), "given twice");
       bool ok = false;

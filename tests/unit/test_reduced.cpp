@@ -237,6 +237,13 @@ TEST_F(ReducedFiles, calibration_files_with_unknown_keys_or_another_version_are_
   EXPECT_NE(error_of(range).find("coefficients.asymmetry: must be a finite number in [0, 20]"),
             std::string::npos)
       << error_of(range);
+  // Found by fuzzing (tests/fuzz/regressions/calibration/): once an uncaught yaml-cpp exception.
+  EXPECT_EQ(error_of("? [a]\n: 1\n"),
+            "c.yaml:1:3: (document): keys must be plain names (got a complex key)");
+  std::string complex_key = good;
+  complex_key.replace(complex_key.find("slump:"), 6, "[slump]:");
+  EXPECT_NE(error_of(complex_key).find("coefficients: keys must be plain names"), std::string::npos)
+      << error_of(complex_key);
   std::printf("%s\n", error_of(typo).c_str());
 }
 
