@@ -19,6 +19,11 @@ option(PINBLAST_NATIVE "Compile for the vector instructions of the build machine
 option(PINBLAST_WERROR "Treat warnings as errors" OFF)
 option(PINBLAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PINBLAST_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Two builds of a few test programs only (docs/testing.md), each in its own build folder with clang:
+# the libFuzzer targets over the input loaders (tests/fuzz), and ThreadSanitizer over the tests
+# that run threads (tests/tsan). Everything else is configured but left out of the build.
+option(PINBLAST_FUZZ "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
+option(PINBLAST_TSAN "Build the thread tests with ThreadSanitizer (clang; tests/tsan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
 if(PINBLAST_NATIVE)
@@ -42,6 +47,29 @@ if(PINBLAST_SANITIZE)
                       -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(PINBLAST_FUZZ OR PINBLAST_TSAN)
+  if(PINBLAST_FUZZ AND PINBLAST_TSAN)
+    message(FATAL_ERROR "PINBLAST_FUZZ and PINBLAST_TSAN are separate builds: give one")
+  endif()
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PINBLAST_FUZZ and PINBLAST_TSAN need clang "
+                        "(-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  # Only the test programs of the build and what they link are built.
+  set(PINBLAST_PART EXCLUDE_FROM_ALL)
+  # The sanitizers' checks keep the `omp simd` loops from vectorising, which clang reports.
+  add_compile_options(-Wno-pass-failed)
+endif()
+if(PINBLAST_FUZZ)
+  # Coverage for the fuzzer's guidance in every library; the fuzzer's main only in its targets.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PINBLAST_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 include(GNUInstallDirs)
 
@@ -61,13 +89,15 @@ endif()
 
 # Pipeline: scene -> sim (full solvers) -> reduced -> controller; interfaces is the edge
 # (YAML, files, CLI, DDS) and may include the others, never the other way round.
-add_subdirectory(sim)
-add_subdirectory(reduced)
-add_subdirectory(controller)
-add_subdirectory(interfaces)
+add_subdirectory(sim ${PINBLAST_PART})
+add_subdirectory(reduced ${PINBLAST_PART})
+add_subdirectory(controller ${PINBLAST_PART})
+add_subdirectory(interfaces ${PINBLAST_PART})
 # cmake --install: the libraries, their headers, find_package(pinblast), the C ABI's pkg-config
 # file, the pinblast command and the shipped calibrations (docs/embedding.md).
-include(cmake/install.cmake)
+if(NOT PINBLAST_PART)
+  include(cmake/install.cmake)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)
