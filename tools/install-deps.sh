@@ -12,6 +12,9 @@ packages=(
   libsqlite3-dev sqlite3
   libopenmpi-dev openmpi-bin
   python3 python3-matplotlib python3-numpy python3-vtk9
+  # The fuzz and ThreadSanitizer builds (docs/testing.md): clang, its sanitizer and libFuzzer
+  # runtimes, and its OpenMP runtime with the Archer tool.
+  clang-14 libclang-rt-14-dev libomp-14-dev
 )
 
 missing=()

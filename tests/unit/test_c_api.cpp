@@ -22,8 +22,8 @@
 #include "tests/count_allocations.hpp"  // operator new, counted
 
 // malloc itself, counted too (what C code and the C++ runtime call beneath operator new). The
-// address sanitizer owns malloc: under it only operator new is counted.
-#if !defined(__SANITIZE_ADDRESS__)
+// address and thread sanitizers own malloc: under them only operator new is counted.
+#if !defined(PINBLAST_SANITIZER_OWNS_MALLOC)
 #define PINBLAST_COUNTS_MALLOC 1
 extern "C" void* __libc_malloc(std::size_t n);
 inline std::atomic<long> g_mallocs{0};

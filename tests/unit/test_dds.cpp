@@ -273,13 +273,15 @@ TEST(DdsTopics, setpoint_instances_by_source_keep_their_own_newest_samples) {
   for (int k = 1; k <= many; ++k) ASSERT_TRUE(writer.write(setpoint(1, k)));
   ASSERT_TRUE(writer.write(setpoint(2, 100)));
   ASSERT_TRUE(writer.write(setpoint(2, 101)));
+  // A named reference: clang 14 (the TSan build) cannot capture a structured binding.
+  const auto& peeked = reader;
   ASSERT_TRUE(eventually(
       [&] {
         dds_sample_info_t probe[64];
         void* none[64] = {};
         // peek without taking: the number of samples waiting
-        const int n = dds_read(reader.handle(), none, probe, 64, 64);
-        if (n > 0) dds_return_loan(reader.handle(), none, n);
+        const int n = dds_read(peeked.handle(), none, probe, 64, 64);
+        if (n > 0) dds_return_loan(peeked.handle(), none, n);
         return n >= setpoint_history_depth + 2;
       },
       milliseconds(2000)));
