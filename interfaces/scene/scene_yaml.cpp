@@ -660,16 +660,23 @@ void describe(V& v, Scene& s) {
     return "sources sit at the bottom of the layer: layer.height_m must be > 0 (got " +
            number_text(s.layer.height_m) + ")";
   });
+  // A charge expands into the pores only from above the ambient pressure: below it the charge
+  // has no volume (charge_volume), and the run could not fire it.
+  const bool above_ambient = s.sources.pressure_pa > s.initial.gas.p_pa;
+  const auto below_ambient = [&](std::string_view charge) {
+    return std::string(charge) + " must be above the ambient pressure: sources.pressure_pa = " +
+           number_text(s.sources.pressure_pa) + " <= initial.gas.p_pa = " +
+           number_text(s.initial.gas.p_pa);
+  };
   // A fixed chamber gives the charge's energy; a fixed read time gives the end time.
   if (s.sources.chamber_volume_m3) {
-    v.require("sources.chamber_volume_m3", s.sources.pressure_pa > s.initial.gas.p_pa, [&] {
-      return "a chamber's charge must be above the ambient pressure: sources.pressure_pa = " +
-             number_text(s.sources.pressure_pa) + " <= initial.gas.p_pa = " +
-             number_text(s.initial.gas.p_pa);
-    });
+    v.require("sources.chamber_volume_m3", above_ambient,
+              [&] { return below_ambient("a chamber's charge"); });
     s.sources.energy_j = chamber_energy_j(*s.sources.chamber_volume_m3, s.sources.pressure_pa,
                                           s.initial.gas.p_pa, s.gas.gamma);
   }
+  v.require("sources.pressure_pa", s.sources.x_m.empty() || above_ambient,
+            [&] { return below_ambient("a charge"); });
   if (s.time.end_after_last_firing_s > 0) {
     v.require("time.end_after_last_firing_s", !s.sources.x_m.empty(), [&] {
       return std::string("a read time after the last firing needs sources (set it 0, or add "

@@ -694,6 +694,20 @@ TEST(SceneYaml, chamber_volume_sets_the_energy_from_the_pressure) {
             "pressure: sources.pressure_pa = 90000 <= initial.gas.p_pa = 100000");
 }
 
+// Below the ambient a charge has no volume: once accepted here and refused by the run (exit 1),
+// found by the random scenes (tests/slow/test_random_scenes.cpp).
+TEST(SceneYaml, charge_at_or_below_the_ambient_pressure_is_refused) {
+  const std::string base = "model: continuum\nlayer: {height_m: 0.17}\nsources: {x_m: [0.5], ";
+  EXPECT_EQ(error_of(base + "pressure_pa: 1e5}\n"),
+            "x.yaml:3:36: sources.pressure_pa: a charge must be above the ambient pressure: "
+            "sources.pressure_pa = 100000 <= initial.gas.p_pa = 100000");
+  EXPECT_EQ(error_of(base + "pressure_pa: 3e5}\ninitial: {gas: {p_pa: 4e5, T_k: 293}}\n"),
+            "x.yaml:3:36: sources.pressure_pa: a charge must be above the ambient pressure: "
+            "sources.pressure_pa = 300000 <= initial.gas.p_pa = 400000");
+  EXPECT_EQ(error_of("model: continuum\nlayer: {height_m: 0.17}\nsources: {pressure_pa: 9e4}\n"),
+            kParsed);  // no sources: nothing is fired
+}
+
 // Nothing would move: the run would stop at once with the state it started from as its answer.
 TEST(SceneYaml, stop_when_settled_needs_something_that_moves) {
   const std::string still =
