@@ -541,6 +541,7 @@ void describe(V& v, LayerSpec& l) {
   v.field("frictional_exponent_n", l.frictional_exponent_n, kFrictionalExponent);
   v.field("frictional_exponent_p", l.frictional_exponent_p, kFrictionalExponent);
   v.field("wall_friction_angle_deg", l.wall_friction_angle_deg, kFrictionAngle);
+  v.field("floor_friction_angle_deg", l.floor_friction_angle_deg, kFrictionAngle);
 }
 
 template <class V>

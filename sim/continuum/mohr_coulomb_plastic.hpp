@@ -26,11 +26,13 @@ namespace pinblast {
 // y faces (at cell j: face j+1/2), Pa.
 struct PlasticStress {
   Field dev_x, shear_x, dev_y, shear_y;
+  Field overburden;  // per cell: weight per area of the touching grains above its bottom face, Pa
   explicit PlasticStress(const Grid& g)
       : dev_x(g.make_field()),
         shear_x(g.make_field()),
         dev_y(g.make_field()),
-        shear_y(g.make_field()) {}
+        shear_y(g.make_field()),
+        overburden(g.make_field()) {}
 };
 
 // What a stress evaluation with friction reads and writes. The increment is formed from the pair
@@ -43,7 +45,20 @@ struct FrictionStep {
   const Field* qy = nullptr;
   double scale = 0.0;
   bool commit = false;  // store the returned stress (a step), or only read it (output)
+  double weight = 0.0;  // rho_s g, N/m3: the cap's overburden (0: Hooke's mean stress alone)
 };
+
+// The loosest cell counted in a column's overburden: one a twentieth full, so that the partly
+// filled cells of a free surface (a heap's flank) count and the gaps of a cloud end the sum.
+inline constexpr double kOverburdenPacking = 0.05;
+
+// The cap's pressure from the overburden sigma_v of a face, the mean stress of Rankine's active
+// state sigma_v (1 + K_a) / 2 = sigma_v / (1 + sin(phi)): the least mean stress a cohesionless
+// mass under sigma_v carries at yield, so the cap it gives, sin(phi) sigma_v / (1 + sin(phi)),
+// never exceeds what that mass can hold (a vertical cut, sigma_h = 0, still fails).
+inline double active_mean_stress(double overburden, double sin_phi) {
+  return overburden / (1.0 + sin_phi);
+}
 
 // Radial return of the trial deviator (ex, ey) to the cap sin(phi) p.
 inline void radial_return(double& ex, double& ey, double cap) {

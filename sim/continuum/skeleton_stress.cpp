@@ -98,6 +98,25 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
     q_scale = fr->scale;
     commit = fr->commit;
   }
+  // The overburden of every cell: the weight per area of the touching grains above its bottom
+  // face, summed down each column from the top and restarted at every gap.
+  const double* over = nullptr;
+  double half_cell = 0.0;
+  if constexpr (Deviatoric && Frictional) {
+    if (fr->weight > 0.0) {
+      double* ob = fr->stress->overburden.data();
+      const double wdy = fr->weight * g.dy;
+      for (int i = 0; i < g.nx + 2; ++i) ob[i + (g.ny + 1) * sy] = 0.0;
+      for (int j = g.ny; j >= 0; --j) {
+#pragma omp simd
+        for (int k = j * sy; k < (j + 1) * sy; ++k) {
+          ob[k] = a2[k] >= kOverburdenPacking ? ob[k + sy] + wdy * a2[k] : 0.0;
+        }
+      }
+      over = ob;
+      half_cell = 0.5 * wdy;
+    }
+  }
   // Stress at the face between k and n, branch-free so that a row of faces runs on vectors.
   auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy) {
     const double a2f = 0.5 * (a2[k] + a2[n]);
@@ -116,7 +135,17 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
         double* ss = xface ? psx : psy;
         ex = sd[k] + q_scale * ex;
         ey = ss[k] + q_scale * ey;
-        radial_return(ex, ey, -friction * mean);
+        // The cap's pressure: at least the overburden of the face where both its cells hold
+        // touching grains (y faces: the upper cell's; x faces: the smaller of the two cells' at
+        // mid-height).
+        double pcap = -mean;
+        if (over) {
+          const double ob = xface ? std::min(over[k] - half_cell * a2[k],
+                                             over[n] - half_cell * a2[n])
+                                  : (over[k] > 0.0 ? over[n] : 0.0);
+          pcap = std::max(pcap, active_mean_stress(ob, friction));
+        }
+        radial_return(ex, ey, friction * pcap);
         ex = none ? 0.0 : ex;
         ey = none ? 0.0 : ey;
         if (commit) {

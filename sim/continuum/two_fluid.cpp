@@ -73,6 +73,10 @@ TwoFluidParm two_fluid_parm(const Scene& scene, std::optional<double> solid_sign
   p.effective_stress = ph.effective_stress;
   p.friction = ph.friction;
   p.frictional = make_frictional_pressure(scene.layer, kDensestPacking);
+  if (ph.friction != Friction::none) {
+    p.overburden_weight = scene.layer.grain_density_kg_m3 * ph.gravity_m_s2;
+    p.floor_friction = std::tan(scene.layer.floor_friction_angle_deg * 3.14159265358979323846 / 180.0);
+  }
   p.wall_friction = wall_friction_per_stress(scene);
   p.heat_exchange = ph.heat_exchange;
   p.heat = heat_parm(scene.gas, p.mat);
@@ -117,7 +121,8 @@ void TwoFluidSolver::skeleton_stress(const unsigned char* grains, double scale, 
                      grains, threads);
     return;
   }
-  FrictionStep fs{parm_.frictional, plastic_ ? &*plastic_ : nullptr, &ss.u, &ss.v, scale, commit};
+  FrictionStep fs{parm_.frictional, plastic_ ? &*plastic_ : nullptr, &ss.u, &ss.v, scale, commit,
+                  parm_.overburden_weight};
   effective_stress(grid_, parm_.mat, ss, state_.gas.p, prob_.p_ref, parm_.effective_stress, w,
                    grains, threads, &fs);
 }
@@ -180,13 +185,23 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
     surface_impact(g, mat, ss, dt, w, grains, nt);
   }
   // The walls' friction acts on the continuum's skeleton (its mean stress w.s2), not on a mover's.
-  const VelocityParams vp{dt,
+  VelocityParams vp{dt,
                           parm_.gravity,
                           parm_.added_mass,
                           parm_.gas.mu_pa_s,
                           mat.d,
                           mat.rho_grain,
                           continuum_stress ? parm_.wall_friction : 0.0};
+  if (continuum_stress && plastic_ && parm_.floor_friction > 0.0 &&
+      bounds_.solid_bottom_sign < 0.0) {
+    // The floor's normal stress is the overburden of the touching grains on it: their weight,
+    // the load of a layer resting or sliding on the floor (docs/model-continuum.md: why not the
+    // wall face's elastic stress).
+    floor_normal_.resize(g.nx + 2);
+    for (int i = 0; i < g.nx + 2; ++i) floor_normal_[i] = plastic_->overburden(i, 1);
+    vp.floor_friction = parm_.floor_friction / g.dy;
+    vp.floor_normal = floor_normal_.data();
+  }
   gas_face_pressures(g, gs, ss, mat.packed, bounds_.inflow_superficial.has_value(), w, nt);
   velocity_stage(g, vp, parm_.drag, gs, ss, w, nt);
   fill_gas_velocity(g, bounds_, ss.alpha, inflow_now(), w.u1, w.v1);

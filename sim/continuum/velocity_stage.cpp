@@ -55,6 +55,8 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
           }
           return;
         }
+        const bool floor_row = j == 1 && vp.floor_normal;
+        const double* fn = vp.floor_normal;
         // The cube roots of the dilute drag law first, only where it is read, so that the cell loop
         // below has no calls and runs on vectors.
         if constexpr (Law != DragLaw::ergun) {
@@ -101,6 +103,12 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
             d1y += M * iy / det;
             d2x += (r1 + M) * ix / det;
             d2y += (r1 + M) * iy / det;
+            // The floor's, along it.
+            double fx, fy;
+            wall_friction_impulse(floor_row ? dt * vp.floor_friction * fn[k - row] : 0.0,
+                                  (r1 + M) / det, u2[k] + d2x, 0.0, fx, fy);
+            d1x += M * fx / det;
+            d2x += (r1 + M) * fx / det;
           }
           // The gas velocity's response to a unit pressure gradient acting on both phases.
           const double d1 = dt * ((r2 + M) * a1 + M * a2) / det;
@@ -129,7 +137,7 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
 void velocity_stage(const Grid& g, const VelocityParams& vp, DragLaw law, const GasState& gs,
                     const SolidState& ss, TwoFluidWork& w, int threads) {
   auto run = [&]<DragLaw Law>() {
-    if (vp.wall_friction > 0.0) {
+    if (vp.wall_friction > 0.0 || vp.floor_normal) {
       velocity_stage_impl<Law, true>(g, vp, gs, ss, w, threads);
     } else {
       velocity_stage_impl<Law, false>(g, vp, gs, ss, w, threads);

@@ -20,6 +20,10 @@ struct VelocityParams {
   // 1/m: the side walls' Coulomb friction per unit of mean compressive stress (wall_friction.hpp);
   // 0: none. Reads the cells' mean stress w.s2.
   double wall_friction;
+  // 1/m: the floor's Coulomb friction tan(phi_b) / dy on the bottom row's cells, and per column
+  // i the normal stress the floor carries there (Pa); 0 / null: none.
+  double floor_friction = 0.0;
+  const double* floor_normal = nullptr;
 };
 
 // Eulerian stage of both phases in one cell loop. With r the explicit impulses over dt (pressure,

@@ -182,6 +182,9 @@ struct LayerSpec {
   double frictional_exponent_n = 2.0;     // Johnson & Jackson (1987)
   double frictional_exponent_p = 5.0;     // Johnson & Jackson (1987)
   double wall_friction_angle_deg = 22.0;  // sand on smooth steel (EN 1991-4 Table E.1: 0.38-0.45)
+  // The tray floor's Coulomb friction on the grains touching it (physics.friction not none):
+  // sand on smooth steel, as the walls (EN 1991-4 Table E.1).
+  double floor_friction_angle_deg = 22.0;
 
   bool operator==(const LayerSpec&) const = default;
 };

@@ -23,13 +23,7 @@ Scene heap_scene(double end_s) {
   s.grid = {80, 40};
   s.time.end_s = end_s;
   s.time.output_every_s = 0.01;
-  s.layer.height_m = 0.0;
-  s.sources.x_m.clear();
-  Region column;
-  column.box_m = {0.07, 0.0, 0.13, 0.03};
-  column.solid = SolidStateSpec{1.0 - s.layer.porosity};
-  s.initial.regions.push_back(column);
-  s.physics.friction = Friction::mohr_coulomb;  // not yet the default
+  place_sand_alone(s, {0.07, 0.0, 0.13, 0.03});
   return s;
 }
 
@@ -96,11 +90,11 @@ double flank_angle_deg(const HeapRun& r, double& left, double& right) {
 
 // ---------------------------------------------------------------------------------------------
 
-// Disabled until the friction of loose grains is finished (docs/model-continuum.md "Friction": what
-// fails). Measured (1 s, 345539 steps): flank angle 1.95 deg (left 3.17, right 0.72) against 30,
-// heap 0.0137 m high from a 0.03 m column, fastest solid cell over the last 0.1 s 0.347 m/s: the
-// column runs out as a loose sheet (alpha 0.1-0.4) below the frictional packing, where the cap
-// sin(phi) p is ~0.
+// Disabled until the continuum's heap comes to rest (docs/model-continuum.md "Friction": what
+// fails). Measured (1 s, 345355 steps) with the floor's friction and the cap's overburden: flank
+// angle 19.00 deg against 30, heap 0.0212 m high from a 0.03 m column, fastest solid cell over the
+// last 0.1 s 0.437 m/s (loose cells on the floor falling with nothing to stop them); before them,
+// 1.95 deg and 0.0137 m on a free-slip floor.
 TEST(ContinuumFriction, DISABLED_released_column_comes_to_rest_with_flanks_at_the_friction_angle) {
   Scene scene = heap_scene(1.0);
   // The internal friction alone: the walls' would steepen the heap (next test).
@@ -122,11 +116,10 @@ TEST(ContinuumFriction, DISABLED_released_column_comes_to_rest_with_flanks_at_th
 }
 
 // The walls' shear grows as 1 / thickness: at 2 m the heap is the one without wall friction.
-// Disabled while the continuum's friction is unfinished (off by default, docs/model-continuum.md
-// "What fails"): the column does not come to rest, so its rms half-width at 0.5 s is read in the
-// middle of a flow. Measured: -2.55 % at 2 m (-36.9 % at 0.02 m) with the wall-face packing rule
-// of the charge-and-spike fix, +0.89 % with a step-limited continuation before it: the measure
-// itself moves by more than the 1 % asked for.
+// Disabled while the continuum's heap does not come to rest (docs/model-continuum.md "Friction":
+// what fails): its rms half-width at 0.5 s is read in the middle of a flow. Measured with the
+// floor's friction: -1.42 % at 2 m (-22.4 % at 0.02 m); before it -2.55 %, and +0.89 % with a
+// step-limited wall-face packing: the measure itself moves by more than the 1 % asked for.
 TEST(ContinuumFriction, DISABLED_wall_friction_vanishes_as_the_tray_grows_thick) {
   auto spread = [](double thickness, bool walls) {
     Scene scene = heap_scene(0.5);

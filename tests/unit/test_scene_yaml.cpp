@@ -65,7 +65,7 @@ static_assert(member_count<SolidStateSpec>() == 1);
 static_assert(member_count<Numerics>() == 6);
 static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
-static_assert(member_count<LayerSpec>() == 22);
+static_assert(member_count<LayerSpec>() == 23);
 static_assert(member_count<ParticlesSpec>() == 2);
 static_assert(member_count<SourcesSpec>() == 9);
 static_assert(member_count<PhysicsSpec>() == 8);
@@ -112,6 +112,7 @@ layer:
   frictional_exponent_n: 3.0
   frictional_exponent_p: 4.0
   wall_friction_angle_deg: 20.0
+  floor_friction_angle_deg: 25.0
 particles: {representation: pic, per_cell: 16}
 sources:
   {x_m: [0.425, 0.575], pressure_pa: 6.0e5, energy_j: 50.0, delay_s: 0.02, first_fire_s: 0.01,
@@ -208,7 +209,8 @@ Scene full_scene() {
              .frictional_pressure_pa = 2.0,
              .frictional_exponent_n = 3.0,
              .frictional_exponent_p = 4.0,
-             .wall_friction_angle_deg = 20.0};
+             .wall_friction_angle_deg = 20.0,
+             .floor_friction_angle_deg = 25.0};
   s.particles = {.representation = ParticleRepresentation::pic, .per_cell = 16};
   s.sources = {.x_m = {0.425, 0.575},
                .pressure_pa = 6.0e5,

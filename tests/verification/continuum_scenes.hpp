@@ -3,6 +3,7 @@
 // full copies of the cell fields at chosen output times.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -64,6 +65,19 @@ inline Scene closed_tray_scene() {
   s.boundaries.left.kind = s.boundaries.right.kind = BoundaryKind::wall;
   s.boundaries.top.kind = s.boundaries.bottom.kind = BoundaryKind::wall;
   return s;
+}
+
+// Sand at its poured packing in the box (x0, y0, x1, y1) m of a scene without a layer or sources,
+// with the skeleton's friction on: the released column of the heap test, the sliding slab of the
+// floor's friction.
+inline void place_sand_alone(Scene& s, std::array<double, 4> box_m) {
+  s.layer.height_m = 0.0;
+  s.sources.x_m.clear();
+  Region sand;
+  sand.box_m = box_m;
+  sand.solid = SolidStateSpec{1.0 - s.layer.porosity};
+  s.initial.regions.push_back(sand);
+  s.physics.friction = Friction::mohr_coulomb;  // not yet the default
 }
 
 // A column for stationary blowing: 0.1 x 0.5 m, 8 x 50 cells (the tray's cell size), side walls,
