@@ -52,7 +52,9 @@ TwoFluidState initial_two_fluid_state(const Scene& scene, const Grid& g, const M
       std::vector<double> af;  // face packing on faces 0 .. n-1 (face j below cell j + 1)
       double hy = 0.0;
       for (int j = 0; j < g.ny; ++j) {
-        if (!(poured(i, j + 1) > 0.0 && weight[j] > 0.0)) break;
+        // The skeleton is compacted from the floor up to its first loose cell (below `packed`):
+        // loose grains keep the packing they were given, their weight resting on what is below.
+        if (!(poured(i, j + 1) >= m.packed && weight[j] > 0.0)) break;
         double e = 0.0;
         const double load = p_poured > 0.0 ? std::max(0.0, weight[j] - p_poured) : weight[j];
         for (int it = 0; it < 6; ++it) e = -load * (1.0 + e) / (m.alpha_ref * modulus);

@@ -251,7 +251,8 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
 }
 
 void surface_impact(const Grid& g, const Material& m, const SolidState& s, double dt,
-                    TwoFluidWork& w, const unsigned char* grains, int threads) {
+                    TwoFluidWork& w, const unsigned char* grains, int threads, bool frictional,
+                    bool floor) {
   const int sy = g.nx + 2;
   const double *a2 = s.alpha.data(), *u = s.u.data(), *v = s.v.data();
   const double packed = m.packed, rho = m.rho_grain;
@@ -262,7 +263,9 @@ void surface_impact(const Grid& g, const Material& m, const SolidState& s, doubl
     const bool pk = a2[k] >= packed, pn = a2[n] >= packed;
     const double closing = vel[k] - vel[n];  // > 0: the two sides approach
     const double loose = pk ? a2[n] : a2[k];
-    const bool hit = pk != pn && closing > 0.0 && loose >= kNoGrains;
+    // With friction only loose grains moving toward the packed side land on it.
+    const bool lands = !frictional || (pk ? vel[n] < 0.0 : vel[k] > 0.0);
+    const bool hit = pk != pn && closing > 0.0 && loose >= kNoGrains && lands;
     const double reduced = loose * a2[pk ? k : n] / (loose + a2[pk ? k : n]);
     return hit ? -reduced * rho * closing * h_over_dt : 0.0;
   };
@@ -277,6 +280,13 @@ void surface_impact(const Grid& g, const Material& m, const SolidState& s, doubl
 #pragma omp simd
         for (int k = 1 + j * sy; k <= g.nx + j * sy; ++k) syy_y[k] += impact(k, sy, v, g.dy / dt);
       });
+  if (!(frictional && floor)) return;
+  // Loose grains reaching the floor land on it in the same way (the floor is the packed side).
+  for (int k = 1 + sy; k <= g.nx + sy; ++k) {
+    const double a = a2[k];
+    const bool hit = a < packed && a >= kNoGrains && v[k] < 0.0;
+    syy_y[k - sy] += hit ? a * rho * v[k] * g.dy / dt : 0.0;
+  }
 }
 
 }  // namespace pinblast

@@ -67,8 +67,12 @@ void skeleton_viscosity(const Grid& g, const Material& m, double coefficient, co
 // alpha2 rho2^0 w^2 with w the normal approach velocity, is a compressive normal stress on the
 // face: it brakes the loose grains and pushes the skeleton, conserving the solid's momentum, while
 // their volume stays on the loose side (SolidFaceVelocity), where a new layer of the skeleton
-// builds up.
+// builds up. frictional (physics.friction not none): only grains moving toward the skeleton land
+// on it (a skeleton moving into loose grains takes them up through the transport, as a falling
+// cell fills the half-empty one below it), and with floor (a solid wall below) the bottom row's
+// loose grains land on the floor, which without it leaves them falling ever faster in place.
 void surface_impact(const Grid& g, const Material& m, const SolidState& s, double dt,
-                    TwoFluidWork& w, const unsigned char* grains, int threads);
+                    TwoFluidWork& w, const unsigned char* grains, int threads,
+                    bool frictional = false, bool floor = false);
 
 }  // namespace pinblast

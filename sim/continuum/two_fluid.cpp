@@ -182,7 +182,8 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
     if (parm_.viscosity_solid > 0.0) {
       skeleton_viscosity(g, mat, parm_.viscosity_solid, ss, w, grains, nt);
     }
-    surface_impact(g, mat, ss, dt, w, grains, nt);
+    surface_impact(g, mat, ss, dt, w, grains, nt, parm_.friction != Friction::none,
+                   bounds_.solid_bottom_sign < 0.0);
   }
   // The walls' friction acts on the continuum's skeleton (its mean stress w.s2), not on a mover's.
   VelocityParams vp{dt,

@@ -67,15 +67,15 @@ inline Scene closed_tray_scene() {
   return s;
 }
 
-// Sand at its poured packing in the box (x0, y0, x1, y1) m of a scene without a layer or sources,
-// with the skeleton's friction on: the released column of the heap test, the sliding slab of the
-// floor's friction.
-inline void place_sand_alone(Scene& s, std::array<double, 4> box_m) {
+// Sand at its poured packing (or at solid fraction alpha) in the box (x0, y0, x1, y1) m of a scene
+// without a layer or sources, with the skeleton's friction on: the released column of the heap
+// test, the sliding slab and the loose grains of the floor's friction.
+inline void place_sand_alone(Scene& s, std::array<double, 4> box_m, double alpha = 0.0) {
   s.layer.height_m = 0.0;
   s.sources.x_m.clear();
   Region sand;
   sand.box_m = box_m;
-  sand.solid = SolidStateSpec{1.0 - s.layer.porosity};
+  sand.solid = SolidStateSpec{alpha > 0.0 ? alpha : 1.0 - s.layer.porosity};
   s.initial.regions.push_back(sand);
   s.physics.friction = Friction::mohr_coulomb;  // not yet the default
 }

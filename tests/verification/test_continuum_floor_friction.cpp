@@ -1,7 +1,7 @@
 // The tray floor's Coulomb friction on the continuum's grains (physics.friction: mohr_coulomb,
 // layer.floor_friction_angle_deg; docs/model-continuum.md "Friction"): a layer one cell deep,
 // sliding along the floor, decelerates at tan(phi_b) g and stops without reversing; a floor
-// friction angle of zero takes the friction away.
+// friction angle of zero takes the friction away; loose grains lying on the floor stay at rest.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +11,7 @@
 #include "sim/continuum/initial_state.hpp"
 #include "sim/continuum/material.hpp"
 #include "sim/continuum/two_fluid.hpp"
+#include "sim/run.hpp"
 #include "tests/verification/continuum_scenes.hpp"
 
 namespace pinblast::verification {
@@ -90,6 +91,36 @@ TEST(ContinuumFloorFriction, zero_floor_friction_angle_lets_the_layer_slide_on) 
   std::printf("[floor friction] phi_b = 0: mean velocity %.5f m/s after %.3f s from %.2f m/s\n",
               r.u.back(), r.t.back(), u0);
   EXPECT_GT(r.u.back(), 0.99 * u0);
+}
+
+// A dusting of grains on the floor, solid fraction 0.1 in the bottom row (below the skeleton's
+// `packed`, so no stress holds them): the floor stops them as the skeleton stops grains landing on
+// it. Without that (physics.friction: none, the seed's) the face velocity keeps their volume in the
+// cell while nothing stops their velocity, which grows as g t.
+TEST(ContinuumFloorFriction, loose_grains_on_the_floor_stay_at_rest) {
+  auto fastest = [](Friction friction) {
+    Scene s = closed_tray_scene();
+    s.domain = {0.4, 0.04, 0.02};
+    s.grid = {80, 8};
+    s.time.end_s = 0.2;
+    s.time.output_every_s = 0.05;
+    place_sand_alone(s, {0.1, 0.0, 0.3, 0.005}, 0.1);
+    s.physics.friction = friction;
+    double v = 0.0;
+    FrameCapture cap({0.0}, true);
+    cap.hook = [&](const Frame& f) { v = std::max(v, frame_max_solid_speed(f, 0.01)); };
+    EXPECT_TRUE(run_scene(s, cap).ok);
+    // The loose grains keep the packing they were given (the initial state compacts only the
+    // skeleton, from the floor up to its first loose cell).
+    EXPECT_DOUBLE_EQ(cap.at(0.0).field("alpha_solid")(40, 1), 0.1);
+    return v;
+  };
+  const double with = fastest(Friction::mohr_coulomb), seed = fastest(Friction::none);
+  std::printf(
+      "[floor landing] grains at 0.1 on the floor, fastest over 0.2 s: %.2e m/s with friction, "
+      "%.3f m/s without (g t = %.3f m/s)\n",
+      with, seed, 9.81 * 0.2);
+  EXPECT_LT(with, 1e-3);
 }
 
 }  // namespace
