@@ -12,6 +12,8 @@
 
 #include "sim/core/frame.hpp"
 #include "sim/core/grid.hpp"
+#include "sim/core/scene.hpp"
+#include "sim/run.hpp"
 
 namespace pinblast::verification {
 
@@ -94,5 +96,21 @@ class RunCapture : public RunObserver {
   int last_frames_ = 0;
   long steps_ = 0;
 };
+
+// A whole run's summary and its final row's transported mass (kg/m) and settled flag.
+struct SettledRun {
+  RunSummary sum;
+  double transported = 0.0;
+  double settled_flag = 0.0;
+};
+
+inline SettledRun run_settled(const Scene& scene) {
+  RunCapture cap;
+  SettledRun s;
+  s.sum = run_scene(scene, cap);
+  s.transported = cap.last_scalar("transported_mass_kg_per_m");
+  s.settled_flag = cap.last_scalar("settled");
+  return s;
+}
 
 }  // namespace pinblast::verification

@@ -30,11 +30,7 @@ sources: {x_m: [0.125, 0.275], pressure_pa: 5.0e5, energy_j: 2.0, delay_s: 0.03}
 physics: {heat_exchange: false, effective_stress: false}
 )";
 
-struct Settled {
-  RunSummary sum;
-  double transported = 0.0;  // kg/m, the final row's
-  double settled_flag = 0.0;
-};
+using Settled = verification::SettledRun;
 
 Settled run_box(const std::vector<std::string>& overrides);
 
@@ -45,13 +41,7 @@ const Settled& box() {
 }
 
 Settled run_box(const std::vector<std::string>& overrides) {
-  const Scene scene = parse_scene(kBox, "box.yaml", overrides);
-  RunCapture cap;
-  Settled s;
-  s.sum = run_scene(scene, cap);
-  s.transported = cap.last_scalar("transported_mass_kg_per_m");
-  s.settled_flag = cap.last_scalar("settled");
-  return s;
+  return verification::run_settled(parse_scene(kBox, "box.yaml", overrides));
 }
 
 TEST(SettledTransport, run_stops_when_settled_and_its_last_row_says_so) {
