@@ -26,13 +26,16 @@ namespace pinblast {
 // y faces (at cell j: face j+1/2), Pa.
 struct PlasticStress {
   Field dev_x, shear_x, dev_y, shear_y;
-  Field overburden;  // per cell: weight per area of the touching grains above its bottom face, Pa
+  Field overburden;  // per cell: effective weight per area of the touching grains above its
+                     // bottom face (less what the gas's pressure drop carries), Pa
+  Field weight;      // per cell: their weight per area, Pa (the floor's normal stress)
   explicit PlasticStress(const Grid& g)
       : dev_x(g.make_field()),
         shear_x(g.make_field()),
         dev_y(g.make_field()),
         shear_y(g.make_field()),
-        overburden(g.make_field()) {}
+        overburden(g.make_field()),
+        weight(g.make_field()) {}
 };
 
 // What a stress evaluation with friction reads and writes. The increment is formed from the pair

@@ -98,19 +98,25 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
     q_scale = fr->scale;
     commit = fr->commit;
   }
-  // The overburden of every cell: the weight per area of the touching grains above its bottom
-  // face, summed down each column from the top and restarted at every gap.
+  // The overburden of every cell: the effective weight per area of the touching grains above its
+  // bottom face (their weight less what the gas's pressure drop carries), summed down each column
+  // from the top and restarted at every gap.
   const double* over = nullptr;
   double half_cell = 0.0;
   if constexpr (Deviatoric && Frictional) {
     if (fr->weight > 0.0) {
       double* ob = fr->stress->overburden.data();
+      double* wt = fr->stress->weight.data();
       const double wdy = fr->weight * g.dy;
-      for (int i = 0; i < g.nx + 2; ++i) ob[i + (g.ny + 1) * sy] = 0.0;
+      for (int i = 0; i < g.nx + 2; ++i) ob[i + (g.ny + 1) * sy] = wt[i + (g.ny + 1) * sy] = 0.0;
       for (int j = g.ny; j >= 0; --j) {
 #pragma omp simd
         for (int k = j * sy; k < (j + 1) * sy; ++k) {
-          ob[k] = a2[k] >= kOverburdenPacking ? ob[k + sy] + wdy * a2[k] : 0.0;
+          // Terzaghi's effective stress: the gas's pressure drop across the cell carries that
+          // much of the weight (all of it in a bed blown at U*).
+          const double carried = ob[k + sy] + wdy * a2[k] - (P[k] - P[k + sy]);
+          ob[k] = a2[k] >= kOverburdenPacking ? std::max(0.0, carried) : 0.0;
+          wt[k] = a2[k] >= kOverburdenPacking ? wt[k + sy] + wdy * a2[k] : 0.0;
         }
       }
       over = ob;
@@ -135,15 +141,16 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
         double* ss = xface ? psx : psy;
         ex = sd[k] + q_scale * ex;
         ey = ss[k] + q_scale * ey;
-        // The cap's pressure: at least the overburden of the face where both its cells hold
-        // touching grains (y faces: the upper cell's; x faces: the smaller of the two cells' at
-        // mid-height).
+        // The cap's pressure: on a face looser than the poured packing, where Hooke's branch
+        // carries nothing, at least the overburden of the face if both its cells hold touching
+        // grains (y faces: the upper cell's; x faces: the smaller of the two cells' at
+        // mid-height). A denser face keeps Hooke's pressure, which knows what the gas carries.
         double pcap = -mean;
-        if (over) {
+        if (over) {  // the same for every face of a run: branch-free below, so rows vectorise
           const double ob = xface ? std::min(over[k] - half_cell * a2[k],
                                              over[n] - half_cell * a2[n])
                                   : (over[k] > 0.0 ? over[n] : 0.0);
-          pcap = std::max(pcap, active_mean_stress(ob, friction));
+          pcap = std::max(pcap, a2f < a_ref ? active_mean_stress(ob, friction) : 0.0);
         }
         radial_return(ex, ey, friction * pcap);
         ex = none ? 0.0 : ex;

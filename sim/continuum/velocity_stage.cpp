@@ -55,7 +55,6 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
           }
           return;
         }
-        const bool floor_row = j == 1 && vp.floor_normal;
         const double* fn = vp.floor_normal;
         // The cube roots of the dilute drag law first, only where it is read, so that the cell loop
         // below has no calls and runs on vectors.
@@ -66,7 +65,9 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
           }
         }
     // Every cell forms both branches (no grains: the gas alone, the solid velocity following the
-    // gas; grains: the coupled solve) and keeps its own.
+    // gas; grains: the coupled solve) and keeps its own. Floor: the row on the floor, whose cells
+    // the floor's friction brakes (a loop of its own, so that the other rows keep theirs lean).
+    auto cells = [&]<bool Floor>() {
 #pragma omp simd
         for (int k = row + 1; k <= row + g.nx; ++k) {
           const double a2 = a2p[k], a1 = 1.0 - a2;
@@ -95,7 +96,7 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
           double d1x = ((r2 + M) * r1x + M * r2x) / det, d1y = ((r2 + M) * r1y + M * r2y) / det;
           double d2x = (M * r1x + (r1 + M) * r2x) / det, d2y = (M * r1y + (r1 + M) * r2y) / det;
           if constexpr (WallFriction) {
-            // The walls' impulse on the solid, shared with the gas as any force on the solid is.
+            // The side walls' impulse on the solid, shared with the gas as any force on the solid is.
             double ix, iy;
             wall_friction_impulse(dt * wall * std::max(0.0, -s2[k]), (r1 + M) / det, u2[k] + d2x,
                                   v2[k] + d2y, ix, iy);
@@ -103,10 +104,12 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
             d1y += M * iy / det;
             d2x += (r1 + M) * ix / det;
             d2y += (r1 + M) * iy / det;
+          }
+          if constexpr (Floor) {
             // The floor's, along it.
             double fx, fy;
-            wall_friction_impulse(floor_row ? dt * vp.floor_friction * fn[k - row] : 0.0,
-                                  (r1 + M) / det, u2[k] + d2x, 0.0, fx, fy);
+            wall_friction_impulse(dt * vp.floor_friction * fn[k - row], (r1 + M) / det,
+                                  u2[k] + d2x, 0.0, fx, fy);
             d1x += M * fx / det;
             d2x += (r1 + M) * fx / det;
           }
@@ -129,6 +132,12 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
           hyt[k] = empty ? hy[k] : hy[k] + dt * V2;
           src[k] = empty ? 0.0 : q;
         }
+    };
+    if (j == 1 && fn) {
+      cells.template operator()<true>();
+    } else {
+      cells.template operator()<false>();
+    }
       });
 }
 
@@ -137,7 +146,7 @@ void velocity_stage_impl(const Grid& g, const VelocityParams& vp, const GasState
 void velocity_stage(const Grid& g, const VelocityParams& vp, DragLaw law, const GasState& gs,
                     const SolidState& ss, TwoFluidWork& w, int threads) {
   auto run = [&]<DragLaw Law>() {
-    if (vp.wall_friction > 0.0 || vp.floor_normal) {
+    if (vp.wall_friction > 0.0) {
       velocity_stage_impl<Law, true>(g, vp, gs, ss, w, threads);
     } else {
       velocity_stage_impl<Law, false>(g, vp, gs, ss, w, threads);

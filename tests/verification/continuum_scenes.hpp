@@ -67,6 +67,12 @@ inline Scene closed_tray_scene() {
   return s;
 }
 
+// The skeleton's two stresses (physics.friction): the checks of the seed's model run on both.
+inline constexpr Friction kBothFrictions[] = {Friction::none, Friction::mohr_coulomb};
+inline const char* friction_name(Friction f) {
+  return f == Friction::none ? "friction none" : "friction mohr_coulomb";
+}
+
 // Sand at its poured packing (or at solid fraction alpha) in the box (x0, y0, x1, y1) m of a scene
 // without a layer or sources, with the skeleton's friction on: the released column of the heap
 // test, the sliding slab and the loose grains of the floor's friction.

@@ -16,8 +16,11 @@ namespace {
 
 // A closed box with one source at its centre, to end_s: checks that the solid mass and the gas mass
 // less the injected gas stay what they were, and that the blast moved the solid.
-void expect_closed_box_conserves_mass(double pressure_pa, double energy_j, double end_s) {
+void expect_closed_box_conserves_mass(double pressure_pa, double energy_j, double end_s,
+                                      Friction friction) {
+  SCOPED_TRACE(friction_name(friction));
   Scene scene = closed_tray_scene();
+  scene.physics.friction = friction;
   scene.sources.x_m = {0.5};
   scene.sources.pressure_pa = pressure_pa;
   scene.sources.energy_j = energy_j;
@@ -43,11 +46,12 @@ void expect_closed_box_conserves_mass(double pressure_pa, double energy_j, doubl
   const double speed = max_solid_speed(end.field("alpha_solid"), end.field("u_solid_m_s"),
                                        end.field("v_solid_m_s"), cap.grid());
   std::printf(
-      "[closed box] one source of %.1e Pa, %.0f J at x = 0.5, t = %.3f s, %ld steps, %.2f s wall, "
+      "[closed box, %s] one source of %.1e Pa, %.0f J at x = 0.5, t = %.3f s, %ld steps, %.2f s wall, "
       "%zu rows | max |mass_solid / m0 - 1| %.2e (limit 1e-10) | max |(mass_gas - injected) / m0 - "
       "1| %.2e (limit 1e-10) | injected %.4e kg of %.4e kg | mass_solid_out %.1e kg | max solid "
       "speed at end %.2f m/s\n",
-      pressure_pa, energy_j, sum.t, sum.steps, sum.wall_s, rows.size(), dev_solid, dev_gas,
+      friction_name(friction), pressure_pa, energy_j, sum.t, sum.steps, sum.wall_s, rows.size(),
+      dev_solid, dev_gas,
       cap.row_scalar(rows.size() - 1, "mass_gas_injected_kg"), m_gas0, out, speed);
   EXPECT_GT(cap.row_scalar(0, "mass_gas_injected_kg"), 0.0) << "the source did not fire";
   EXPECT_GT(speed, 1.0) << "the blast moved nothing: conservation would be trivial";
@@ -57,13 +61,13 @@ void expect_closed_box_conserves_mass(double pressure_pa, double energy_j, doubl
 }
 
 TEST(ContinuumConservationSymmetry, closed_box_conserves_solid_and_gas_mass) {
-  expect_closed_box_conserves_mass(5.0e5, 40.0, 0.02);
+  for (const Friction f : kBothFrictions) expect_closed_box_conserves_mass(5.0e5, 40.0, 0.02, f);
 }
 
 // Ten times the paper's charge: released next to ambient air its gas accelerates faster than the
 // acoustic step estimate allows for, and the step must follow (pressure_step_limit).
 TEST(ContinuumConservationSymmetry, strong_source_runs_through_its_release_and_conserves_mass) {
-  expect_closed_box_conserves_mass(5.0e6, 400.0, 0.02);
+  for (const Friction f : kBothFrictions) expect_closed_box_conserves_mass(5.0e6, 400.0, 0.02, f);
 }
 
 // Largest |a(i, j) - sign * a(nx + 1 - i, j)| over the interior, relative to the largest |a|.
@@ -79,8 +83,10 @@ double mirror_mismatch(const Field& a, const Grid& g, double sign, double& scale
   return scale > 0.0 ? diff / scale : diff;
 }
 
-TEST(ContinuumConservationSymmetry, single_central_source_is_mirror_symmetric) {
+void expect_mirror_symmetric(Friction friction) {
+  SCOPED_TRACE(friction_name(friction));
   Scene scene = seed_tray_scene();  // open sides and top
+  scene.physics.friction = friction;
   scene.sources.x_m = {0.5};
   scene.time.end_s = 0.02;
   scene.time.output_every_s = 0.005;
@@ -109,12 +115,16 @@ TEST(ContinuumConservationSymmetry, single_central_source_is_mirror_symmetric) {
       EXPECT_LE(m, 1e-9) << c.field << " at t = " << t;
     }
     std::printf(
-        "[mirror symmetry] t = %.3f s (run %ld steps, %.2f s wall) | worst %.2e "
+        "[mirror symmetry, %s] t = %.3f s (run %ld steps, %.2f s wall) | worst %.2e "
         "(limit 1e-9) |%s\n",
-        t, sum.steps, sum.wall_s, worst, line.c_str());
+        friction_name(friction), t, sum.steps, sum.wall_s, worst, line.c_str());
     // Not trivially symmetric: the blast has set the grains moving sideways.
     EXPECT_GT(snap.field("u_solid_m_s").abs().maxCoeff(), 0.1) << "t = " << t;
   }
+}
+
+TEST(ContinuumConservationSymmetry, single_central_source_is_mirror_symmetric) {
+  for (const Friction f : kBothFrictions) expect_mirror_symmetric(f);
 }
 
 }  // namespace

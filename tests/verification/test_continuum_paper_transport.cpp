@@ -103,6 +103,31 @@ TEST(ContinuumPaperTransport, two_sources_move_mass_against_firing_and_reverse_m
   EXPECT_LT(sf10 * sr10, 0.0) << "the two orders should shift the sand in opposite directions";
 }
 
+// The same mirror with the skeleton's friction (physics.friction: mohr_coulomb, the floor's
+// friction with it): firing in reverse order moves as much the other way. The sign is printed,
+// not asserted: without the side walls' friction the mass crossing the plane by 0.10 s runs
+// toward the firing (docs/settled-transport.md).
+TEST(ContinuumPaperTransport, reverse_firing_mirrors_forward_with_friction) {
+  auto transported = [](FiringOrder order) {
+    Scene s = seed_tray_scene();
+    s.physics.friction = Friction::mohr_coulomb;
+    s.sources.order = order;
+    s.time.end_s = kReverseEnd;
+    FrameCapture cap;
+    const RunSummary sum = run_scene(s, cap);
+    EXPECT_TRUE(sum.ok);
+    return cap.last().scalar("transported_mass_kg_per_m");
+  };
+  const double f = transported(FiringOrder::forward), r = transported(FiringOrder::reverse);
+  const double mismatch = std::abs(f - r) / std::abs(f);
+  std::printf(
+      "[transport, friction mohr_coulomb] at 0.10 s: forward %.4f kg/m, reverse %.4f kg/m | "
+      "|F - R| / |F| = %.2e (limit 1e-2)\n",
+      f, r, mismatch);
+  EXPECT_GT(std::abs(f), 0.1) << "nothing crossed the plane: the mirror would be trivial";
+  EXPECT_LE(mismatch, 0.01);
+}
+
 // Disabled: the model does not show it. 0.10 s into the forward run (0.07 s after the second
 // firing) the solid's centre of mass has moved +8.6e-4 m, toward the firing, although 4.35 kg/m
 // has crossed the mid-plane against it: the first blast's push away from its charge outweighs the
