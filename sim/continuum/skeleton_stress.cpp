@@ -147,9 +147,9 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
         // mid-height). A denser face keeps Hooke's pressure, which knows what the gas carries.
         double pcap = -mean;
         if (over) {  // the same for every face of a run: branch-free below, so rows vectorise
-          const double ob = xface ? std::min(over[k] - half_cell * a2[k],
-                                             over[n] - half_cell * a2[n])
-                                  : (over[k] > 0.0 ? over[n] : 0.0);
+          const double ob = xface
+                                ? std::min(over[k] - half_cell * a2[k], over[n] - half_cell * a2[n])
+                                : (over[k] > 0.0 ? over[n] : 0.0);
           pcap = std::max(pcap, a2f < a_ref ? active_mean_stress(ob, friction) : 0.0);
         }
         radial_return(ex, ey, friction * pcap);

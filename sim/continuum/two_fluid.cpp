@@ -75,7 +75,8 @@ TwoFluidParm two_fluid_parm(const Scene& scene, std::optional<double> solid_sign
   p.frictional = make_frictional_pressure(scene.layer, kDensestPacking);
   if (ph.friction != Friction::none) {
     p.overburden_weight = scene.layer.grain_density_kg_m3 * ph.gravity_m_s2;
-    p.floor_friction = std::tan(scene.layer.floor_friction_angle_deg * 3.14159265358979323846 / 180.0);
+    p.floor_friction =
+        std::tan(scene.layer.floor_friction_angle_deg * 3.14159265358979323846 / 180.0);
   }
   p.wall_friction = wall_friction_per_stress(scene);
   p.heat_exchange = ph.heat_exchange;
@@ -121,8 +122,8 @@ void TwoFluidSolver::skeleton_stress(const unsigned char* grains, double scale, 
                      grains, threads);
     return;
   }
-  FrictionStep fs{parm_.frictional, plastic_ ? &*plastic_ : nullptr, &ss.u, &ss.v, scale, commit,
-                  parm_.overburden_weight};
+  FrictionStep fs{parm_.frictional, plastic_ ? &*plastic_ : nullptr, &ss.u, &ss.v, scale,
+                  commit,           parm_.overburden_weight};
   effective_stress(grid_, parm_.mat, ss, state_.gas.p, prob_.p_ref, parm_.effective_stress, w,
                    grains, threads, &fs);
 }
@@ -187,12 +188,12 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
   }
   // The walls' friction acts on the continuum's skeleton (its mean stress w.s2), not on a mover's.
   VelocityParams vp{dt,
-                          parm_.gravity,
-                          parm_.added_mass,
-                          parm_.gas.mu_pa_s,
-                          mat.d,
-                          mat.rho_grain,
-                          continuum_stress ? parm_.wall_friction : 0.0};
+                    parm_.gravity,
+                    parm_.added_mass,
+                    parm_.gas.mu_pa_s,
+                    mat.d,
+                    mat.rho_grain,
+                    continuum_stress ? parm_.wall_friction : 0.0};
   if (continuum_stress && plastic_ && parm_.floor_friction > 0.0 &&
       bounds_.solid_bottom_sign < 0.0) {
     // The floor's normal stress is the weight of the touching grains on it, the load of a layer

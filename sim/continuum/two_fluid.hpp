@@ -65,8 +65,8 @@ struct TwoFluidParm {
   bool effective_stress = true;        // deviatoric skeleton stress, h2 tracked (1.23)
   Friction friction = Friction::none;  // the skeleton's friction (mohr_coulomb_plastic.hpp)
   FrictionalPressure frictional{};     // its Johnson-Jackson pressure
-  double overburden_weight = 0.0;  // rho_s g of the friction cap's overburden; 0: none
-  double floor_friction = 0.0;     // tan of the floor's friction angle; 0: none
+  double overburden_weight = 0.0;      // rho_s g of the friction cap's overburden; 0: none
+  double floor_friction = 0.0;         // tan of the floor's friction angle; 0: none
   double wall_friction = 0.0;          // 1/m, wall_friction.hpp; 0: none
   bool heat_exchange = true;           // (1.17)-(1.22), T2 tracked
   HeatParm heat{};

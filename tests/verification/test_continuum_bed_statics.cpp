@@ -148,12 +148,13 @@ void check_ergun(Friction friction) {
   const double expected = ergun(scene).dp(U, rho);
   const double rel = last.dp() / expected - 1.0;
   std::printf(
-      "[Ergun, fixed bed, %s] U = %.3f m/s, t = %.3f s, %ld steps, %.2f s wall | dp(tray bottom - row "
+      "[Ergun, fixed bed, %s] U = %.3f m/s, t = %.3f s, %ld steps, %.2f s wall | dp(tray bottom - "
+      "row "
       "%d) = %.2f Pa vs Ergun %.2f Pa (rho %.4f kg/m3 at %.1f Pa): %+.3f %% (limit 2 %%) | drift "
       "over last 10 ms %.2e (limit 1e-3) | for information: p(row 1) - p(row %d) %.2f Pa (half a "
       "cell of bed short: Ergun over 16.5 of 17 cells %.2f Pa), p(row %d) - p(row %d) = %.2f Pa\n",
-      friction_name(friction), U, r.sum.t, r.sum.steps, r.sum.wall_s, r.j_above, last.dp(), expected, rho, p_mean,
-      100.0 * rel, drift, r.j_above, last.dp_rows(),
+      friction_name(friction), U, r.sum.t, r.sum.steps, r.sum.wall_s, r.j_above, last.dp(),
+      expected, rho, p_mean, 100.0 * rel, drift, r.j_above, last.dp_rows(),
       expected * (scene.layer.height_m - 0.5 * scene.domain.height_m / scene.grid.ny) /
           scene.layer.height_m,
       r.j_above + 1, r.j_above, last.above2 - last.above);
@@ -228,8 +229,8 @@ void check_bed_lift(Friction friction) {
         "v_solid| %.2e m/s, fastest bed cell %.2e m/s | largest mass-mean v_solid of the run "
         "%+.3e m/s | dp(tray bottom - row %d) %.1f Pa, weight - dp %.1f Pa, bottom effective "
         "stress %.1f Pa at end\n",
-        friction_name(friction), factor, U, r.sum.t, r.sum.steps, r.sum.wall_s, rise, rise / dy, eps, rise_expected, dalpha,
-        vmean, vbed, vup, r.j_above, dp, carried, r.bottom_stress);
+        friction_name(friction), factor, U, r.sum.t, r.sum.steps, r.sum.wall_s, rise, rise / dy,
+        eps, rise_expected, dalpha, vmean, vbed, vup, r.j_above, dp, carried, r.bottom_stress);
     if (factor < 1.0) {
       // Stays: limits 0.02 dy for the rise; 1e-4 for a cell's packing change, below the bed's own
       // compaction by its weight (1.3e-4 from top to bottom); 1 mm/s for the fastest bed cell; the

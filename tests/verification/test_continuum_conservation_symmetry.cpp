@@ -46,13 +46,14 @@ void expect_closed_box_conserves_mass(double pressure_pa, double energy_j, doubl
   const double speed = max_solid_speed(end.field("alpha_solid"), end.field("u_solid_m_s"),
                                        end.field("v_solid_m_s"), cap.grid());
   std::printf(
-      "[closed box, %s] one source of %.1e Pa, %.0f J at x = 0.5, t = %.3f s, %ld steps, %.2f s wall, "
+      "[closed box, %s] one source of %.1e Pa, %.0f J at x = 0.5, t = %.3f s, %ld steps, %.2f s "
+      "wall, "
       "%zu rows | max |mass_solid / m0 - 1| %.2e (limit 1e-10) | max |(mass_gas - injected) / m0 - "
       "1| %.2e (limit 1e-10) | injected %.4e kg of %.4e kg | mass_solid_out %.1e kg | max solid "
       "speed at end %.2f m/s\n",
       friction_name(friction), pressure_pa, energy_j, sum.t, sum.steps, sum.wall_s, rows.size(),
-      dev_solid, dev_gas,
-      cap.row_scalar(rows.size() - 1, "mass_gas_injected_kg"), m_gas0, out, speed);
+      dev_solid, dev_gas, cap.row_scalar(rows.size() - 1, "mass_gas_injected_kg"), m_gas0, out,
+      speed);
   EXPECT_GT(cap.row_scalar(0, "mass_gas_injected_kg"), 0.0) << "the source did not fire";
   EXPECT_GT(speed, 1.0) << "the blast moved nothing: conservation would be trivial";
   EXPECT_LE(dev_solid, 1e-10);
