@@ -55,4 +55,11 @@ std::string outside_box(const Box& box, const Operating& op);
 // Within the box itself (to a millionth of each bound).
 bool inside_box(const Box& box, const Operating& op);
 
+// The plausibility bound of a pair's transport: the mass of the poured layer between the first
+// two sources, kg per metre of width (no more can cross the plane between them).
+inline double layer_between_sources_kg_per_m(const Tray& tray, const Operating& op) {
+  const double spacing = op.x_m[1] > op.x_m[0] ? op.x_m[1] - op.x_m[0] : op.x_m[0] - op.x_m[1];
+  return tray.grain_density_kg_m3 * (1.0 - tray.porosity) * op.layer_height_m * spacing;
+}
+
 }  // namespace pinblast::reduced

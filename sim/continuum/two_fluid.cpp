@@ -196,13 +196,12 @@ void TwoFluidSolver::velocity_phase(double dt, bool continuum_stress) {
                     continuum_stress ? parm_.wall_friction : 0.0};
   if (continuum_stress && plastic_ && parm_.floor_friction > 0.0 &&
       bounds_.solid_bottom_sign < 0.0) {
-    // The floor's normal stress is the weight of the touching grains on it, the load of a layer
-    // resting or sliding on the floor (docs/model-continuum.md: why not the wall face's elastic
-    // stress, nor the effective overburden).
-    floor_normal_.resize(g.nx + 2);
-    for (int i = 0; i < g.nx + 2; ++i) floor_normal_[i] = plastic_->weight(i, 1);
+    // The floor's normal stress is the weight of the touching grains on it (the bottom row of
+    // the stress stage's weight field), the load of a layer resting or sliding on the floor
+    // (docs/model-continuum.md: why not the wall face's elastic stress, nor the effective
+    // overburden).
     vp.floor_friction = parm_.floor_friction / g.dy;
-    vp.floor_normal = floor_normal_.data();
+    vp.floor_normal = &plastic_->weight(0, 1);
   }
   gas_face_pressures(g, gs, ss, mat.packed, bounds_.inflow_superficial.has_value(), w, nt);
   velocity_stage(g, vp, parm_.drag, gs, ss, w, nt);

@@ -41,7 +41,6 @@
 #pragma once
 
 #include <optional>
-#include <vector>
 
 #include "sim/continuum/boundaries.hpp"
 #include "sim/continuum/heat_exchange.hpp"
@@ -170,7 +169,6 @@ class TwoFluidSolver {
   TwoFluidWork work_;
   // The stored plastic shear stress (physics.friction: mohr_coulomb with the deviatoric stress).
   std::optional<PlasticStress> plastic_;
-  std::vector<double> floor_normal_;  // per column: the normal stress the floor carries, Pa
   TwoFluidTotals totals_;
   int plane_i_ = -1;
   // The fastest signal of state_, when the step that produced it found it (stable_dt).

@@ -56,8 +56,6 @@ int main(int argc, char** argv) {
     const reduced::Model model(cal.tray, cal.coefficients, cal.settings);
     Workspace ws(cal.settings.cells);
     const Operating base = operating_of(scene);
-    const double spacing = std::abs(base.x_m[1] - base.x_m[0]);
-    const double bulk = cal.tray.grain_density_kg_m3 * (1.0 - cal.tray.porosity);
     std::printf(
         "plane,delay_s,pressure_pa,energy_j,layer_height_m,zone,status,transported_mass_kg_per_m,"
         "transport_rate_kg_per_s_per_m,ejection_height_m,lost_kg_per_m,plausible,why\n");
@@ -75,7 +73,7 @@ int main(int argc, char** argv) {
           Prediction p;
           const Status st = model.predict(op, ws, p);
           std::string why;
-          const double layer = bulk * op.layer_height_m * spacing;
+          const double layer = layer_between_sources_kg_per_m(cal.tray, op);
           if (st != Status::ok && st != Status::not_settled)
             why = std::string(status_text(st));
           else if (!std::isfinite(p.transported_mass_kg_per_m) ||

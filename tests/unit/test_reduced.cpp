@@ -327,13 +327,11 @@ TEST(Reduced, shipped_calibrations_load_and_predict_the_paper_scene) {
 // box"; the map over the same planes: tests/bench/reduced_plausibility_map.cpp).
 TEST(Reduced, shipped_calibrations_stay_finite_and_bounded_wherever_predict_answers) {
   const Operating base = operating_of(paper());
-  const double spacing = std::abs(base.x_m[1] - base.x_m[0]);
   for (const char* name : {"continuum", "particles"}) {
     const Calibration c = load_calibration(std::string(PINBLAST_SOURCE_DIR) +
                                            "/reduced/calibration/" + name + ".yaml");
     const Model m(c.tray, c.coefficients, c.settings);
     Workspace ws(c.settings.cells);
-    const double bulk = c.tray.grain_density_kg_m3 * (1.0 - c.tray.porosity);
     int answered = 0, refused = 0;
     double worst = 0.0;
     for (int i = 0; i < 25; ++i)
@@ -358,7 +356,7 @@ TEST(Reduced, shipped_calibrations_stay_finite_and_bounded_wherever_predict_answ
           EXPECT_GE(p.lost_kg_per_m, 0.0);
           EXPECT_GE(p.ejection_height_m, 0.0);
           worst = std::max(worst, std::abs(p.transported_mass_kg_per_m) /
-                                      (bulk * op.layer_height_m * spacing));
+                                      layer_between_sources_kg_per_m(c.tray, op));
         }
     std::printf("%s: %d points answered, %d refused; largest |transported| / layer between the "
                 "sources = %.3f\n",
