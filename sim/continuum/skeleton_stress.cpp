@@ -110,11 +110,22 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
       const double wdy = fr->weight * g.dy;
       for (int i = 0; i < g.nx + 2; ++i) ob[i + (g.ny + 1) * sy] = wt[i + (g.ny + 1) * sy] = 0.0;
       for (int j = g.ny; j >= 0; --j) {
+        // The bottom face's pressure: the mean of the cells on either side; on the floor (whose
+        // ghost row copies the bottom row's pressure) the profile of the two lowest cells
+        // continued, and none for the ghost row itself.
+        const double w_below = j > 1 ? 0.5 : 0.0, w_self = j > 1 ? 0.5 : (j == 1 ? 1.5 : 1.0);
+        const double w_above = j == 1 ? -0.5 : 0.0;
+        const int below = j > 0 ? sy : 0;
 #pragma omp simd
         for (int k = j * sy; k < (j + 1) * sy; ++k) {
-          // Terzaghi's effective stress: the gas's pressure drop across the cell carries that
-          // much of the weight (all of it in a bed blown at U*).
-          const double carried = ob[k + sy] + wdy * a2[k] - (P[k] - P[k + sy]);
+          // Terzaghi's effective stress: the gas's pressure drop across the cell, face to face,
+          // carries that much of the weight (all of it in a bed blown at U*). The top face of a
+          // column's touching grains has the gas above's pressure: no drag bends the profile
+          // above the surface.
+          const double p_bottom = w_below * P[k - below] + w_self * P[k] + w_above * P[k + sy];
+          const double p_top =
+              a2[k + sy] >= kOverburdenPacking ? 0.5 * (P[k] + P[k + sy]) : P[k + sy];
+          const double carried = ob[k + sy] + wdy * a2[k] - (p_bottom - p_top);
           ob[k] = a2[k] >= kOverburdenPacking ? std::max(0.0, carried) : 0.0;
           wt[k] = a2[k] >= kOverburdenPacking ? wt[k + sy] + wdy * a2[k] : 0.0;
         }

@@ -254,12 +254,11 @@ TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight) {
   check_bed_lift(Friction::none);
 }
 
-// Disabled: with the skeleton's friction the cap's overburden gives the blown bed a little
-// strength (docs/model-continuum.md "Friction": what fails). Measured: below U* the largest
-// packing change of a bed cell 1.21e-4 (limit 1e-4); above U* the tray still carries 59 Pa
-// (limit 31 Pa, 1 % of the weight), the effective overburden of the top cells (the top cell's
-// gas pressure drop is counted from its centre, half of its own).
-TEST(ContinuumBedStatics, DISABLED_bed_lifts_where_pressure_drop_equals_weight_with_friction) {
+// With the skeleton's friction the cap's overburden is the weight less the gas's pressure drop
+// from face to face (skeleton_stress.cpp). Counted from cell centre to cell centre it missed half
+// of the top cell's drop and half of the bottom cell's: below U* the largest packing change of a
+// bed cell was 1.21e-4 (limit 1e-4), above U* the tray still carried 59 Pa (limit 31 Pa).
+TEST(ContinuumBedStatics, bed_lifts_where_pressure_drop_equals_weight_with_friction) {
   check_bed_lift(Friction::mohr_coulomb);
 }
 
