@@ -91,10 +91,11 @@ double flank_angle_deg(const HeapRun& r, double& left, double& right) {
 // ---------------------------------------------------------------------------------------------
 
 // Disabled until the continuum's heap comes to rest (docs/model-continuum.md "Friction": what
-// fails). Measured (1 s, 344236 steps) with the floor's friction, the cap's effective overburden
-// and loose grains landing on the floor: flank angle 18.34 deg against 30, heap 0.0212 m high from
-// a 0.03 m column, fastest solid cell over the last 0.1 s 0.089 m/s (the flanks still creep
-// outward); before them, 1.95 deg and 0.0137 m on a free-slip floor.
+// fails, and why the flank stands near atan(sin(phi) / (1 + sin(phi))) = 18.4 deg). Measured (1 s,
+// 344152 steps) with the floor's friction, the cap's effective overburden (the gas's drop from
+// face to face) and loose grains landing on the floor: flank angle 17.63 deg against 30, heap
+// 0.0185 m high from a 0.03 m column, fastest solid cell over the last 0.1 s 0.088 m/s (the flanks
+// still creep outward); before them, 1.95 deg and 0.0137 m on a free-slip floor.
 TEST(ContinuumFriction, DISABLED_released_column_comes_to_rest_with_flanks_at_the_friction_angle) {
   Scene scene = heap_scene(1.0);
   // The internal friction alone: the walls' would steepen the heap (next test).
