@@ -44,6 +44,36 @@ inline void face_strain(const double* qx, const double* qy, double idx, double i
   dxy_diff = exx - eyy;
 }
 
+// The overburden of every cell: the effective weight per area of the touching grains above its
+// bottom face (ob; their weight less what the gas's pressure drop carries) and their weight (wt),
+// summed down each column from the top and restarted at every gap. weight: rho_s g, N/m3.
+void column_overburden(const Grid& g, const double* a2, const double* P, double weight, double* ob,
+                       double* wt) {
+  const int sy = g.nx + 2;
+  const double wdy = weight * g.dy;
+  for (int i = 0; i < g.nx + 2; ++i) ob[i + (g.ny + 1) * sy] = wt[i + (g.ny + 1) * sy] = 0.0;
+  for (int j = g.ny; j >= 0; --j) {
+    // The bottom face's pressure: the mean of the cells on either side; on the floor (whose ghost
+    // row copies the bottom row's pressure) the profile of the two lowest cells continued, and
+    // none for the ghost row itself.
+    const double w_below = j > 1 ? 0.5 : 0.0, w_self = j > 1 ? 0.5 : (j == 1 ? 1.5 : 1.0);
+    const double w_above = j == 1 ? -0.5 : 0.0;
+    const int below = j > 0 ? sy : 0;
+#pragma omp simd
+    for (int k = j * sy; k < (j + 1) * sy; ++k) {
+      // Terzaghi's effective stress: the gas's pressure drop across the cell, face to face,
+      // carries that much of the weight (all of it in a bed blown at U*). The top face of a
+      // column's touching grains has the gas above's pressure: no drag bends the profile above
+      // the surface.
+      const double p_bottom = w_below * P[k - below] + w_self * P[k] + w_above * P[k + sy];
+      const double p_top = a2[k + sy] >= kOverburdenPacking ? 0.5 * (P[k] + P[k + sy]) : P[k + sy];
+      const double carried = ob[k + sy] + wdy * a2[k] - (p_bottom - p_top);
+      ob[k] = a2[k] >= kOverburdenPacking ? std::max(0.0, carried) : 0.0;
+      wt[k] = a2[k] >= kOverburdenPacking ? wt[k + sy] + wdy * a2[k] : 0.0;
+    }
+  }
+}
+
 // Deviatoric: whether the deviatoric part is formed. Frictional: physics.friction mohr_coulomb,
 // the mean stress at least the Johnson-Jackson pressure and the deviator the stored plastic one
 // (fr), instead of the seed's elastic stress on h2 with its cap. IntegerExponents: the
@@ -98,41 +128,19 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
     q_scale = fr->scale;
     commit = fr->commit;
   }
-  // The overburden of every cell: the effective weight per area of the touching grains above its
-  // bottom face (their weight less what the gas's pressure drop carries), summed down each column
-  // from the top and restarted at every gap.
+  // The overburden of every cell (column_overburden); none for the initial state's elastic
+  // stress (weight 0), so that the cap is Hooke's alone.
   const double* over = nullptr;
   double half_cell = 0.0;
   if constexpr (Deviatoric && Frictional) {
+    double* ob = fr->stress->overburden.data();
     if (fr->weight > 0.0) {
-      double* ob = fr->stress->overburden.data();
-      double* wt = fr->stress->weight.data();
-      const double wdy = fr->weight * g.dy;
-      for (int i = 0; i < g.nx + 2; ++i) ob[i + (g.ny + 1) * sy] = wt[i + (g.ny + 1) * sy] = 0.0;
-      for (int j = g.ny; j >= 0; --j) {
-        // The bottom face's pressure: the mean of the cells on either side; on the floor (whose
-        // ghost row copies the bottom row's pressure) the profile of the two lowest cells
-        // continued, and none for the ghost row itself.
-        const double w_below = j > 1 ? 0.5 : 0.0, w_self = j > 1 ? 0.5 : (j == 1 ? 1.5 : 1.0);
-        const double w_above = j == 1 ? -0.5 : 0.0;
-        const int below = j > 0 ? sy : 0;
-#pragma omp simd
-        for (int k = j * sy; k < (j + 1) * sy; ++k) {
-          // Terzaghi's effective stress: the gas's pressure drop across the cell, face to face,
-          // carries that much of the weight (all of it in a bed blown at U*). The top face of a
-          // column's touching grains has the gas above's pressure: no drag bends the profile
-          // above the surface.
-          const double p_bottom = w_below * P[k - below] + w_self * P[k] + w_above * P[k + sy];
-          const double p_top =
-              a2[k + sy] >= kOverburdenPacking ? 0.5 * (P[k] + P[k + sy]) : P[k + sy];
-          const double carried = ob[k + sy] + wdy * a2[k] - (p_bottom - p_top);
-          ob[k] = a2[k] >= kOverburdenPacking ? std::max(0.0, carried) : 0.0;
-          wt[k] = a2[k] >= kOverburdenPacking ? wt[k + sy] + wdy * a2[k] : 0.0;
-        }
-      }
-      over = ob;
-      half_cell = 0.5 * wdy;
+      column_overburden(g, a2, P, fr->weight, ob, fr->stress->weight.data());
+    } else {
+      fr->stress->overburden.setZero();
     }
+    over = ob;
+    half_cell = 0.5 * fr->weight * g.dy;
   }
   // Stress at the face between k and n, branch-free so that a row of faces runs on vectors.
   auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy) {
@@ -157,12 +165,9 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
         // grains (y faces: the upper cell's; x faces: the smaller of the two cells' at
         // mid-height). A denser face keeps Hooke's pressure, which knows what the gas carries.
         double pcap = -mean;
-        if (over) {  // the same for every face of a run: branch-free below, so rows vectorise
-          const double ob = xface
-                                ? std::min(over[k] - half_cell * a2[k], over[n] - half_cell * a2[n])
+        const double ob = xface ? std::min(over[k] - half_cell * a2[k], over[n] - half_cell * a2[n])
                                 : (over[k] > 0.0 ? over[n] : 0.0);
-          pcap = std::max(pcap, a2f < a_ref ? active_mean_stress(ob, friction) : 0.0);
-        }
+        pcap = std::max(pcap, a2f < a_ref ? active_mean_stress(ob, friction) : 0.0);
         radial_return(ex, ey, friction * pcap);
         ex = none ? 0.0 : ex;
         ey = none ? 0.0 : ey;
