@@ -29,13 +29,20 @@ struct PlasticStress {
   Field overburden;  // per cell: effective weight per area of the touching grains above its
                      // bottom face (less what the gas's pressure drop carries), Pa
   Field weight;      // per cell: their weight per area, Pa (the floor's normal stress)
+  Field bearing;     // per cell: 2 for the skeleton (kSkeletonPacking), 1 for a partly filled
+                     // cell at the surface resting on it or on the floor, 0 elsewhere
+  Field layer_x, layer_y;  // per face (x: i+1/2, y: j+1/2): the surface layer's pressure, Pa
+                           // (surface_layer_pressure; 0 on other faces)
   explicit PlasticStress(const Grid& g)
       : dev_x(g.make_field()),
         shear_x(g.make_field()),
         dev_y(g.make_field()),
         shear_y(g.make_field()),
         overburden(g.make_field()),
-        weight(g.make_field()) {}
+        weight(g.make_field()),
+        bearing(g.make_field()),
+        layer_x(g.make_field()),
+        layer_y(g.make_field()) {}
 };
 
 // What a stress evaluation with friction reads and writes. The increment is formed from the pair
@@ -54,6 +61,18 @@ struct FrictionStep {
 // The loosest cell counted in a column's overburden: one a twentieth full, so that the partly
 // filled cells of a free surface (a heap's flank) count and the gaps of a cloud end the sum.
 inline constexpr double kOverburdenPacking = 0.05;
+
+// A cell at least this fraction of the poured packing belongs to the skeleton: it bears what
+// rests on it.
+inline constexpr double kSkeletonPacking = 0.95;
+
+// The pressure of a surface layer: a partly filled cell resting on the skeleton (or the floor)
+// stands for a thinner layer of grains at the poured packing, whose contacts carry the weight
+// above them; on a face between two bearing cells looser than the poured packing the mean
+// compressive stress is at least sigma_v, the mean stress of a slope standing at the friction
+// angle (its Mohr circle through the slope-parallel plane's (sigma_v cos^2 beta,
+// sigma_v cos beta sin beta) touches the envelope at beta = phi when its centre is sigma_v).
+inline double surface_layer_pressure(double overburden) { return overburden; }
 
 // The cap's pressure from the overburden sigma_v of a face, the mean stress of Rankine's active
 // state sigma_v (1 + K_a) / 2 = sigma_v / (1 + sin(phi)): the least mean stress a cohesionless

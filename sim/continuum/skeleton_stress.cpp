@@ -45,13 +45,19 @@ inline void face_strain(const double* qx, const double* qy, double idx, double i
 }
 
 // The overburden of every cell: the effective weight per area of the touching grains above its
-// bottom face (ob; their weight less what the gas's pressure drop carries) and their weight (wt),
-// summed down each column from the top and restarted at every gap. weight: rho_s g, N/m3.
-void column_overburden(const Grid& g, const double* a2, const double* P, double weight, double* ob,
-                       double* wt) {
+// bottom face (their weight less what the gas's pressure drop carries) and their weight, summed
+// down each column from the top and restarted at every gap; which cells bear, and the surface
+// layer's pressure on the faces between bearing cells. weight: rho_s g, N/m3.
+void column_overburden(const Grid& g, const double* a2, const double* P, double weight,
+                       double a_ref, PlasticStress& st) {
   const int sy = g.nx + 2;
-  const double wdy = weight * g.dy;
-  for (int i = 0; i < g.nx + 2; ++i) ob[i + (g.ny + 1) * sy] = wt[i + (g.ny + 1) * sy] = 0.0;
+  const double wdy = weight * g.dy, half_cell = 0.5 * wdy;
+  double *ob = st.overburden.data(), *wt = st.weight.data(), *bear = st.bearing.data();
+  double *lx = st.layer_x.data(), *ly = st.layer_y.data();
+  for (int i = 0; i < g.nx + 2; ++i) {
+    const int k = i + (g.ny + 1) * sy;
+    ob[k] = wt[k] = bear[k] = 0.0;
+  }
   for (int j = g.ny; j >= 0; --j) {
     // The bottom face's pressure: the mean of the cells on either side; on the floor (whose ghost
     // row copies the bottom row's pressure) the profile of the two lowest cells continued, and
@@ -59,6 +65,7 @@ void column_overburden(const Grid& g, const double* a2, const double* P, double 
     const double w_below = j > 1 ? 0.5 : 0.0, w_self = j > 1 ? 0.5 : (j == 1 ? 1.5 : 1.0);
     const double w_above = j == 1 ? -0.5 : 0.0;
     const int below = j > 0 ? sy : 0;
+    const bool floor_row = j <= 1;
 #pragma omp simd
     for (int k = j * sy; k < (j + 1) * sy; ++k) {
       // Terzaghi's effective stress: the gas's pressure drop across the cell, face to face,
@@ -70,7 +77,29 @@ void column_overburden(const Grid& g, const double* a2, const double* P, double 
       const double carried = ob[k + sy] + wdy * a2[k] - (p_bottom - p_top);
       ob[k] = a2[k] >= kOverburdenPacking ? std::max(0.0, carried) : 0.0;
       wt[k] = a2[k] >= kOverburdenPacking ? wt[k + sy] + wdy * a2[k] : 0.0;
+      // Bearing: 2 for the skeleton itself, 1 for a partly filled cell at the surface (no
+      // skeleton above it) resting on the skeleton or on the floor (the bottom row; the ghost
+      // row counts as the floor), 0 for the rest: a loose cell under the skeleton is a void.
+      const double skeleton = kSkeletonPacking * a_ref;
+      const bool on_skeleton = floor_row | (a2[k - below] >= skeleton);
+      const bool surface = (a2[k] >= kOverburdenPacking) & (a2[k + sy] < skeleton) & on_skeleton;
+      bear[k] = a2[k] >= skeleton ? 2.0 : (surface ? 1.0 : 0.0);
     }
+    // The surface layer's pressure on the faces of this row and those above it (the cap's
+    // overburden of each face), where both cells bear, one of them partly filled, and the face
+    // is looser than the poured packing.
+    auto layer = [&](int k, int n, double ob_face) {
+      const double pair = bear[k] * bear[n];  // 1 or 2
+      const bool on = (0.5 * (a2[k] + a2[n]) < a_ref) & (pair > 0.5) & (pair < 3.0);
+      return on ? surface_layer_pressure(ob_face) : 0.0;
+    };
+#pragma omp simd
+    for (int k = j * sy; k < (j + 1) * sy - 1; ++k)
+      lx[k] =
+          layer(k, k + 1, std::min(ob[k] - half_cell * a2[k], ob[k + 1] - half_cell * a2[k + 1]));
+#pragma omp simd
+    for (int k = j * sy; k < (j + 1) * sy; ++k)
+      ly[k] = layer(k, k + sy, ob[k] > 0.0 ? ob[k + sy] : 0.0);
   }
 }
 
@@ -130,25 +159,36 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
   }
   // The overburden of every cell (column_overburden); none for the initial state's elastic
   // stress (weight 0), so that the cap is Hooke's alone.
-  const double* over = nullptr;
+  const double *over = nullptr, *lay_x = nullptr, *lay_y = nullptr;
   double half_cell = 0.0;
   if constexpr (Deviatoric && Frictional) {
-    double* ob = fr->stress->overburden.data();
+    PlasticStress& st = *fr->stress;
     if (fr->weight > 0.0) {
-      column_overburden(g, a2, P, fr->weight, ob, fr->stress->weight.data());
+      column_overburden(g, a2, P, fr->weight, a_ref, st);
     } else {
-      fr->stress->overburden.setZero();
+      st.overburden.setZero();
+      st.layer_x.setZero();
+      st.layer_y.setZero();
     }
-    over = ob;
+    over = st.overburden.data();
+    lay_x = st.layer_x.data();
+    lay_y = st.layer_y.data();
     half_cell = 0.5 * fr->weight * g.dy;
   }
   // Stress at the face between k and n, branch-free so that a row of faces runs on vectors.
-  auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy) {
+  auto face = [&](int k, int n, bool xface, double& sxx, double& syy, double& sxy)
+      __attribute__((always_inline)) {
     const double a2f = 0.5 * (a2[k] + a2[n]);
     const bool none = a2f <= 0.0;
     const double pf = 0.5 * (P[k] + P[n]) - p_ref;
     const double dT = 0.5 * (T2[k] + T2[n]) - m.T0;
-    const double mean = mean_stress(a2f, a2f, pf, dT) + 0.5 * (rep[k] + rep[n]);
+    // Between bearing cells a loose face carries the surface layer's pressure (column_overburden),
+    // and the cap is that pressure's.
+    double p_layer = 0.0;
+    if constexpr (Deviatoric && Frictional) p_layer = (xface ? lay_x : lay_y)[k];
+    const double mean_skeleton = mean_stress(a2f, a2f, pf, dT) + 0.5 * (rep[k] + rep[n]);
+    const double mean =
+        Deviatoric && Frictional ? std::min(mean_skeleton, -p_layer) : mean_skeleton;
     double dxx = 0.0, dxy = 0.0;
     if constexpr (Deviatoric) {
       double diff, gxy;
@@ -168,6 +208,7 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
         const double ob = xface ? std::min(over[k] - half_cell * a2[k], over[n] - half_cell * a2[n])
                                 : (over[k] > 0.0 ? over[n] : 0.0);
         pcap = std::max(pcap, a2f < a_ref ? active_mean_stress(ob, friction) : 0.0);
+        pcap = std::max(pcap, p_layer);
         radial_return(ex, ey, friction * pcap);
         ex = none ? 0.0 : ex;
         ey = none ? 0.0 : ey;
