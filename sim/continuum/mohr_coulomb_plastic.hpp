@@ -12,7 +12,8 @@
 // JohnsonJacksonSchaeffer frictional viscosity) in its rate-independent limit, with no viscous
 // time-step limit. The stored stress is not carried with the solid (docs/model-continuum.md: why
 // the convective term is dropped). The pressure p includes the Johnson-Jackson frictional pressure
-// of touching loose grains (johnson_jackson_pressure.hpp).
+// of touching loose grains (johnson_jackson_pressure.hpp) and, on the faces of a partly filled
+// surface cell, the surface layer's pressure (surface_layer_pressure).
 #pragma once
 
 #include <cmath>

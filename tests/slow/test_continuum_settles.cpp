@@ -45,8 +45,8 @@ TEST(ContinuumSettles, paper_scene_with_friction_comes_to_rest_before_one_second
   EXPECT_LT(r.sum.t, 1.0);
 }
 
-// Disabled: the settled mass drifts (measured: 0.9908 kg/m settled at 0.775 s, 1.1441 kg/m at
-// 1.55 s, +15.5 %; docs/settled-transport.md "Both models side by side").
+// Disabled: the settled mass drifts (measured: 4.6525 kg/m settled at 0.663 s, 4.7225 kg/m at
+// 1.326 s, +1.50 %; docs/settled-transport.md "Both models side by side").
 TEST(ContinuumSettles,
      DISABLED_paper_scene_settled_mass_read_at_twice_the_settling_time_moves_under_one_percent) {
   const PaperRun& r = settled_run();
