@@ -123,7 +123,7 @@ TEST(ContinuumFriction, DISABLED_released_column_comes_to_rest_with_flanks_at_th
 // walls' small force (about 0.7 % of the packed grains' weight at 2 m) weighs more: measured
 // -1.309 % at 2 m (limit 1 %; -0.110 % before), -26.15 % at 0.02 m; with `pinblast run` on the
 // same scene -1.16 % at 2 m, -0.18 % at 20 m, -0.03 % at 200 m, and -0.02 % for a time step
-// 0.25 % shorter without walls (docs/model-continuum.md "Side-wall friction").
+// 0.25 % shorter without walls (docs/model-continuum.md "Friction": what fails).
 TEST(ContinuumFriction, DISABLED_wall_friction_vanishes_as_the_tray_grows_thick) {
   auto spread = [](double thickness, bool walls) {
     Scene scene = heap_scene(0.5);
