@@ -18,11 +18,14 @@
 //   4. valves    dead time, opening lag and seeded jitter from the fire time to open, closed
 //                after the open duration; detected against the command and reported once as
 //                faults that stay: stuck closed (commanded open, still closed at its open time),
-//                stuck open (still open at its close time)
+//                stuck open (still open at its close time); a transition is reported with the
+//                valve's own time (its opening or closing) and the regulator's pressure then,
+//                so that a tick the machine delays shifts neither
 //   5. plant     when every source of a plan has fired, the plant's rate at the delay and the
 //                pressure measured at each opening: gain_factor x its own reduced model, with
 //                seeded noise, published as a TransportMeasurement with the delay and pressure
 //                fired
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -60,6 +63,7 @@ struct Valve {
   std::int64_t open_at = 0, close_at = 0;
   std::uint64_t plan_id = 0;
   double pressure_set = 0.0, pressure = 0.0, measured = 0.0;  // expected, measured
+  double pressure_before = 0.0, set_before = 0.0;  // at the previous tick, and the setpoint since
   pinblast_ValveStateKind state = pinblast_VALVE_IDLE;
   pinblast_ValveFault fault = pinblast_FAULT_NONE;
   std::int64_t last_report = 0;
@@ -162,6 +166,8 @@ int run_valve_sim(const HilConfig& cfg) {
     const double relax =
         1.0 - std::exp(-static_cast<double>(now - prev) * 1e-9 / vc.regulator_time_constant_s);
     for (Valve& v : valves) {
+      v.pressure_before = v.pressure;
+      v.set_before = v.pressure_set;
       v.pressure += (v.pressure_set - v.pressure) * relax;
       v.measured = v.sag ? v.pressure * (1.0 - vc.faults.sag_fraction) : v.pressure;
       if (v.fault == pinblast_FAULT_NONE && v.measured < (1.0 - kSagTolerance) * v.pressure) {
@@ -239,9 +245,21 @@ int run_valve_sim(const HilConfig& cfg) {
     }
 
     // 4. valves
+    // The measured pressure at time t of the tick just past (prev, now]: the regulator's exact
+    // response under the setpoint in force over it.
+    const auto measured_at = [&](const Valve& v, std::int64_t t) {
+      const double since = static_cast<double>(std::max<std::int64_t>(0, t - prev)) * 1e-9;
+      const double p = v.set_before + (v.pressure_before - v.set_before) *
+                                          std::exp(-since / vc.regulator_time_constant_s);
+      return t >= now ? v.measured : (v.sag ? p * (1.0 - vc.faults.sag_fraction) : p);
+    };
     for (Valve& v : valves) {
       bool changed = false;
+      // A transition's report carries the time the valve model made it (its opening or closing
+      // time), not the tick that noticed it: a late tick delays the report, not the valve.
+      std::int64_t event = now;
       if (v.armed && now >= v.open_at) {
+        event = v.open_at;
         v.armed = false;
         if (v.stuck_closed) {
           v.fault = pinblast_FAULT_STUCK_CLOSED;  // commanded open, position still closed
@@ -254,11 +272,12 @@ int run_valve_sim(const HilConfig& cfg) {
           firings.count += 1;
           firings.first = std::min(firings.first, v.open_at);
           firings.last = std::max(firings.last, v.open_at);
-          firings.pressure_sum += v.measured;
+          firings.pressure_sum += measured_at(v, v.open_at);
         }
         changed = true;
       }
       if (v.open && now >= v.close_at && v.fault != pinblast_FAULT_STUCK_OPEN) {
+        event = v.close_at;
         if (v.stuck_open) {
           v.fault = pinblast_FAULT_STUCK_OPEN;  // commanded closed, position still open
           v.state = pinblast_VALVE_FAULT;
@@ -271,7 +290,9 @@ int run_valve_sim(const HilConfig& cfg) {
       }
       if (changed || now - v.last_report >= ns(vc.state_period_s)) {
         v.last_report = now;
-        report(v, v.fault, now);
+        Valve at = v;  // its state at the report's time
+        if (changed) at.measured = measured_at(v, event);
+        report(at, v.fault, changed ? event : now);
       }
     }
 

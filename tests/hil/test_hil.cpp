@@ -478,7 +478,9 @@ TEST_F(ValveSim, regulator_reaches_sixty_three_percent_of_a_step_after_its_time_
 
 // A valve opens dead_time_s + opening_lag_s after its fire time, plus seeded normal jitter of
 // standard deviation jitter_s (10 ms here, tick 0.5 ms): over 40 firings the mean lateness is
-// the dead time and lag (and half a tick), the spread the jitter, each within 3 standard errors.
+// the dead time and lag, the spread the jitter, each within 3 standard errors. The opening's
+// state carries the valve's opening time, so a tick the machine's load delays shifts neither
+// (a tick-time stamp once gave a 33 ms spread with the suite running beside it).
 TEST_F(ValveSim, valve_opens_after_dead_time_and_lag_with_the_configured_jitter) {
   // Open 0.2 s and no periodic states: the state reporting an opening stays the newest until the
   // next round's command (keep-last 1), however late this process takes it.
@@ -513,7 +515,7 @@ TEST_F(ValveSim, valve_opens_after_dead_time_and_lag_with_the_configured_jitter)
   std::printf("%zu openings: lateness past dead time + lag %.2f ms mean, %.2f ms std "
               "(jitter %.1f ms, tick %.1f ms)\n",
               late.size(), 1e3 * mean, 1e3 * sd, 1e3 * sigma, 1e3 * tick);
-  EXPECT_NEAR(mean, tick / 2, 3 * sigma / std::sqrt(n));
+  EXPECT_NEAR(mean, 0.0, 3 * sigma / std::sqrt(n));
   EXPECT_NEAR(sd, sigma, 3 * sigma / std::sqrt(2 * (n - 1)));
 }
 
