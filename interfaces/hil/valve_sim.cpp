@@ -165,11 +165,15 @@ int run_valve_sim(const HilConfig& cfg) {
     // 1. regulate
     const double relax =
         1.0 - std::exp(-static_cast<double>(now - prev) * 1e-9 / vc.regulator_time_constant_s);
+    // What the valve's gauge reads of the regulator's pressure p (a sagging one reads less).
+    const auto gauge = [&](const Valve& v, double p) {
+      return v.sag ? p * (1.0 - vc.faults.sag_fraction) : p;
+    };
     for (Valve& v : valves) {
       v.pressure_before = v.pressure;
       v.set_before = v.pressure_set;
       v.pressure += (v.pressure_set - v.pressure) * relax;
-      v.measured = v.sag ? v.pressure * (1.0 - vc.faults.sag_fraction) : v.pressure;
+      v.measured = gauge(v, v.pressure);
       if (v.fault == pinblast_FAULT_NONE && v.measured < (1.0 - kSagTolerance) * v.pressure) {
         v.fault = pinblast_FAULT_PRESSURE_SAG;
         v.state = pinblast_VALVE_FAULT;
@@ -251,7 +255,7 @@ int run_valve_sim(const HilConfig& cfg) {
       const double since = static_cast<double>(std::max<std::int64_t>(0, t - prev)) * 1e-9;
       const double p = v.set_before + (v.pressure_before - v.set_before) *
                                           std::exp(-since / vc.regulator_time_constant_s);
-      return t >= now ? v.measured : (v.sag ? p * (1.0 - vc.faults.sag_fraction) : p);
+      return t >= now ? v.measured : gauge(v, p);
     };
     for (Valve& v : valves) {
       bool changed = false;

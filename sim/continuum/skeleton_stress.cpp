@@ -182,8 +182,8 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
     const bool none = a2f <= 0.0;
     const double pf = 0.5 * (P[k] + P[n]) - p_ref;
     const double dT = 0.5 * (T2[k] + T2[n]) - m.T0;
-    // Between bearing cells a loose face carries the surface layer's pressure (column_overburden),
-    // and the cap is that pressure's.
+    // Between bearing cells a loose face carries the surface layer's pressure (column_overburden);
+    // the cap's pressure -mean below is then at least it.
     double p_layer = 0.0;
     if constexpr (Deviatoric && Frictional) p_layer = (xface ? lay_x : lay_y)[k];
     const double mean_skeleton = mean_stress(a2f, a2f, pf, dT) + 0.5 * (rep[k] + rep[n]);
@@ -208,7 +208,6 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
         const double ob = xface ? std::min(over[k] - half_cell * a2[k], over[n] - half_cell * a2[n])
                                 : (over[k] > 0.0 ? over[n] : 0.0);
         pcap = std::max(pcap, a2f < a_ref ? active_mean_stress(ob, friction) : 0.0);
-        pcap = std::max(pcap, p_layer);
         radial_return(ex, ey, friction * pcap);
         ex = none ? 0.0 : ex;
         ey = none ? 0.0 : ey;
