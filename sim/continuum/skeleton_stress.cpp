@@ -208,6 +208,9 @@ void effective_stress_impl(const Grid& g, const Material& m, const SolidState& s
         const double ob = xface ? std::min(over[k] - half_cell * a2[k], over[n] - half_cell * a2[n])
                                 : (over[k] > 0.0 ? over[n] : 0.0);
         pcap = std::max(pcap, a2f < a_ref ? active_mean_stress(ob, friction) : 0.0);
+        // Already true through -mean, but without it GCC 12 leaves the hottest row loop scalar
+        // (the stress stage at 11 % of a paper-fig2 run against under 7 %, `perf record`).
+        pcap = std::max(pcap, p_layer);
         radial_return(ex, ey, friction * pcap);
         ex = none ? 0.0 : ex;
         ey = none ? 0.0 : ey;
