@@ -12,4 +12,4 @@ configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/reduced/version.hp
 # Fitting its coefficients to full runs (NLopt), and a scene as its inputs.
 add_library(pinblast_reduced_fit fit.cpp from_scene.cpp)
 target_include_directories(pinblast_reduced_fit PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pinblast_reduced_fit PUBLIC pinblast_reduced PRIVATE NLopt::nlopt)
+target_link_libraries(pinblast_reduced_fit PUBLIC pinblast_reduced PRIVATE NLopt::nlopt Eigen3::Eigen)

@@ -38,6 +38,7 @@ struct Calibration {
   std::string source_model;  // continuum | particles
   std::string campaign_hash;  // the design hashes of the campaigns it was fitted on
   std::string target;         // what was fitted: "settled" or "read 0.12 s after the last firing"
+  std::string objective = "absolute";  // what the fit minimised: the rms relative or kg/m error
   Tray tray;
   Settings settings;
   Coefficients coefficients;

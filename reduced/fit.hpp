@@ -25,10 +25,21 @@ struct TrainingSet {
   int failed = 0;  // runs recorded failed, left out
 };
 
+// What the fit minimises over the training runs: the root mean square of the relative error
+// (as `score` defines it, the targets' measure) or of the error in kg/m.
+enum class Objective { relative, absolute };
+
 struct FitOptions {
+  Objective objective = Objective::relative;
   int folds = 5;
-  int global_evaluations = 8000;
-  int local_evaluations = 3000;
+  int global_evaluations = 8000;  // of the global search (NLopt's GN_CRS2_LM)
+  int local_evaluations = 500;    // per Levenberg-Marquardt polish
+  int starts = 8;                 // polishes from the global search's best, then from seeded points
+  int hops = 800;                 // basin hops from the best point
+  double hop_size = 0.05;         // their normal step per coefficient, on its [0, 1] scale
+  int hop_patience = 100;         // hops in a row without a gain of a thousandth: a new chain
+  int threads = 0;  // refinements of the folds and the final fit side by side (0: a core
+                    // each); the answer does not depend on it
   int cells = 40;
 };
 

@@ -32,7 +32,7 @@ usage:
   pinblast run SCENE [--set KEY=VALUE]... [--out DIR]
   pinblast campaign DESIGN --db FILE [--jobs N]
   pinblast calibrate --db FILE [--db FILE]... [--holdout FILE]... --out CALIBRATION.yaml
-                     [--folds K] [--cells N]
+                     [--folds K] [--cells N] [--objective relative|absolute] [--hops N]
   pinblast predict SCENE [--calibration FILE] [--set KEY=VALUE]... [--format text|csv]
                    [--sweep delay_s=LO:HI:N,pressure_pa=LO:HI:N]
   pinblast hil CONFIG --seconds N --out DIR [--kill-controller-at S] [--restart-controller-at S]
@@ -56,8 +56,10 @@ commands:
           command again resumes a stopped campaign (finished runs are kept, unfinished
           ones rerun); under mpirun the ranks share the runs and rank 0 writes FILE
   calibrate fit the reduced model's coefficients to the done runs of campaign databases
-          (NLopt: a global search, then a local polish), with K-fold cross-validation (5),
-          scored on the held-out campaigns' runs; writes CALIBRATION.yaml with provenance
+          minimising the rms relative error (or the error in kg/m: --objective absolute) by
+          NLopt's global search, then Levenberg-Marquardt polishes and N basin hops (800),
+          with K-fold cross-validation (5), scored on the held-out campaigns' runs; writes
+          CALIBRATION.yaml with provenance
   predict the reduced model's transported mass, transport rate and ejection height for a
           scene in about a millisecond (default calibration: continuum.yaml in
           share/pinblast/calibration/ beside an installed pinblast, else in the source

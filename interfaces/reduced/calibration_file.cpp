@@ -186,6 +186,7 @@ std::string emit_calibration(const Calibration& c) {
   range(y, "spacing_m", c.box.spacing_m);
   y << YAML::EndMap;
   y << YAML::Key << "folds" << YAML::Value << c.folds;
+  y << YAML::Key << "objective" << YAML::Value << c.objective;
   y << YAML::Key << "errors" << YAML::Value << YAML::BeginMap;
   errors(y, "training", c.training);
   errors(y, "cross_validation", c.cross_validation);
@@ -205,10 +206,10 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
                                std::to_string(e.mark.column + 1) + ": (yaml): " + e.msg);
   }
   const Reader r(file);
-  const YAML::Node top = r.map(root, "", "",
-                               {"model_version", "code_version", "source_model", "campaign_hash",
-                                "target", "tray", "settings", "coefficients", "box", "folds",
-                                "errors"});
+  const YAML::Node top =
+      r.map(root, "", "",
+            {"model_version", "code_version", "source_model", "campaign_hash", "target", "tray",
+             "settings", "coefficients", "box", "folds", "objective", "errors"});
   Calibration c;
   c.model_version = static_cast<int>(r.number(top, "model_version", "", 0, 1e9));
   if (c.model_version != kModelVersion)
@@ -274,6 +275,12 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   r.pair(box, "layer_height_m", "box", c.box.layer_height_m);
   r.pair(box, "spacing_m", "box", c.box.spacing_m);
   c.folds = static_cast<int>(r.number(top, "folds", "", 0, 1e6));
+  // Written since the relative objective came in; a file without it was fitted on kg/m.
+  if (top["objective"]) {
+    c.objective = r.text(top, "objective", "");
+    if (c.objective != "relative" && c.objective != "absolute")
+      r.fail(top["objective"], "objective", "must be relative or absolute");
+  }
   const YAML::Node err =
       r.map(top, "errors", "errors", {"training", "cross_validation", "holdout"});
   c.training = r.errors(err, "training", "errors");

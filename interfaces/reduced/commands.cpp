@@ -59,7 +59,8 @@ int calibrate_command(const std::vector<std::string>& args) {
   FitOptions options;
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
-    if (a == "--db" || a == "--holdout" || a == "--out" || a == "--folds" || a == "--cells") {
+    if (a == "--db" || a == "--holdout" || a == "--out" || a == "--folds" || a == "--cells" ||
+        a == "--objective" || a == "--hops") {
       const auto v = value_of(args, k);
       if (!v) return usage(a + " needs a value");
       if (a == "--db") train_dbs.push_back(*v);
@@ -69,6 +70,13 @@ int calibrate_command(const std::vector<std::string>& args) {
         return usage("--folds: must be an integer in [0, 100] (got '" + *v + "')");
       else if (a == "--cells" && !parse_int(*v, 4, 4096, options.cells))
         return usage("--cells: must be an integer in [4, 4096] (got '" + *v + "')");
+      else if (a == "--hops" && !parse_int(*v, 0, 1000000, options.hops))
+        return usage("--hops: must be an integer in [0, 1000000] (got '" + *v + "')");
+      else if (a == "--objective") {
+        if (*v != "relative" && *v != "absolute")
+          return usage("--objective: must be relative or absolute (got '" + *v + "')");
+        options.objective = *v == "relative" ? Objective::relative : Objective::absolute;
+      }
     } else {
       return usage("calibrate: unknown argument '" + a + "'");
     }

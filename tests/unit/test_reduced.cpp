@@ -16,6 +16,7 @@
 #include "interfaces/reduced/calibration_file.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
 #include "reduced/calibration.hpp"
+#include "reduced/fit.hpp"
 #include "reduced/from_scene.hpp"
 #include "reduced/predictor.hpp"
 #include "sim/core/scene.hpp"
@@ -439,6 +440,46 @@ TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
   EXPECT_NE(bad.err.find(junk.string()), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(none));
   EXPECT_EQ(run("calibrate --db " + db.string(), dir_).code, 2);  // no --out
+}
+
+// The fit, given the reduced model's own answers at the training grid's points (the shipped
+// continuum calibration's coefficients), finds coefficients that give them back: the search
+// reaches the objective's minimum of zero, and the relative objective holds the small answers
+// (the charges of 2 bar that barely lift their crater) as close as the large ones.
+TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
+  const Calibration truth =
+      load_calibration(std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml");
+  const Model model(truth.tray, truth.coefficients, truth.settings);
+  const Scene scene = paper();
+  TrainingSet train;
+  train.source_model = "continuum";
+  train.tray = truth.tray;
+  train.read_after_last_firing_s = truth.settings.read_after_last_firing_s;
+  Workspace ws(model.settings().cells);
+  for (double delay = 0.01; delay < 0.0605; delay += 0.01) {
+    for (double pressure = 2e5; pressure < 8.05e5; pressure += 2e5) {
+      Sample s;
+      s.op = operating_of(scene);
+      s.op.delay_s = delay;
+      s.op.pressure_pa = pressure;
+      s.op.energy_j = chamber_energy_j(8.7e-5, pressure, truth.tray.ambient_pa, truth.tray.gamma);
+      Prediction p;
+      model.predict(s.op, ws, p);
+      s.full_kg_per_m = p.transported_mass_kg_per_m;
+      train.samples.push_back(s);
+    }
+  }
+  FitOptions options;
+  options.folds = 0;
+  options.cells = truth.settings.cells;
+  const Calibration fitted = calibrate(train, nullptr, options);
+  const Errors& e = fitted.training;
+  std::printf("%d points: median %.3g %%, max %.3g %% relative, RMSE %.3g kg/m\n", e.points,
+              100 * e.median_relative, 100 * e.max_relative, e.rmse_kg_per_m);
+  EXPECT_EQ(e.points, 24);
+  EXPECT_EQ(fitted.objective, "relative");
+  EXPECT_LT(e.median_relative, 0.01);
+  EXPECT_LT(e.max_relative, 0.05);
 }
 
 }  // namespace
