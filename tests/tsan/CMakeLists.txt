@@ -33,7 +33,7 @@ pinblast_tsan_test(tsan_thread_independence ${t}/verification/test_thread_indepe
 pinblast_tsan_test(tsan_row_shares ${t}/unit/test_row_shares.cpp "RowShares.row_loops_on_threads*"
                    OpenMP::OpenMP_CXX)
 pinblast_tsan_test(tsan_reduced ${t}/unit/test_reduced.cpp
-                   "Reduced.predictions_are_deterministic_and_thread_independent"
+                   "Reduced.predictions_are_deterministic_and_thread_independent:ReducedFit.calibration_does_not_depend_on_the_threads"
                    pinblast_reduced_io)
 pinblast_tsan_test(tsan_c_api ${t}/unit/test_c_api.cpp "CApi.one_predictor_shared_by_threads*"
                    pinblast_predict_c pinblast_reduced_io)

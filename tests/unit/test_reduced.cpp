@@ -446,9 +446,7 @@ TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
 // continuum calibration's coefficients), finds coefficients that give them back: the search
 // reaches the objective's minimum of zero, and the relative objective holds the small answers
 // (the charges of 2 bar that barely lift their crater) as close as the large ones.
-TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
-  const Calibration truth =
-      load_calibration(std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml");
+TrainingSet own_answers(const Calibration& truth) {
   const Model model(truth.tray, truth.coefficients, truth.settings);
   const Scene scene = paper();
   TrainingSet train;
@@ -469,6 +467,13 @@ TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
       train.samples.push_back(s);
     }
   }
+  return train;
+}
+
+TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
+  const Calibration truth =
+      load_calibration(std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml");
+  const TrainingSet train = own_answers(truth);
   FitOptions options;
   options.folds = 0;
   options.cells = truth.settings.cells;
@@ -480,6 +485,30 @@ TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
   EXPECT_EQ(fitted.objective, "relative");
   EXPECT_LT(e.median_relative, 0.01);
   EXPECT_LT(e.max_relative, 0.05);
+}
+
+// The folds' and the final fit's refinements run side by side: on one thread or on three, the
+// same coefficients and the same cross-validation errors, bit for bit.
+TEST(ReducedFit, calibration_does_not_depend_on_the_threads) {
+  const Calibration truth =
+      load_calibration(std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml");
+  const TrainingSet train = own_answers(truth);
+  FitOptions options;
+  options.folds = 3;
+  options.global_evaluations = 100;
+  options.local_evaluations = 120;
+  options.starts = 4;
+  options.hops = 6;
+  options.threads = 1;
+  const Calibration one = calibrate(train, nullptr, options);
+  options.threads = 3;
+  const Calibration three = calibrate(train, nullptr, options);
+  std::printf("cross-validation median %.6g %% on 1 thread, %.6g %% on 3\n",
+              100 * one.cross_validation.median_relative,
+              100 * three.cross_validation.median_relative);
+  EXPECT_EQ(to_array(one.coefficients), to_array(three.coefficients));
+  EXPECT_EQ(one.cross_validation.median_relative, three.cross_validation.median_relative);
+  EXPECT_EQ(one.cross_validation.rmse_kg_per_m, three.cross_validation.rmse_kg_per_m);
 }
 
 }  // namespace
