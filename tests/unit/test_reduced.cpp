@@ -470,13 +470,14 @@ TrainingSet own_answers(const Calibration& truth) {
   return train;
 }
 
+Calibration shipped_continuum() {
+  return load_calibration(std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml");
+}
+
 TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
-  const Calibration truth =
-      load_calibration(std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml");
-  const TrainingSet train = own_answers(truth);
+  const TrainingSet train = own_answers(shipped_continuum());
   FitOptions options;
   options.folds = 0;
-  options.cells = truth.settings.cells;
   const Calibration fitted = calibrate(train, nullptr, options);
   const Errors& e = fitted.training;
   std::printf("%d points: median %.3g %%, max %.3g %% relative, RMSE %.3g kg/m\n", e.points,
@@ -490,9 +491,7 @@ TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
 // The folds' and the final fit's refinements run side by side: on one thread or on three, the
 // same coefficients and the same cross-validation errors, bit for bit.
 TEST(ReducedFit, calibration_does_not_depend_on_the_threads) {
-  const Calibration truth =
-      load_calibration(std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml");
-  const TrainingSet train = own_answers(truth);
+  const TrainingSet train = own_answers(shipped_continuum());
   FitOptions options;
   options.folds = 3;
   options.global_evaluations = 100;
