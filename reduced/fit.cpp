@@ -48,18 +48,41 @@ Coefficients coefficients_at(const std::vector<double>& u) {
   return from_array(a);
 }
 
-// The floor of a relative error's denominator on a set of samples (kRelativeFloor).
-double relative_floor(const std::vector<Sample>& samples) {
+// Per sample the denominator of its relative error: |full|, at least kRelativeFloor of the set's
+// largest |full|.
+std::vector<double> relative_scales(const std::vector<Sample>& samples) {
   double largest = 0.0;
   for (const Sample& s : samples) largest = std::max(largest, std::abs(s.full_kg_per_m));
-  return std::max(kRelativeFloor * largest, 1e-12);
+  const double floor = std::max(kRelativeFloor * largest, 1e-12);
+  std::vector<double> scale;
+  for (const Sample& s : samples) scale.push_back(std::max(std::abs(s.full_kg_per_m), floor));
+  return scale;
+}
+
+// The errors of the predictions against the samples' full values.
+Errors errors_of(const std::vector<Sample>& samples, const std::vector<double>& predicted) {
+  const std::vector<double> scale = relative_scales(samples);
+  Errors e;
+  std::vector<double> rel;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double d = std::abs(predicted[i] - samples[i].full_kg_per_m);
+    rel.push_back(d / scale[i]);
+    sum += d * d;
+    e.max_abs_kg_per_m = std::max(e.max_abs_kg_per_m, d);
+  }
+  e.points = static_cast<int>(samples.size());
+  e.median_relative = median(rel);
+  e.max_relative = rel.empty() ? 0.0 : *std::max_element(rel.begin(), rel.end());
+  e.rmse_kg_per_m = samples.empty() ? 0.0 : std::sqrt(sum / samples.size());
+  return e;
 }
 
 struct FitProblem {
   const Tray* tray;
   const Settings* settings;
   const std::vector<Sample>* samples;
-  std::vector<double> scale;  // per sample: what its error is divided by (1: kg/m)
+  const std::vector<double>* scale;  // per sample: what its error is divided by (1: kg/m)
   Workspace* ws;
   long evaluations = 0;
 };
@@ -74,7 +97,7 @@ void residuals_at(FitProblem& o, const std::vector<double>& u, Eigen::VectorXd& 
     const Sample& s = (*o.samples)[i];
     Prediction p;
     model.predict(s.op, *o.ws, p);  // a point not settled in the limits is scored as it stands
-    const double e = (p.transported_mass_kg_per_m - s.full_kg_per_m) / o.scale[i];
+    const double e = (p.transported_mass_kg_per_m - s.full_kg_per_m) / (*o.scale)[i];
     r[static_cast<Eigen::Index>(i)] = std::isfinite(e) ? e : 1e3;
   }
 }
@@ -164,7 +187,7 @@ struct FitTask {
   std::unique_ptr<Workspace> ws;
   std::vector<double> u;  // on [0, 1]^n: the global search's best, then the fit
   FitProblem problem(const Tray& tray, const Settings& settings) {
-    return FitProblem{&tray, &settings, &samples, scale, ws.get()};
+    return FitProblem{&tray, &settings, &samples, &scale, ws.get()};
   }
 };
 
@@ -172,12 +195,8 @@ FitTask make_task(std::vector<Sample> samples, const Settings& settings,
                   const FitOptions& options) {
   FitTask t;
   t.samples = std::move(samples);
-  t.scale.assign(t.samples.size(), 1.0);
-  if (options.objective == Objective::relative) {
-    const double floor = relative_floor(t.samples);
-    for (std::size_t i = 0; i < t.samples.size(); ++i)
-      t.scale[i] = std::max(std::abs(t.samples[i].full_kg_per_m), floor);
-  }
+  t.scale = options.objective == Objective::relative ? relative_scales(t.samples)
+                                                     : std::vector<double>(t.samples.size(), 1.0);
   t.ws = std::make_unique<Workspace>(settings.cells);
   return t;
 }
@@ -210,7 +229,6 @@ void refine(FitTask& t, const Tray& tray, const Settings& settings, const FitOpt
   FitProblem o = t.problem(tray, settings);
   const std::size_t n = kCoefficientCount;
   const std::vector<double> u = t.u;
-  double best = 0.0;
   // The objective has wide plateaus (a charge that lifts no crater moves nothing, whatever the
   // other coefficients) and narrow curved valleys, where the global search ends far from the
   // minimum (on the model's own answers it left a median error of 33-100 %). So: a
@@ -222,8 +240,7 @@ void refine(FitTask& t, const Tray& tray, const Settings& settings, const FitOpt
   // answers are matched to round-off.
   Uniform uniform(0x5eed2026);
   std::vector<double> best_u = u, chain_u = u;
-  best = std::numeric_limits<double>::infinity();
-  double chain = best;
+  double best = std::numeric_limits<double>::infinity(), chain = best;
   // A polish from x: kept as the chain's point when it improves on it; true if by a thousandth.
   auto polish = [&](std::vector<double> x) {
     const double f = levenberg_marquardt(o, x, options.local_evaluations);
@@ -294,26 +311,15 @@ void widen(double (&range)[2], double v, bool first) {
 
 Errors score(const Model& model, const std::vector<Sample>& samples,
              std::vector<double>* predictions) {
-  Errors e;
   Workspace ws(model.settings().cells);
-  std::vector<double> rel;
-  double sum = 0.0;
-  const double floor = relative_floor(samples);
-  if (predictions) predictions->clear();
+  std::vector<double> predicted;
   for (const Sample& s : samples) {
     Prediction p;
     model.predict(s.op, ws, p);
-    const double d = std::abs(p.transported_mass_kg_per_m - s.full_kg_per_m);
-    if (predictions) predictions->push_back(p.transported_mass_kg_per_m);
-    rel.push_back(d / std::max(std::abs(s.full_kg_per_m), floor));
-    sum += d * d;
-    e.max_abs_kg_per_m = std::max(e.max_abs_kg_per_m, d);
+    predicted.push_back(p.transported_mass_kg_per_m);
   }
-  e.points = static_cast<int>(samples.size());
-  e.median_relative = median(rel);
-  e.max_relative = rel.empty() ? 0.0 : *std::max_element(rel.begin(), rel.end());
-  e.rmse_kg_per_m = samples.empty() ? 0.0 : std::sqrt(sum / samples.size());
-  return e;
+  if (predictions) *predictions = predicted;
+  return errors_of(samples, predicted);
 }
 
 Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
@@ -370,21 +376,7 @@ Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
       }
     }
     // Score the out-of-fold predictions together.
-    std::vector<double> rel;
-    double sum = 0.0;
-    const double floor = relative_floor(all_unseen);
-    Errors e;
-    for (std::size_t i = 0; i < all_unseen.size(); ++i) {
-      const double d = std::abs(predicted_unseen[i] - all_unseen[i].full_kg_per_m);
-      rel.push_back(d / std::max(std::abs(all_unseen[i].full_kg_per_m), floor));
-      sum += d * d;
-      e.max_abs_kg_per_m = std::max(e.max_abs_kg_per_m, d);
-    }
-    e.points = static_cast<int>(all_unseen.size());
-    e.median_relative = median(rel);
-    e.max_relative = *std::max_element(rel.begin(), rel.end());
-    e.rmse_kg_per_m = std::sqrt(sum / all_unseen.size());
-    cal.cross_validation = e;
+    cal.cross_validation = errors_of(all_unseen, predicted_unseen);
   }
   cal.coefficients = coefficients_at(tasks.back().u);
   const Model model(cal.tray, cal.coefficients, cal.settings);

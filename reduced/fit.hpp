@@ -47,8 +47,8 @@ struct FitOptions {
 Errors score(const Model& model, const std::vector<Sample>& samples,
              std::vector<double>* predictions = nullptr);
 
-// Fits the coefficients on `train` (global search then a local polish), cross-validates by
-// `folds` folds, and scores `holdout` when given.
+// Fits the coefficients on `train` (a global search, then Levenberg-Marquardt polishes and basin
+// hops: fit.cpp), cross-validates by `folds` folds, and scores `holdout` when given.
 Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
                       const FitOptions& options);
 

@@ -442,10 +442,8 @@ TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
   EXPECT_EQ(run("calibrate --db " + db.string(), dir_).code, 2);  // no --out
 }
 
-// The fit, given the reduced model's own answers at the training grid's points (the shipped
-// continuum calibration's coefficients), finds coefficients that give them back: the search
-// reaches the objective's minimum of zero, and the relative objective holds the small answers
-// (the charges of 2 bar that barely lift their crater) as close as the large ones.
+// The reduced model's own answers with the coefficients of `truth` at the training grid's points
+// (6 delays x 4 pressures, the 8.7e-5 m3 chamber), as a training set.
 TrainingSet own_answers(const Calibration& truth) {
   const Model model(truth.tray, truth.coefficients, truth.settings);
   const Scene scene = paper();
@@ -474,6 +472,10 @@ Calibration shipped_continuum() {
   return load_calibration(std::string(PINBLAST_SOURCE_DIR) + "/reduced/calibration/continuum.yaml");
 }
 
+// The fit, given the reduced model's own answers (the shipped continuum calibration's
+// coefficients), finds coefficients that give them back: the search reaches the objective's
+// minimum of zero, and the relative objective holds the small answers (the charges of 2 bar
+// that barely lift their crater) as close as the large ones.
 TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
   const TrainingSet train = own_answers(shipped_continuum());
   FitOptions options;
