@@ -2,15 +2,15 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <nlopt.hpp>
-#include <numeric>
-#include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace pinblast::reduced {
 
