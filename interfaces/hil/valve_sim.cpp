@@ -132,16 +132,22 @@ int run_valve_sim(const HilConfig& cfg) {
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const auto ns = [](double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); };
 
-  const auto report = [&](const Valve& v, pinblast_ValveFault code, std::int64_t now) {
+  // A valve's state as of `now`, its gauge reading `measured` (the last tick's unless a
+  // transition between ticks is reported at its own time).
+  const auto report_reading = [&](const Valve& v, double measured, pinblast_ValveFault code,
+                                  std::int64_t now) {
     dds::ValveState s{};
     s.source = static_cast<std::uint32_t>(v.source);
     s.state = v.state;
     s.last_sequence_number = v.last_sequence;
     s.missed_commands = v.missed;
-    s.measured_pressure_pa = v.measured;
+    s.measured_pressure_pa = measured;
     s.fault_code = code;
     s.stamp_ns = now;
     states.write(s);
+  };
+  const auto report = [&](const Valve& v, pinblast_ValveFault code, std::int64_t now) {
+    report_reading(v, v.measured, code, now);
   };
 
   // The plan whose firings are being collected for the plant.
@@ -294,9 +300,10 @@ int run_valve_sim(const HilConfig& cfg) {
       }
       if (changed || now - v.last_report >= ns(vc.state_period_s)) {
         v.last_report = now;
-        Valve at = v;  // its state at the report's time
-        if (changed) at.measured = measured_at(v, event);
-        report(at, v.fault, changed ? event : now);
+        if (changed)
+          report_reading(v, measured_at(v, event), v.fault, event);
+        else
+          report(v, v.fault, now);
       }
     }
 
