@@ -2,6 +2,7 @@
 #include "sim/particles/collisions.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace pinblast {
@@ -198,7 +199,8 @@ long collide_pairs(Particles& p, const std::vector<ParticlePair>& pairs, double 
 
 template <ContactLaw Law>
 long collide_walls(Particles& p, const ParticleBox& box, double e, double* bottom_impulse,
-                   ContactStress* stress, const Roughness& rough) {
+                   ContactStress* stress, const Roughness& rough, const double* x_before,
+                   const double* y_before) {
   const std::size_t n = p.size();
   long count = 0;
   // A wall's impulse P along its normal, times the branch (the radius toward the wall): -P R.
@@ -238,27 +240,38 @@ long collide_walls(Particles& p, const ParticleBox& box, double e, double* botto
       }
     }
   }
-  if (box.left == BoxSide::wall) {
+  // A side wall at x = w below `top` (see the header): its inner face holds a disc inside, its
+  // outer face (a wall below a top only) one outside. `inside_sign` is +1 where the tray lies
+  // at x > w (the left wall), -1 at x < w (the right).
+  auto side = [&](double w, double top, double inside_sign) {
+    const bool whole = !(top < std::numeric_limits<double>::infinity());
     for (std::size_t k = 0; k < n; ++k) {
+      if (!(p.y[k] < top)) continue;
       const double u0 = p.u[k];
-      if (p.y[k] < box.left_wall_top && wall_contact<true>(p.x[k], p.u[k], p.radius[k], 0.0, e)) {
-        ++count;
-        rub(k, u0, p.u[k], p.v, 1.0);
-        if (stress) record(&stress->xx, k, p.mass[k] * (p.u[k] - u0));
+      bool outside = false;
+      if (!whole) {
+        const double xb = x_before ? x_before[k] : p.x[k];
+        const double yb = y_before ? y_before[k] : p.y[k];
+        const bool out_before = inside_sign * (xb - w) < 0.0;
+        outside = out_before;
+        if (out_before != (inside_sign * (p.x[k] - w) < 0.0)) {
+          // The path crossed the plate's plane: through the plate below its top (the side it
+          // came from), over it above.
+          const double yc = yb + (p.y[k] - yb) * (xb - w) / (xb - p.x[k]);
+          if (!(yc < top)) outside = !out_before;
+        }
       }
+      const bool low = (inside_sign > 0.0) != outside;  // the disc lies at x > w
+      const bool hit = low ? wall_contact<true>(p.x[k], p.u[k], p.radius[k], w, e)
+                           : wall_contact<false>(p.x[k], p.u[k], p.radius[k], w, e);
+      if (!hit) continue;
+      ++count;
+      rub(k, u0, p.u[k], p.v, low ? 1.0 : -1.0);
+      if (stress) record(&stress->xx, k, p.mass[k] * (p.u[k] - u0));
     }
-  }
-  if (box.right == BoxSide::wall) {
-    for (std::size_t k = 0; k < n; ++k) {
-      const double u0 = p.u[k];
-      if (p.y[k] < box.right_wall_top &&
-          wall_contact<false>(p.x[k], p.u[k], p.radius[k], box.length, e)) {
-        ++count;
-        rub(k, u0, p.u[k], p.v, -1.0);
-        if (stress) record(&stress->xx, k, p.mass[k] * (p.u[k] - u0));
-      }
-    }
-  }
+  };
+  if (box.left == BoxSide::wall) side(0.0, box.left_wall_top, 1.0);
+  if (box.right == BoxSide::wall) side(box.length, box.right_wall_top, -1.0);
   return count;
 }
 
@@ -267,16 +280,18 @@ template long collide_pairs<ContactLaw::smooth>(Particles&, const std::vector<Pa
 template long collide_pairs<ContactLaw::rough>(Particles&, const std::vector<ParticlePair>&, double,
                                                bool, ContactStress*, const Roughness&);
 template long collide_walls<ContactLaw::smooth>(Particles&, const ParticleBox&, double, double*,
-                                                ContactStress*, const Roughness&);
+                                                ContactStress*, const Roughness&, const double*,
+                                                const double*);
 template long collide_walls<ContactLaw::rough>(Particles&, const ParticleBox&, double, double*,
-                                               ContactStress*, const Roughness&);
+                                               ContactStress*, const Roughness&, const double*,
+                                               const double*);
 
 double remove_escaped(Particles& p, const ParticleBox& box, double margin_x, double margin_y) {
   const std::size_t n = p.size();
   double mass_out = 0.0;
   std::size_t kept = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    if (!inside_box(box, p.x[k], p.y[k], margin_x, margin_y)) {
+    if (has_left(box, p.x[k], p.y[k], margin_x, margin_y)) {
       mass_out += p.mass[k];
       continue;
     }
@@ -311,15 +326,23 @@ CollisionStage::CollisionStage(const ParticleBox& box, const CollisionOptions& o
   }
 }
 
-CollisionCounts CollisionStage::apply(Particles& p, ContactStress* stress) {
-  return options_.roughness.friction > 0.0 ? apply_law<ContactLaw::rough>(p, stress)
-                                           : apply_law<ContactLaw::smooth>(p, stress);
+CollisionCounts CollisionStage::apply(Particles& p, ContactStress* stress, double dt) {
+  return options_.roughness.friction > 0.0 ? apply_law<ContactLaw::rough>(p, stress, dt)
+                                           : apply_law<ContactLaw::smooth>(p, stress, dt);
 }
 
 template <ContactLaw Law>
-CollisionCounts CollisionStage::apply_law(Particles& p, ContactStress* stress) {
+CollisionCounts CollisionStage::apply_law(Particles& p, ContactStress* stress, double dt) {
   const Roughness& rough = options_.roughness;
   CollisionCounts counts;
+  // The centres before the move, taken before the pairs change the velocities that made it.
+  const std::size_t n = p.size();
+  x_before_.resize(n);
+  y_before_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    x_before_[k] = p.x[k] - dt * p.u[k];
+    y_before_[k] = p.y[k] - dt * p.v[k];
+  }
   for (int s = 0; s < options_.sweeps; ++s) {
     if (options_.search == PairSearch::cell_list) {
       cells_.find_pairs(p, box_, pairs_);
@@ -330,8 +353,9 @@ CollisionCounts CollisionStage::apply_law(Particles& p, ContactStress* stress) {
     counts.collisions +=
         collide_pairs<Law>(p, pairs_, options_.restitution,
                            options_.alternate && (sweeps_done_++ % 2 == 1), stress, rough);
-    counts.wall_hits += collide_walls<Law>(p, box_, options_.wall_restitution,
-                                           &counts.bottom_impulse, stress, rough);
+    counts.wall_hits +=
+        collide_walls<Law>(p, box_, options_.wall_restitution, &counts.bottom_impulse, stress,
+                           rough, x_before_.data(), y_before_.data());
   }
   return counts;
 }

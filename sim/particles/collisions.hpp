@@ -29,6 +29,16 @@
 // the particles whose centre is below its top; above, they leave. Particles whose centre is
 // outside the box have left through an open side: remove_escaped takes them out.
 //
+// A side wall below a top is a plate with two faces. Which one a disc meets is decided by where
+// its centre was before the step's move, (x - u dt, y - v dt), and where that path crosses the
+// plate's plane: a disc from inside that crosses it below the top has gone through the plate and
+// is put back inside; one from inside that crosses above the top has gone over it and is outside;
+// a disc outside (or come over the top to the outside) meets the outer face and stays outside,
+// touching it at most. Without the outer face a grain thrown over the end wall that fell past its
+// top outside was put back touching the inner face: a jump of up to a diameter into the end of
+// the layer, which packed the cell there to a solid fraction of 0.94 and stopped the paper tray at
+// 10.5 bar with a negative gas pressure in it (docs/model-particles.md).
+//
 // Rough contacts (layer.particle_friction mu > 0): Coulomb friction with rotation, Walton's model
 // of rough inelastic spheres (O. R. Walton, Mech. Mater. 16 (1993) 239; C. K. K. Lun, J. Fluid
 // Mech. 233 (1991) 539; as event-driven and hard-sphere DEM codes carry it). The lumps are spheres
@@ -267,9 +277,12 @@ long collide_pairs(Particles& p, const std::vector<ParticlePair>& pairs, double 
 // adds to it the momentum the bottom wall gave the particles; with `stress`, the walls' impulses
 // times the branch vectors (radius along the wall's normal).
 // The rough law adds the walls' friction; their tangential impulses are not in `stress`.
+// x_before, y_before: the centres before the step's move (null: where they are now), which decide
+// the face of a side wall a disc meets (above).
 template <ContactLaw Law = ContactLaw::smooth>
 long collide_walls(Particles& p, const ParticleBox& box, double e, double* bottom_impulse = nullptr,
-                   ContactStress* stress = nullptr, const Roughness& rough = {});
+                   ContactStress* stress = nullptr, const Roughness& rough = {},
+                   const double* x_before = nullptr, const double* y_before = nullptr);
 // Whether a centre lies in the box widened by margin_x (left, right) and margin_y (bottom, top).
 inline bool inside_box(const ParticleBox& box, double x, double y, double margin_x = 0.0,
                        double margin_y = 0.0) {
@@ -277,9 +290,19 @@ inline bool inside_box(const ParticleBox& box, double x, double y, double margin
          y <= box.height + margin_y;
 }
 
-// Takes out the particles whose centre has left the box (through an open side) by more than
-// margin_x (left, right) or margin_y (bottom, top), keeping the order of the others; returns their
-// mass.
+// Whether a particle has left the tray: its centre outside the box widened by the margins, or
+// beyond a side wall's plane and more than margin_y below its top (fallen over the wall outside
+// it, where the wall's outer face holds it a radius from the plane: remap.hpp then counts none
+// of its box inside from half a cell below the top, so it leaves without a jump).
+inline bool has_left(const ParticleBox& box, double x, double y, double margin_x = 0.0,
+                     double margin_y = 0.0) {
+  if (!inside_box(box, x, y, margin_x, margin_y)) return true;
+  return (x < 0.0 && box.left == BoxSide::wall && y < box.left_wall_top - margin_y) ||
+         (x > box.length && box.right == BoxSide::wall && y < box.right_wall_top - margin_y);
+}
+
+// Takes out the particles that have left the tray (has_left), keeping the order of the others;
+// returns their mass.
 double remove_escaped(Particles& p, const ParticleBox& box, double margin_x = 0.0,
                       double margin_y = 0.0);
 
@@ -290,20 +313,22 @@ class CollisionStage {
  public:
   CollisionStage(const ParticleBox& box, const CollisionOptions& options);
   // With `stress` (sized and zeroed by the caller), accumulates the contacts' impulse-branch
-  // products of the step.
-  CollisionCounts apply(Particles& p, ContactStress* stress = nullptr);
+  // products of the step. dt: the step's move, x += u dt, that brought the particles here (0: the
+  // centres before it are taken to be where they are now).
+  CollisionCounts apply(Particles& p, ContactStress* stress = nullptr, double dt = 0.0);
 
   [[nodiscard]] const ParticleBox& box() const { return box_; }
   [[nodiscard]] const CollisionOptions& options() const { return options_; }
 
  private:
   template <ContactLaw Law>
-  CollisionCounts apply_law(Particles& p, ContactStress* stress);
+  CollisionCounts apply_law(Particles& p, ContactStress* stress, double dt);
 
   ParticleBox box_;
   CollisionOptions options_;
   CellList cells_;
   std::vector<ParticlePair> pairs_;
+  std::vector<double> x_before_, y_before_;  // the centres before the step's move
   long sweeps_done_ = 0;
 };
 

@@ -85,18 +85,18 @@ void ParticleSolver::move_as(double dt, const TwoFluidState& before) {
   const Grid& g = grid_;
   const std::size_t n = p_.size();
   for (std::size_t k = 0; k < n; ++k) {
-    const auto parts = particle_parts<R>(g, collisions_.box(), p_.x[k], p_.y[k]);
+    const auto parts = particle_parts<R>(g, collisions_.box(), p_.x[k], p_.y[k], p_.radius[k]);
     advance_particle_velocity(parts, cells_, before.solid.u, before.solid.v, p_.u[k], p_.v[k]);
     p_.x[k] += dt * p_.u[k];
     p_.y[k] += dt * p_.v[k];
   }
   contacts_.reset(n);
-  const CollisionCounts c = collisions_.apply(p_, &contacts_);
+  const CollisionCounts c = collisions_.apply(p_, &contacts_, dt);
   // The contacts' impulse-branch products, to the cells of each particle's box, summed until the
   // next frame asks for the stress.
   for (std::size_t k = 0; k < n; ++k) {
     if (contacts_.xx[k] == 0.0 && contacts_.yy[k] == 0.0 && contacts_.xy[k] == 0.0) continue;
-    for_parts(particle_parts<R>(g, collisions_.box(), p_.x[k], p_.y[k]),
+    for_parts(particle_parts<R>(g, collisions_.box(), p_.x[k], p_.y[k], p_.radius[k]),
               [&](int i, int j, double w) {
                 sxx_sum_(i, j) += w * contacts_.xx[k];
                 syy_sum_(i, j) += w * contacts_.yy[k];
@@ -111,7 +111,7 @@ void ParticleSolver::move_as(double dt, const TwoFluidState& before) {
   double out_plus = 0.0;
   if (plane_) {
     for (std::size_t k = 0; k < n; ++k) {
-      const bool leaves = !inside_box(box, p_.x[k], p_.y[k], 0.5 * g.dx, 0.5 * g.dy);
+      const bool leaves = has_left(box, p_.x[k], p_.y[k], 0.5 * g.dx, 0.5 * g.dy);
       if (leaves && p_.x[k] > plane_x_) out_plus += p_.mass[k];
     }
   }

@@ -23,7 +23,7 @@ void deposit_as(const Grid& g, const ParticleBox& box, const Particles& p, Parti
     }
     const double m = p.mass[k], u = p.u[k], v = p.v[k];
     const double mu = m * u, mv = m * v, e = m * (u * u + v * v);
-    for_parts(particle_parts<R>(g, box, x, y), [&](int i, int j, double w) {
+    for_parts(particle_parts<R>(g, box, x, y, p.radius[k]), [&](int i, int j, double w) {
       d.mass(i, j) += w * m;
       d.px(i, j) += w * mu;
       d.py(i, j) += w * mv;

@@ -35,9 +35,15 @@
 // fictitious cell, outside the domain: a particle leaving through it takes its mass out of the
 // domain's cells continuously, and is removed once its whole box has left (its centre half a cell
 // beyond). A side that is a wall below the layer's surface and open above folds the part by a
-// fraction that goes from 1 to 0 over the cell height around the wall's top, so that a particle
-// crossing that height does not move mass between cells in a jump. Deposit and gather go through
-// the same parts (for_parts), so what a particle gives a cell and what it reads there agree.
+// fraction f that goes from 1 to 0 over the cell height around the wall's top, so that a particle
+// crossing that height does not move mass between cells in a jump. Such a wall also holds grains
+// outside it (collisions.hpp: a grain thrown over it that falls past its top outside): for a
+// centre outside, the fold is the mirror one, f of the part of the box inside the domain counted
+// in the fictitious cell beyond. Above the wall's top both folds grow from 0 at the wall's plane
+// to f at a radius from it, so that a grain passing over the top moves its mass continuously;
+// below it a grain is a radius or more from the plane (touching a face at most) and folds by f.
+// Deposit and gather go through the same parts (for_parts), so what a particle gives a cell and
+// what it reads there agree.
 #pragma once
 
 #include <algorithm>
@@ -101,8 +107,11 @@ inline bool inside_ghost_layer(const Grid& g, double x, double y) {
 // A particle's box with the folds of the sides it reaches beyond (see the top).
 struct PartWeights {
   CellWeights w;
-  double fold_x = 0.0;  // fraction of the part beyond the left or right side counted inside
-  double fold_y = 0.0;  // likewise beyond the bottom or top
+  // > 0: the fraction of the part beyond the left or right side counted in the cell inside (a
+  // centre inside the domain); < 0: minus the fraction of the part inside counted beyond (a
+  // centre outside it).
+  double fold_x = 0.0;
+  double fold_y = 0.0;  // the fraction of the part beyond the bottom or top counted inside
 };
 
 inline double side_fold(BoxSide side, double wall_top, double y, double dy) {
@@ -110,10 +119,22 @@ inline double side_fold(BoxSide side, double wall_top, double y, double dy) {
   return std::clamp((wall_top - y) / dy + 0.5, 0.0, 1.0);
 }
 
-inline PartWeights part_weights(const Grid& g, const ParticleBox& box, double x, double y) {
+// The fold of a left or right side for a centre at signed distance d from its plane (> 0 inside
+// the domain) of a grain of radius r. Below the wall's top the collision stage keeps every centre
+// a radius or more from the plane: the ramp acts above it, where a grain passes over the wall.
+inline double side_fold_x(BoxSide side, double wall_top, double y, double dy, double d, double r) {
+  const double f = side_fold(side, wall_top, y, dy);
+  if (f == 0.0) return 0.0;
+  const double ramp = y < wall_top || std::abs(d) >= r ? 1.0 : std::abs(d) / r;
+  return d >= 0.0 ? f * ramp : -f * ramp;
+}
+
+inline PartWeights part_weights(const Grid& g, const ParticleBox& box, double x, double y,
+                                double radius) {
   PartWeights p{cell_weights(g, x, y)};
-  if (p.w.x.next == 0) p.fold_x = side_fold(box.left, box.left_wall_top, y, g.dy);
-  if (p.w.x.next == g.nx + 1) p.fold_x = side_fold(box.right, box.right_wall_top, y, g.dy);
+  if (p.w.x.next == 0) p.fold_x = side_fold_x(box.left, box.left_wall_top, y, g.dy, x, radius);
+  if (p.w.x.next == g.nx + 1)
+    p.fold_x = side_fold_x(box.right, box.right_wall_top, y, g.dy, g.nx * g.dx - x, radius);
   if (p.w.y.next == 0) p.fold_y = box.bottom == BoxSide::wall ? 1.0 : 0.0;
   if (p.w.y.next == g.ny + 1) p.fold_y = box.top == BoxSide::wall ? 1.0 : 0.0;
   return p;
@@ -126,11 +147,22 @@ template <class F>
 inline void for_parts(const PartWeights& p, F&& f) {
   const CellWeights& w = p.w;
   auto column = [&](int i, int j, double weight) {
-    if (i == w.x.own || p.fold_x == 0.0) {
+    if (p.fold_x == 0.0) {
       f(i, j, weight);
-    } else {
-      f(w.x.own, j, weight * p.fold_x);
-      if (p.fold_x < 1.0) f(i, j, weight * (1.0 - p.fold_x));
+    } else if (p.fold_x > 0.0) {  // the part beyond, into the cell inside
+      if (i == w.x.own) {
+        f(i, j, weight);
+      } else {
+        f(w.x.own, j, weight * p.fold_x);
+        if (p.fold_x < 1.0) f(i, j, weight * (1.0 - p.fold_x));
+      }
+    } else {  // the part inside, into the fictitious cell beyond
+      if (i != w.x.own) {
+        f(i, j, weight);
+      } else {
+        f(w.x.next, j, -weight * p.fold_x);
+        if (p.fold_x > -1.0) f(i, j, weight * (1.0 + p.fold_x));
+      }
     }
   };
   auto row = [&](int j, double weight) {
@@ -181,9 +213,10 @@ inline void for_parts(const NearestCell& c, F&& f) {
 
 // A particle's parts in a representation, chosen once per loop (the stages are templates on it).
 template <ParticleRepresentation R>
-inline auto particle_parts(const Grid& g, const ParticleBox& box, double x, double y) {
+inline auto particle_parts(const Grid& g, const ParticleBox& box, double x, double y,
+                           double radius) {
   if constexpr (R == ParticleRepresentation::cellular) {
-    return part_weights(g, box, x, y);
+    return part_weights(g, box, x, y, radius);
   } else {
     return NearestCell{nearest_cell(x, g.dx, g.nx), nearest_cell(y, g.dy, g.ny)};
   }

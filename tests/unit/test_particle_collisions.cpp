@@ -333,7 +333,7 @@ TEST(ParticleCollisions, no_particle_crosses_a_wall_below_the_layer_surface) {
   box.left_wall_top = box.right_wall_top = 0.4 * box.height;
   CollisionStage stage(box, CollisionOptions{});
   const double dt = 5e-4, g = 9.81;
-  long wall_hits = 0, left_sides = 0;
+  long wall_hits = 0, left_sides = 0, fell_outside = 0;
   double mass_out = 0.0;
   for (int step = 0; step < 400; ++step) {
     for (std::size_t k = 0; k < p.size(); ++k) {
@@ -341,13 +341,21 @@ TEST(ParticleCollisions, no_particle_crosses_a_wall_below_the_layer_surface) {
       p.x[k] += p.u[k] * dt;
       p.y[k] += p.v[k] * dt;
     }
-    wall_hits += stage.apply(p).wall_hits;
+    wall_hits += stage.apply(p, nullptr, dt).wall_hits;
     for (std::size_t k = 0; k < p.size(); ++k) {
       const double r = p.radius[k];
       ASSERT_GE(p.y[k] - r, 0.0) << "step " << step;
       if (p.y[k] < box.left_wall_top) {
-        ASSERT_GE(p.x[k] - r, 0.0) << "step " << step;
-        ASSERT_LE(p.x[k] + r, box.length + 1e-15) << "step " << step;
+        // Below the walls' top a disc is on one side of each: inside the tray, or outside it
+        // having gone over the top (held off the outer face), never across the plate.
+        const bool out = p.x[k] < 0.0 || p.x[k] > box.length;
+        if (out) {
+          ASSERT_TRUE(p.x[k] + r <= 0.0 || p.x[k] - r >= box.length) << "step " << step;
+          ++fell_outside;
+        } else {
+          ASSERT_GE(p.x[k] - r, 0.0) << "step " << step;
+          ASSERT_LE(p.x[k] + r, box.length + 1e-15) << "step " << step;
+        }
       } else {
         left_sides += p.x[k] < 0.0 || p.x[k] > box.length;
       }
@@ -356,8 +364,11 @@ TEST(ParticleCollisions, no_particle_crosses_a_wall_below_the_layer_surface) {
   }
   EXPECT_GT(wall_hits, 1000);
   EXPECT_GT(left_sides, 10);  // the sides are open above the surface
-  std::printf("%ld wall contacts, %ld left by the sides above the surface, %zu remain\n", wall_hits,
-              left_sides, p.size());
+  EXPECT_GT(fell_outside, 0);  // and a disc gone over a wall can fall past its top outside
+  std::printf(
+      "%ld wall contacts, %ld left by the sides above the surface, %ld fell past a wall's top "
+      "outside it, %zu remain\n",
+      wall_hits, left_sides, fell_outside, p.size());
   EXPECT_GT(mass_out, 0.0);
 }
 
@@ -369,23 +380,28 @@ TEST(ParticleCollisions, open_side_lets_particles_leave) {
   box.right = BoxSide::wall;
   box.right_wall_top = 0.5;
   box.top = BoxSide::open;
-  const double r = 0.05;
+  const double r = 0.05, dt = 0.02;  // the step's move that brought them here: x - u dt before
   Particles p;
   p.add(-0.01, 0.2, -1.0, 0.0, 1.0, r);  // through the open left side
   p.add(2.01, 0.7, 1.0, 0.3, 2.0, r);    // right, above the wall's top
-  p.add(2.01, 0.3, 1.0, 0.3, 4.0, r);    // right, below it: stays
+  p.add(2.01, 0.3, 1.0, 0.3, 4.0, r);    // right, from 1.99: through the wall below its top
   p.add(1.0, 1.02, 0.0, 2.0, 8.0, r);    // through the open top
+  p.add(2.03, 0.1, 0.5, 0.0, 16.0, r);   // right, outside the wall below its top, from outside
+  p.add(2.01, 0.48, 1.0, -3.0, 32.0, r);  // from (1.99, 0.54): over the top at 0.51, then below
   const Particles before = p;
-  const CollisionCounts c = CollisionStage(box, CollisionOptions{}).apply(p);
-  EXPECT_EQ(c.wall_hits, 1);
+  const CollisionCounts c = CollisionStage(box, CollisionOptions{}).apply(p, nullptr, dt);
+  EXPECT_EQ(c.wall_hits, 3);
   for (int k : {0, 1, 3}) {
     EXPECT_EQ(p.x[k], before.x[k]);
     EXPECT_EQ(p.y[k], before.y[k]);
     EXPECT_EQ(p.u[k], before.u[k]);
     EXPECT_EQ(p.v[k], before.v[k]);
   }
-  EXPECT_DOUBLE_EQ(p.x[2], 2.0 - r);
-  EXPECT_EQ(remove_escaped(p, box), 1.0 + 2.0 + 8.0);
+  EXPECT_DOUBLE_EQ(p.x[2], 2.0 - r);  // put back inside
+  EXPECT_DOUBLE_EQ(p.x[4], 2.0 + r);  // held off the outer face
+  EXPECT_DOUBLE_EQ(p.x[5], 2.0 + r);
+  EXPECT_EQ(p.u[4], 0.5);  // moving away from the face: not reflected
+  EXPECT_EQ(remove_escaped(p, box), 1.0 + 2.0 + 8.0 + 16.0 + 32.0);
   ASSERT_EQ(p.size(), 1u);
   EXPECT_EQ(p.mass[0], 4.0);
 }

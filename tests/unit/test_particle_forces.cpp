@@ -243,8 +243,8 @@ struct StageSetup {
 
   void advance() {
     for (std::size_t k = 0; k < p.size(); ++k) {
-      advance_particle_velocity(part_weights(g, box, p.x[k], p.y[k]), cells, before.solid.u,
-                                before.solid.v, p.u[k], p.v[k]);
+      advance_particle_velocity(part_weights(g, box, p.x[k], p.y[k], p.radius[k]), cells,
+                                before.solid.u, before.solid.v, p.u[k], p.v[k]);
     }
   }
 };

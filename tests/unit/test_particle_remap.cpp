@@ -238,8 +238,8 @@ TEST(ParticleRemap, gather_of_a_linear_field_is_exact) {
   std::uniform_real_distribution<double> ux(g.xc(1), g.xc(g.nx)), uy(g.yc(1), g.yc(g.ny));
   double worst = 0.0, worst_grad = 0.0;
   auto check = [&](double x, double y) {
-    worst =
-        std::max(worst, std::abs(gather(f, part_weights(g, box, x, y)) - (a + bx * x + by * y)));
+    worst = std::max(worst,
+                     std::abs(gather(f, part_weights(g, box, x, y, 0.0)) - (a + bx * x + by * y)));
     const CellWeights w = cell_weights(g, x, y);
     worst_grad = std::max(worst_grad, std::abs(testing::gather_ddx(f, w, g.dx) - bx));
     worst_grad = std::max(worst_grad, std::abs(testing::gather_ddy(f, w, g.dy) - by));
@@ -325,6 +325,50 @@ TEST(ParticleRemap, deposit_keeps_a_box_beyond_a_wall_in_the_cell_inside) {
   EXPECT_LE(worst_jump, 0.1 + 1e-12);
 }
 
+// A grain thrown over an end wall that stands below the layer's surface: outside the wall and
+// below its top it adds nothing to the cells inside (the outer face holds it a radius from the
+// plane), and passing over the top its mass moves between the domain and the fictitious cells
+// without a jump.
+TEST(ParticleRemap, grain_over_a_wall_s_top_moves_its_mass_continuously_and_outside_adds_none) {
+  const Grid g = seed_grid();
+  const double mass = 4.6e-3, r = 0.48 * g.dx, top = g.yc(7);
+  ParticleBox partial = tray_box(g);
+  partial.left_wall_top = partial.right_wall_top = top;
+  const auto inside = [&](double x, double y) {
+    Particles p;
+    p.add(x, y, 0.0, 0.0, mass, r);
+    ParticleDeposit d(g);
+    deposit(g, partial, p, d);
+    double m = 0.0;
+    for (int j = 1; j <= g.ny; ++j)
+      for (int i = 1; i <= g.nx; ++i) m += d.mass(i, j);
+    return m / mass;
+  };
+  const double below = top - 0.7 * g.dy, far = g.nx * g.dx;
+  for (const auto& [x, expected] :
+       {std::pair{-r, 0.0}, std::pair{r, 1.0}, std::pair{far + r, 0.0}, std::pair{far - r, 1.0}}) {
+    EXPECT_NEAR(inside(x, below), expected, 1e-15) << x;
+  }
+  // Across the left wall's plane, from half a cell inside to half a cell outside, at heights over
+  // the band where the fold fades, in steps of a thousandth of a cell: the inside fraction changes
+  // by at most the box's own motion (1e-3) plus what the fold's ramp over a radius adds (f 1e-3 dx
+  // / r).
+  double worst = 0.0;
+  for (double h : {0.0, 0.1, 0.25, 0.4, 0.49}) {
+    const double y = top + h * g.dy;
+    double last = inside(0.5 * g.dx, y);
+    for (int k = 1; k <= 1000; ++k) {
+      const double x = (0.5 - k * 1e-3) * g.dx;
+      const double now = inside(x, y);
+      worst = std::max(worst, std::abs(now - last));
+      last = now;
+    }
+  }
+  std::printf("grain over a wall's top: largest change of its inside fraction %.2e per 1e-3 dx\n",
+              worst);
+  EXPECT_LE(worst, 1e-3 * (1.0 + 0.5 / 0.48) + 1e-12);
+}
+
 TEST(ParticleRemap, gather_reads_the_cells_a_particle_gives_its_mass_to) {
   // The gather's weights are the deposit's: a particle gathering a field that is 1 in one cell and
   // 0 elsewhere reads the fraction of its mass it gave that cell, walls' folds included.
@@ -338,7 +382,7 @@ TEST(ParticleRemap, gather_reads_the_cells_a_particle_gives_its_mass_to) {
     Cloud c;
     c.add(ux(rng), uy(rng), 1.0);
     const Field m = deposit_all(g, c, box).mass;
-    const PartWeights p = part_weights(g, box, c.p.x[0], c.p.y[0]);
+    const PartWeights p = part_weights(g, box, c.p.x[0], c.p.y[0], c.p.radius[0]);
     for (int j = 0; j <= g.ny + 1; ++j) {
       for (int i = 0; i <= g.nx + 1; ++i) {
         const double q = gather(p, [&](int ii, int jj) { return ii == i && jj == j ? 1.0 : 0.0; });
