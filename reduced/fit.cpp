@@ -329,6 +329,7 @@ Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
   cal.campaign_hash = train.campaign_hash;
   cal.tray = train.tray;
   cal.settings.cells = options.cells;
+  cal.settings.launch = options.launch;
   cal.objective = options.objective == Objective::relative ? "relative" : "absolute";
   cal.settings.read_after_last_firing_s = train.read_after_last_firing_s;
   cal.target = train.read_after_last_firing_s > 0

@@ -41,6 +41,7 @@ struct FitOptions {
   int threads = 0;  // refinements of the folds and the final fit side by side (0: a core
                     // each); the answer does not depend on it
   int cells = 40;
+  Launch launch = Launch::source;
 };
 
 // The errors of a model on samples; per_point receives the predictions when given.

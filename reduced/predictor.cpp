@@ -39,7 +39,7 @@ std::string_view status_text(Status s) {
 Workspace::Workspace(int cells)
     : h_(static_cast<std::size_t>(std::max(cells, 1))),
       q_(static_cast<std::size_t>(std::max(cells, 1)) + 1),
-      packets_(2 * static_cast<std::size_t>(kMaxFirings)) {}
+      packets_(4 * static_cast<std::size_t>(kMaxFirings)) {}
 
 Model::Model(const Tray& tray, const Coefficients& c, const Settings& s)
     : tray_(tray), c_(c), s_(s) {}
@@ -201,9 +201,16 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
       const double lo = i * dx - x_k, hi = (i + 1) * dx - x_k;
       return hk * (part(lo, std::min(hi, 0.0), a_left) + part(std::max(lo, 0.0), hi, a_right)) / dx;
     };
-    // The crater's mass: the cone, no deeper than the layer anywhere.
+    // The crater's mass: the cone, no deeper than the layer anywhere; and the parts of it on
+    // either side of the measuring plane with their centres of mass.
     double me = 0.0;
-    for (int i = j0; i <= j1; ++i) me += std::min(h[i], cone(i)) * rho_b * dx;
+    std::array<double, 2> part_mass{}, part_moment{};
+    for (int i = j0; i <= j1; ++i) {
+      const double m = std::min(h[i], cone(i)) * rho_b * dx;
+      me += m;
+      part_mass[i < plane_face ? 0 : 1] += m;
+      part_moment[i < plane_face ? 0 : 1] += m * (i + 0.5) * dx;
+    }
     if (!(me > 0.0)) return;
     const double work = op.energy_j / b - me * g * hk;
     if (!(work > 0.0)) return;  // the charge cannot lift its crater: its gas filters away
@@ -214,26 +221,33 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     const double theta = c_.launch_angle_deg * kPi / 180.0;
     const double reach = c_.range * u * u * std::sin(2.0 * theta) / g,
                  flight = 2.0 * u * std::sin(theta) / g;
-    const double side_of = x_k < plane ? -1.0 : 1.0;
-    for (int part = 0; part < 2 && np + 1 < static_cast<int>(ws.packets_.size()); ++part) {
-      const double dir = part == 0 ? -1.0 : 1.0;
-      const double m = me * (part == 0 ? f_minus : 1.0 - f_minus);
-      if (m <= 0.0) continue;
-      // It lands spread over [x_k + dir reach / 2, x_k + dir 3 reach / 2] (at least a cell).
-      const double centre = x_k + dir * reach, spread = std::max(0.5 * reach, 0.5 * dx);
-      // The mass that passes the plane: the part landing on its other side, counted when the
-      // packet's centre crosses it (at once for a part thrown away from the plane).
-      const double across = side_of > 0
-                                ? fraction_below(centre - spread, centre + spread, plane)
-                                : 1.0 - fraction_below(centre - spread, centre + spread, plane);
-      double when = now;
-      if (reach > 0.0 && (plane - x_k) * dir > 0.0)
-        when = now + flight * std::min(1.0, std::abs(plane - x_k) / reach);
-      packets[np++] = {now + flight, centre, spread, m, side_of};
-      // Settled means landed and still: the limit counts from the last landing.
-      if (s_.read_after_last_firing_s <= 0.0)
-        t_limit = std::max(t_limit, now + flight + s_.max_settle_s);
-      packets[np++] = {when, plane, -1.0, m * across, side_of};  // a crossing marker: half < 0
+    // The throws: the whole crater from the source, or each side's part from its centre.
+    const bool by_side = s_.launch == Launch::crater;
+    for (int group = 0; group < (by_side ? 2 : 1); ++group) {
+      const double mg = by_side ? part_mass[group] : me;
+      if (!(mg > 0.0)) continue;
+      const double x0 = by_side ? part_moment[group] / mg : x_k;
+      const double side_of = by_side ? (group == 0 ? -1.0 : 1.0) : (x_k < plane ? -1.0 : 1.0);
+      for (int part = 0; part < 2 && np + 1 < static_cast<int>(ws.packets_.size()); ++part) {
+        const double dir = part == 0 ? -1.0 : 1.0;
+        const double m = mg * (part == 0 ? f_minus : 1.0 - f_minus);
+        if (m <= 0.0) continue;
+        // It lands spread over [x0 + dir reach / 2, x0 + dir 3 reach / 2] (at least a cell).
+        const double centre = x0 + dir * reach, spread = std::max(0.5 * reach, 0.5 * dx);
+        // The mass that passes the plane: the part landing on its other side, counted when the
+        // packet's centre crosses it (at once for a part thrown away from the plane).
+        const double across = side_of > 0
+                                  ? fraction_below(centre - spread, centre + spread, plane)
+                                  : 1.0 - fraction_below(centre - spread, centre + spread, plane);
+        double when = now;
+        if (reach > 0.0 && (plane - x0) * dir > 0.0)
+          when = now + flight * std::min(1.0, std::abs(plane - x0) / reach);
+        packets[np++] = {now + flight, centre, spread, m, side_of};
+        // Settled means landed and still: the limit counts from the last landing.
+        if (s_.read_after_last_firing_s <= 0.0)
+          t_limit = std::max(t_limit, now + flight + s_.max_settle_s);
+        packets[np++] = {when, plane, -1.0, m * across, side_of};  // a crossing marker: half < 0
+      }
     }
     t_prev_fire = now;
   };

@@ -89,8 +89,16 @@ Coefficients from_array(const std::array<double, kCoefficientCount>& a);
 extern const std::array<std::string_view, kCoefficientCount> kCoefficientNames;
 extern const std::array<double, kCoefficientCount> kCoefficientLower, kCoefficientUpper;
 
+// Where a crater's throw starts from. source: the whole crater's mass from the source, as the
+// first calibrations were fitted (a crater reaching across the measuring plane then throws the
+// sand it digs beyond the plane from the source's side, across it). crater: each side of the plane
+// throws its own part of the crater from that part's centre of mass, so sand dug beyond the plane
+// crosses it only if it lands back on the source's side.
+enum class Launch { source, crater };
+
 struct Settings {
   int cells = 40;
+  Launch launch = Launch::source;
   // 0: read when settled; > 0: read this long after the last firing (a full model whose layer
   // does not come to rest is calibrated on its value at that time).
   double read_after_last_firing_s = 0.0;

@@ -172,6 +172,8 @@ std::string emit_calibration(const Calibration& c) {
   y << YAML::Key << "read_after_last_firing_s" << YAML::Value << full(s.read_after_last_firing_s);
   y << YAML::Key << "max_settle_s" << YAML::Value << full(s.max_settle_s);
   y << YAML::Key << "max_steps" << YAML::Value << s.max_steps;
+  // Written only for the crater's own launch: a file without it throws from the source.
+  if (s.launch == Launch::crater) y << YAML::Key << "launch" << YAML::Value << "crater";
   y << YAML::EndMap;
   y << YAML::Key << "coefficients" << YAML::Value << YAML::BeginMap;
   const auto a = to_array(c.coefficients);
@@ -251,13 +253,20 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   t.repose_angle_deg = r.number(tray, "repose_angle_deg", "tray", 0, 80);
   t.left_wall = r.flag(tray, "left_wall", "tray");
   t.right_wall = r.flag(tray, "right_wall", "tray");
-  const YAML::Node set = r.map(top, "settings", "settings",
-                               {"cells", "read_after_last_firing_s", "max_settle_s", "max_steps"});
+  const YAML::Node set =
+      r.map(top, "settings", "settings",
+            {"cells", "read_after_last_firing_s", "max_settle_s", "max_steps", "launch"});
   Settings& s = c.settings;
   s.cells = static_cast<int>(r.number(set, "cells", "settings", 4, 4096));
   s.read_after_last_firing_s = r.number(set, "read_after_last_firing_s", "settings", 0, 1e4);
   s.max_settle_s = r.number(set, "max_settle_s", "settings", 1e-3, 1e4);
   s.max_steps = static_cast<long>(r.number(set, "max_steps", "settings", 1, 1e9));
+  if (set["launch"]) {
+    const std::string launch = r.text(set, "launch", "settings");
+    if (launch != "source" && launch != "crater")
+      r.fail(set["launch"], "settings.launch", "must be source or crater");
+    s.launch = launch == "crater" ? Launch::crater : Launch::source;
+  }
   const YAML::Node co = r.map(top, "coefficients", "coefficients",
                               {"kinetic_fraction", "crater_width", "breakout", "asymmetry",
                                "range", "launch_angle_deg", "slump", "opening", "cavity_reach", "closing"});

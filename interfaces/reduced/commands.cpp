@@ -60,7 +60,7 @@ int calibrate_command(const std::vector<std::string>& args) {
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     if (a == "--db" || a == "--holdout" || a == "--out" || a == "--folds" || a == "--cells" ||
-        a == "--objective" || a == "--hops") {
+        a == "--objective" || a == "--hops" || a == "--launch") {
       const auto v = value_of(args, k);
       if (!v) return usage(a + " needs a value");
       if (a == "--db") train_dbs.push_back(*v);
@@ -72,7 +72,11 @@ int calibrate_command(const std::vector<std::string>& args) {
         return usage("--cells: must be an integer in [4, 4096] (got '" + *v + "')");
       else if (a == "--hops" && !parse_int(*v, 0, 1000000, options.hops))
         return usage("--hops: must be an integer in [0, 1000000] (got '" + *v + "')");
-      else if (a == "--objective") {
+      else if (a == "--launch") {
+        if (*v != "source" && *v != "crater")
+          return usage("--launch: must be source or crater (got '" + *v + "')");
+        options.launch = *v == "source" ? Launch::source : Launch::crater;
+      } else if (a == "--objective") {
         if (*v != "relative" && *v != "absolute")
           return usage("--objective: must be relative or absolute (got '" + *v + "')");
         options.objective = *v == "relative" ? Objective::relative : Objective::absolute;

@@ -31,11 +31,14 @@ namespace fs = std::filesystem;
 // The paper's tray and scene, with coefficients inside the calibration bounds.
 Scene paper() { return load_scene(std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml"); }
 
-Model paper_model(double read_after = 0.0) {
+Model paper_model(double read_after = 0.0, Launch launch = Launch::source) {
   Settings s;
   s.read_after_last_firing_s = read_after;
+  s.launch = launch;
   return Model(tray_of(paper()), Coefficients{}, s);
 }
+
+const char* name_of(Launch l) { return l == Launch::crater ? "crater" : "source"; }
 
 TEST(Reduced, predict_allocates_nothing_after_set_up) {
   const Model m = paper_model();
@@ -87,41 +90,82 @@ TEST(Reduced, predictions_are_deterministic_and_thread_independent) {
 // The layer's mass is on the tray, in the air, or lost beyond an open end.
 TEST(Reduced, solid_mass_is_conserved) {
   const Scene sc = paper();
-  for (double read : {0.0, 0.05, 0.12}) {
-    const Model m = paper_model(read);
-    Workspace ws(m.settings().cells);
-    Operating op = operating_of(sc);
-    for (double p : {2e5, 5e5, 8e5}) {
-      op.pressure_pa = p;
-      Prediction out;
-      m.predict(op, ws, out);
-      const double initial = sc.layer.grain_density_kg_m3 * (1 - sc.layer.porosity) *
-                             sc.layer.height_m * sc.domain.length_m;
-      const double total = out.layer_kg_per_m + out.airborne_kg_per_m + out.lost_kg_per_m;
-      std::printf("read %.2f s, %.0f Pa: %.17g of %.17g kg/m (lost %.3g, airborne %.3g)\n", read,
-                  p, total, initial, out.lost_kg_per_m, out.airborne_kg_per_m);
-      EXPECT_NEAR(total, initial, 1e-12 * initial);
+  for (Launch launch : {Launch::source, Launch::crater})
+    for (double read : {0.0, 0.05, 0.12}) {
+      const Model m = paper_model(read, launch);
+      Workspace ws(m.settings().cells);
+      Operating op = operating_of(sc);
+      for (double p : {2e5, 5e5, 8e5}) {
+        op.pressure_pa = p;
+        Prediction out;
+        m.predict(op, ws, out);
+        const double initial = sc.layer.grain_density_kg_m3 * (1 - sc.layer.porosity) *
+                               sc.layer.height_m * sc.domain.length_m;
+        const double total = out.layer_kg_per_m + out.airborne_kg_per_m + out.lost_kg_per_m;
+        std::printf(
+            "%s launch, read %.2f s, %.0f Pa: %.17g of %.17g kg/m (lost %.3g, airborne "
+            "%.3g)\n",
+            name_of(launch), read, p, total, initial, out.lost_kg_per_m, out.airborne_kg_per_m);
+        EXPECT_NEAR(total, initial, 1e-12 * initial);
+      }
     }
-  }
 }
 
 // The tray mirrored (x -> L - x) and fired in reverse moves the same mass the other way, which
 // the sign convention (against the firing's direction) counts alike.
 TEST(Reduced, mirrored_tray_fired_in_reverse_transports_the_same) {
-  const Model m = paper_model();
-  Workspace ws(m.settings().cells);
+  for (Launch launch : {Launch::source, Launch::crater}) {
+    const Model m = paper_model(0.0, launch);
+    Workspace ws(m.settings().cells);
+    Operating op = operating_of(paper());
+    Operating mirror = op;
+    for (int k = 0; k < op.sources; ++k) mirror.x_m[k] = m.tray().length_m - op.x_m[k];
+    mirror.reverse = !op.reverse;
+    Prediction a, b;
+    m.predict(op, ws, a);
+    m.predict(mirror, ws, b);
+    std::printf("%s launch: forward %.17g, mirrored %.17g kg/m\n", name_of(launch),
+                a.transported_mass_kg_per_m, b.transported_mass_kg_per_m);
+    EXPECT_NEAR(a.transported_mass_kg_per_m, b.transported_mass_kg_per_m,
+                1e-9 * std::abs(a.transported_mass_kg_per_m) + 1e-12);
+    EXPECT_NE(a.transported_mass_kg_per_m, 0.0);
+  }
+}
+
+// One charge fired on the measuring plane digs a crater symmetric about it. Thrown from its own
+// sides, it moves nothing net across the plane, and a source moved by a tenth of a cell either way
+// moves no more than the layer the shift carries over the plane, with opposite signs; thrown
+// whole from the source, what crosses depends on which side of the plane the source is taken to
+// lie, and jumps as it passes the plane.
+TEST(Reduced, crater_fired_on_the_plane_moves_nothing_across_it_when_each_side_throws_its_own) {
   Operating op = operating_of(paper());
-  Operating mirror = op;
-  for (int k = 0; k < op.sources; ++k) mirror.x_m[k] = m.tray().length_m - op.x_m[k];
-  mirror.reverse = !op.reverse;
-  Prediction a, b;
-  m.predict(op, ws, a);
-  m.predict(mirror, ws, b);
-  std::printf("forward %.17g, mirrored %.17g kg/m\n", a.transported_mass_kg_per_m,
-              b.transported_mass_kg_per_m);
-  EXPECT_NEAR(a.transported_mass_kg_per_m, b.transported_mass_kg_per_m,
-              1e-9 * std::abs(a.transported_mass_kg_per_m) + 1e-12);
-  EXPECT_NE(a.transported_mass_kg_per_m, 0.0);
+  op.sources = 1;
+  std::array<double, 3> at{};
+  for (Launch launch : {Launch::source, Launch::crater}) {
+    const Model m = paper_model(0.0, launch);
+    Workspace ws(m.settings().cells);
+    const double dx = m.tray().length_m / m.settings().cells;
+    for (int k = 0; k < 3; ++k) {
+      op.x_m[0] = 0.5 * m.tray().length_m + (k - 1) * 0.1 * dx;
+      Prediction p;
+      ASSERT_EQ(m.predict(op, ws, p), Status::ok);
+      at[k] = p.transported_mass_kg_per_m;
+    }
+    std::printf(
+        "%s launch: source a tenth of a cell before, on, after the plane: %.6g, %.6g, "
+        "%.6g kg/m\n",
+        name_of(launch), at[0], at[1], at[2]);
+    if (launch == Launch::source) {
+      EXPECT_GT(std::abs(at[2] - at[0]), 1.0);  // the jump this launch has
+    } else {
+      EXPECT_LT(std::abs(at[1]), 1e-9);
+      // At most what the shift moves from one side of the plane to the other: the crater's
+      // depth (no more than the layer) over the shift, on both sides.
+      const double rho_b = m.tray().grain_density_kg_m3 * (1.0 - m.tray().porosity);
+      EXPECT_LE(std::abs(at[2] - at[0]), 2.0 * rho_b * op.layer_height_m * 0.2 * dx);
+      EXPECT_NEAR(at[0], -at[2], 1e-6 + 1e-3 * std::abs(at[0]));
+    }
+  }
 }
 
 TEST(Reduced, a_single_source_transports_nothing_across_its_own_axis_and_no_charge_no_motion) {
@@ -138,29 +182,32 @@ TEST(Reduced, a_single_source_transports_nothing_across_its_own_axis_and_no_char
 // Far outside any calibration box the model stays finite, bounded by the layer's mass, and
 // settles within its limits: no blow-up.
 TEST(Reduced, predictions_stay_finite_and_bounded_far_outside_the_box) {
-  const Model m = paper_model();
-  Workspace ws(m.settings().cells);
-  Operating op = operating_of(paper());
-  const double layer = 2650 * 0.7 * 0.17 * 1.0;
-  int points = 0;
-  double worst = 0;
-  for (double d : {0.0, 0.001, 0.03, 0.2, 1.0})
-    for (double p : {1.01e5, 2e5, 1e6, 1e7})
-      for (double e : {0.1, 40.0, 400.0, 4000.0})
-        for (double h : {0.01, 0.17, 0.45}) {
-          op.delay_s = d;
-          op.pressure_pa = p;
-          op.energy_j = e;
-          op.layer_height_m = h;
-          Prediction out;
-          const Status st = m.predict(op, ws, out);
-          ASSERT_TRUE(st == Status::ok || st == Status::not_settled);
-          ASSERT_TRUE(std::isfinite(out.transported_mass_kg_per_m));
-          worst = std::max(worst, std::abs(out.transported_mass_kg_per_m) / (layer * h / 0.17));
-          ++points;
-        }
-  std::printf("%d points: largest |transported| / layer mass = %.3g\n", points, worst);
-  EXPECT_LE(worst, 1.0);
+  for (Launch launch : {Launch::source, Launch::crater}) {
+    const Model m = paper_model(0.0, launch);
+    Workspace ws(m.settings().cells);
+    Operating op = operating_of(paper());
+    const double layer = 2650 * 0.7 * 0.17 * 1.0;
+    int points = 0;
+    double worst = 0;
+    for (double d : {0.0, 0.001, 0.03, 0.2, 1.0})
+      for (double p : {1.01e5, 2e5, 1e6, 1e7})
+        for (double e : {0.1, 40.0, 400.0, 4000.0})
+          for (double h : {0.01, 0.17, 0.45}) {
+            op.delay_s = d;
+            op.pressure_pa = p;
+            op.energy_j = e;
+            op.layer_height_m = h;
+            Prediction out;
+            const Status st = m.predict(op, ws, out);
+            ASSERT_TRUE(st == Status::ok || st == Status::not_settled);
+            ASSERT_TRUE(std::isfinite(out.transported_mass_kg_per_m));
+            worst = std::max(worst, std::abs(out.transported_mass_kg_per_m) / (layer * h / 0.17));
+            ++points;
+          }
+    std::printf("%s launch, %d points: largest |transported| / layer mass = %.3g\n",
+                name_of(launch), points, worst);
+    EXPECT_LE(worst, 1.0);
+  }
 }
 
 TEST(Reduced, bad_operating_points_are_refused_without_an_exception) {
@@ -200,13 +247,20 @@ Calibration sample_calibration() {
 }
 
 TEST_F(ReducedFiles, calibration_file_round_trips_exactly) {
-  const Calibration c = sample_calibration();
-  const Calibration back = parse_calibration(emit_calibration(c), "c.yaml");
-  EXPECT_EQ(to_array(back.coefficients), to_array(c.coefficients));
-  EXPECT_EQ(back.campaign_hash, c.campaign_hash);
-  EXPECT_EQ(back.box.energy_j[1], 78);
-  EXPECT_EQ(back.training.points, 30);
-  EXPECT_EQ(emit_calibration(back), emit_calibration(c));
+  for (Launch launch : {Launch::source, Launch::crater}) {
+    Calibration c = sample_calibration();
+    c.settings.launch = launch;
+    const std::string text = emit_calibration(c);
+    const Calibration back = parse_calibration(text, "c.yaml");
+    EXPECT_EQ(to_array(back.coefficients), to_array(c.coefficients));
+    EXPECT_EQ(back.campaign_hash, c.campaign_hash);
+    EXPECT_EQ(back.box.energy_j[1], 78);
+    EXPECT_EQ(back.training.points, 30);
+    EXPECT_EQ(back.settings.launch, launch);
+    EXPECT_EQ(emit_calibration(back), text);
+    // The files fitted before the key existed throw from the source and do not carry it.
+    EXPECT_EQ(text.find("launch:") != std::string::npos, launch == Launch::crater);
+  }
 }
 
 TEST_F(ReducedFiles, calibration_files_with_unknown_keys_or_another_version_are_refused) {
@@ -240,6 +294,11 @@ TEST_F(ReducedFiles, calibration_files_with_unknown_keys_or_another_version_are_
   EXPECT_NE(error_of(range).find("coefficients.asymmetry: must be a finite number in [0, 20]"),
             std::string::npos)
       << error_of(range);
+  std::string launch = good;
+  const std::size_t steps = launch.find("  max_steps: ");
+  launch.insert(launch.find('\n', steps) + 1, "  launch: sideways\n");
+  EXPECT_NE(error_of(launch).find("settings.launch: must be source or crater"), std::string::npos)
+      << error_of(launch);
   // Found by fuzzing (tests/fuzz/regressions/calibration/): once an uncaught yaml-cpp exception.
   EXPECT_EQ(error_of("? [a]\n: 1\n"),
             "c.yaml:1:3: (document): keys must be plain names (got a complex key)");
