@@ -98,12 +98,12 @@ enum class Launch { source, crater };
 
 struct Settings {
   int cells = 40;
-  Launch launch = Launch::source;
   // 0: read when settled; > 0: read this long after the last firing (a full model whose layer
   // does not come to rest is calibrated on its value at that time).
   double read_after_last_firing_s = 0.0;
   double max_settle_s = 10.0;  // after the last landing, at most
   long max_steps = 200000;
+  Launch launch = Launch::source;  // last: the earlier members' aggregate order is the API's
 };
 
 enum class Status {
