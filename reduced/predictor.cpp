@@ -36,6 +36,18 @@ std::string_view status_text(Status s) {
   return "unknown status";
 }
 
+std::string_view launch_name(Launch l) { return l == Launch::crater ? "crater" : "source"; }
+
+bool launch_named(std::string_view name, Launch& out) {
+  for (Launch l : {Launch::source, Launch::crater}) {
+    if (name == launch_name(l)) {
+      out = l;
+      return true;
+    }
+  }
+  return false;
+}
+
 Workspace::Workspace(int cells)
     : h_(static_cast<std::size_t>(std::max(cells, 1))),
       q_(static_cast<std::size_t>(std::max(cells, 1)) + 1),

@@ -95,6 +95,10 @@ extern const std::array<double, kCoefficientCount> kCoefficientLower, kCoefficie
 // throws its own part of the crater from that part's centre of mass, so sand dug beyond the plane
 // crosses it only if it lands back on the source's side.
 enum class Launch { source, crater };
+// Its name in calibration files and on the command line ("source", "crater"), and back: false
+// for any other name.
+std::string_view launch_name(Launch l);
+bool launch_named(std::string_view name, Launch& out);
 
 struct Settings {
   int cells = 40;

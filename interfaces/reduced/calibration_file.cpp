@@ -173,7 +173,8 @@ std::string emit_calibration(const Calibration& c) {
   y << YAML::Key << "max_settle_s" << YAML::Value << full(s.max_settle_s);
   y << YAML::Key << "max_steps" << YAML::Value << s.max_steps;
   // Written only for the crater's own launch: a file without it throws from the source.
-  if (s.launch == Launch::crater) y << YAML::Key << "launch" << YAML::Value << "crater";
+  if (s.launch == Launch::crater)
+    y << YAML::Key << "launch" << YAML::Value << std::string(launch_name(s.launch));
   y << YAML::EndMap;
   y << YAML::Key << "coefficients" << YAML::Value << YAML::BeginMap;
   const auto a = to_array(c.coefficients);
@@ -261,12 +262,8 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   s.read_after_last_firing_s = r.number(set, "read_after_last_firing_s", "settings", 0, 1e4);
   s.max_settle_s = r.number(set, "max_settle_s", "settings", 1e-3, 1e4);
   s.max_steps = static_cast<long>(r.number(set, "max_steps", "settings", 1, 1e9));
-  if (set["launch"]) {
-    const std::string launch = r.text(set, "launch", "settings");
-    if (launch != "source" && launch != "crater")
-      r.fail(set["launch"], "settings.launch", "must be source or crater");
-    s.launch = launch == "crater" ? Launch::crater : Launch::source;
-  }
+  if (set["launch"] && !launch_named(r.text(set, "launch", "settings"), s.launch))
+    r.fail(set["launch"], "settings.launch", "must be source or crater");
   const YAML::Node co = r.map(top, "coefficients", "coefficients",
                               {"kinetic_fraction", "crater_width", "breakout", "asymmetry",
                                "range", "launch_angle_deg", "slump", "opening", "cavity_reach", "closing"});

@@ -72,11 +72,9 @@ int calibrate_command(const std::vector<std::string>& args) {
         return usage("--cells: must be an integer in [4, 4096] (got '" + *v + "')");
       else if (a == "--hops" && !parse_int(*v, 0, 1000000, options.hops))
         return usage("--hops: must be an integer in [0, 1000000] (got '" + *v + "')");
-      else if (a == "--launch") {
-        if (*v != "source" && *v != "crater")
-          return usage("--launch: must be source or crater (got '" + *v + "')");
-        options.launch = *v == "source" ? Launch::source : Launch::crater;
-      } else if (a == "--objective") {
+      else if (a == "--launch" && !launch_named(*v, options.launch))
+        return usage("--launch: must be source or crater (got '" + *v + "')");
+      else if (a == "--objective") {
         if (*v != "relative" && *v != "absolute")
           return usage("--objective: must be relative or absolute (got '" + *v + "')");
         options.objective = *v == "relative" ? Objective::relative : Objective::absolute;

@@ -38,8 +38,6 @@ Model paper_model(double read_after = 0.0, Launch launch = Launch::source) {
   return Model(tray_of(paper()), Coefficients{}, s);
 }
 
-const char* name_of(Launch l) { return l == Launch::crater ? "crater" : "source"; }
-
 TEST(Reduced, predict_allocates_nothing_after_set_up) {
   const Model m = paper_model();
   Workspace ws(m.settings().cells);
@@ -105,7 +103,8 @@ TEST(Reduced, solid_mass_is_conserved) {
         std::printf(
             "%s launch, read %.2f s, %.0f Pa: %.17g of %.17g kg/m (lost %.3g, airborne "
             "%.3g)\n",
-            name_of(launch), read, p, total, initial, out.lost_kg_per_m, out.airborne_kg_per_m);
+            launch_name(launch).data(), read, p, total, initial, out.lost_kg_per_m,
+            out.airborne_kg_per_m);
         EXPECT_NEAR(total, initial, 1e-12 * initial);
       }
     }
@@ -124,7 +123,7 @@ TEST(Reduced, mirrored_tray_fired_in_reverse_transports_the_same) {
     Prediction a, b;
     m.predict(op, ws, a);
     m.predict(mirror, ws, b);
-    std::printf("%s launch: forward %.17g, mirrored %.17g kg/m\n", name_of(launch),
+    std::printf("%s launch: forward %.17g, mirrored %.17g kg/m\n", launch_name(launch).data(),
                 a.transported_mass_kg_per_m, b.transported_mass_kg_per_m);
     EXPECT_NEAR(a.transported_mass_kg_per_m, b.transported_mass_kg_per_m,
                 1e-9 * std::abs(a.transported_mass_kg_per_m) + 1e-12);
@@ -154,7 +153,7 @@ TEST(Reduced, crater_fired_on_the_plane_moves_nothing_across_it_when_each_side_t
     std::printf(
         "%s launch: source a tenth of a cell before, on, after the plane: %.6g, %.6g, "
         "%.6g kg/m\n",
-        name_of(launch), at[0], at[1], at[2]);
+        launch_name(launch).data(), at[0], at[1], at[2]);
     if (launch == Launch::source) {
       EXPECT_GT(std::abs(at[2] - at[0]), 1.0);  // the jump this launch has
     } else {
@@ -205,7 +204,7 @@ TEST(Reduced, predictions_stay_finite_and_bounded_far_outside_the_box) {
             ++points;
           }
     std::printf("%s launch, %d points: largest |transported| / layer mass = %.3g\n",
-                name_of(launch), points, worst);
+                launch_name(launch).data(), points, worst);
     EXPECT_LE(worst, 1.0);
   }
 }
