@@ -134,7 +134,7 @@ inline PartWeights part_weights(const Grid& g, const ParticleBox& box, double x,
   PartWeights p{cell_weights(g, x, y)};
   if (p.w.x.next == 0) p.fold_x = side_fold_x(box.left, box.left_wall_top, y, g.dy, x, radius);
   if (p.w.x.next == g.nx + 1)
-    p.fold_x = side_fold_x(box.right, box.right_wall_top, y, g.dy, g.nx * g.dx - x, radius);
+    p.fold_x = side_fold_x(box.right, box.right_wall_top, y, g.dy, box.length - x, radius);
   if (p.w.y.next == 0) p.fold_y = box.bottom == BoxSide::wall ? 1.0 : 0.0;
   if (p.w.y.next == g.ny + 1) p.fold_y = box.top == BoxSide::wall ? 1.0 : 0.0;
   return p;
