@@ -26,8 +26,8 @@ double median(std::vector<double> v) {
 }
 
 // The search runs on [0, 1] per coefficient, logarithmic for those spanning decades.
-constexpr std::array<bool, kCoefficientCount> kLogarithmic = {true,  false, true, false, true,
-                                                              false, true,  true, false, true};
+constexpr std::array<bool, kCoefficientCount> kLogarithmic = {
+    true, false, true, false, true, false, true, true, false, true, false};
 
 double to_unit(std::size_t k, double v) {
   const double lo = kCoefficientLower[k], hi = kCoefficientUpper[k];

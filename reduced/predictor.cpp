@@ -7,22 +7,23 @@
 namespace pinblast::reduced {
 
 const std::array<std::string_view, kCoefficientCount> kCoefficientNames = {
-    "kinetic_fraction", "crater_width", "breakout", "asymmetry",
-    "range",            "launch_angle_deg",  "slump",    "opening", "cavity_reach", "closing"};
+    "kinetic_fraction", "crater_width", "breakout", "asymmetry",    "range",
+    "launch_angle_deg", "slump",        "opening",  "cavity_reach", "closing",
+    "capture"};
 // The search box of a calibration: each closure's physically possible range.
-const std::array<double, kCoefficientCount> kCoefficientLower = {1e-4, 0.0, 1.0, 0.0,
-                                                                 1e-3, 5.0, 0.01, 5e-3, 0.0, 0.02};
-const std::array<double, kCoefficientCount> kCoefficientUpper = {1.0, 3.0, 1e4, 20.0,
-                                                                 1.0, 85.0, 5.0, 20.0, 100.0, 1000.0};
+const std::array<double, kCoefficientCount> kCoefficientLower = {1e-4, 0.0,  1.0, 0.0,  1e-3, 5.0,
+                                                                 0.01, 5e-3, 0.0, 0.02, 0.0};
+const std::array<double, kCoefficientCount> kCoefficientUpper = {
+    1.0, 3.0, 1e4, 20.0, 1.0, 85.0, 5.0, 20.0, 100.0, 1000.0, 20.0};
 
 std::array<double, kCoefficientCount> to_array(const Coefficients& c) {
-  return {c.kinetic_fraction, c.crater_width, c.breakout, c.asymmetry,
-          c.range,            c.launch_angle_deg,  c.slump,    c.opening, c.cavity_reach,
-          c.closing};
+  return {c.kinetic_fraction, c.crater_width, c.breakout, c.asymmetry,    c.range,
+          c.launch_angle_deg, c.slump,        c.opening,  c.cavity_reach, c.closing,
+          c.capture};
 }
 
 Coefficients from_array(const std::array<double, kCoefficientCount>& a) {
-  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9]};
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10]};
 }
 
 std::string_view status_text(Status s) {
@@ -155,6 +156,7 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
   double t_limit = std::min(t_read, last_fire + s_.max_settle_s);
   double crossed = 0.0, lost = 0.0, crossed_cycle1 = nan, crossed_last = nan;
   double ejection = 0.0, t_prev_fire = -1.0;
+  double x_prev = 0.0, a_prev = 0.0;  // the previous firing's source and crater half-width
   int next_fire = 0, next_cycle_end = 1;
   double time = 0.0;
   long steps = 0;
@@ -233,6 +235,29 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     const double theta = c_.launch_angle_deg * kPi / 180.0;
     const double reach = c_.range * u * u * std::sin(2.0 * theta) / g,
                  flight = 2.0 * u * std::sin(theta) / g;
+    // The previous firing's cavity catches min(1, c_k Omega (H_far - H_near) / h_0) of the part
+    // thrown towards it, if that side of the crater is the lower one.
+    const double to_cavity = t_prev_fire < 0.0 ? 0.0 : (x_prev < x_k ? -1.0 : 1.0);
+    const double caught =
+        to_cavity == 0.0 ? 0.0 : std::clamp(c_.capture * lean * -to_cavity, 0.0, 1.0);
+    const double cavity = std::max(std::min(0.5 * std::abs(x_k - x_prev), a_prev), 0.5 * dx);
+    // A packet of mass m launched from x0 to land over centre -/+ spread, and its crossing
+    // marker: the part landing on the plane's other side, counted when the packet's centre
+    // passes the plane (at once for a part thrown away from it).
+    const auto launch = [&](double x0, double side_of, double centre, double spread, double m) {
+      if (!(m > 0.0) || np + 1 >= static_cast<int>(ws.packets_.size())) return;
+      const double below = fraction_below(centre - spread, centre + spread, plane);
+      const double across = side_of > 0 ? below : 1.0 - below;
+      double when = now;
+      const double distance = std::abs(centre - x0);
+      if (distance > 0.0 && (plane - x0) * (centre - x0) > 0.0)
+        when = now + flight * std::min(1.0, std::abs(plane - x0) / distance);
+      packets[np++] = {now + flight, centre, spread, m, side_of};
+      // Settled means landed and still: the limit counts from the last landing.
+      if (s_.read_after_last_firing_s <= 0.0)
+        t_limit = std::max(t_limit, now + flight + s_.max_settle_s);
+      packets[np++] = {when, plane, -1.0, m * across, side_of};  // a crossing marker: half < 0
+    };
     // The throws: the whole crater from the source, or each side's part from its centre.
     const bool by_side = s_.launch == Launch::crater;
     for (int group = 0; group < (by_side ? 2 : 1); ++group) {
@@ -240,28 +265,22 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
       if (!(mg > 0.0)) continue;
       const double x0 = by_side ? part_moment[group] / mg : x_k;
       const double side_of = by_side ? (group == 0 ? -1.0 : 1.0) : (x_k < plane ? -1.0 : 1.0);
-      for (int part = 0; part < 2 && np + 1 < static_cast<int>(ws.packets_.size()); ++part) {
+      for (int part = 0; part < 2; ++part) {
         const double dir = part == 0 ? -1.0 : 1.0;
         const double m = mg * (part == 0 ? f_minus : 1.0 - f_minus);
         if (m <= 0.0) continue;
-        // It lands spread over [x0 + dir reach / 2, x0 + dir 3 reach / 2] (at least a cell).
+        const double into_cavity = dir == to_cavity ? caught : 0.0;
+        // It lands spread over [x0 + dir reach / 2, x0 + dir 3 reach / 2] (at least a cell);
+        // the caught part in the previous cavity, on the previous source's side of the
+        // midpoint between the two sources (at least a cell).
         const double centre = x0 + dir * reach, spread = std::max(0.5 * reach, 0.5 * dx);
-        // The mass that passes the plane: the part landing on its other side, counted when the
-        // packet's centre crosses it (at once for a part thrown away from the plane).
-        const double across = side_of > 0
-                                  ? fraction_below(centre - spread, centre + spread, plane)
-                                  : 1.0 - fraction_below(centre - spread, centre + spread, plane);
-        double when = now;
-        if (reach > 0.0 && (plane - x0) * dir > 0.0)
-          when = now + flight * std::min(1.0, std::abs(plane - x0) / reach);
-        packets[np++] = {now + flight, centre, spread, m, side_of};
-        // Settled means landed and still: the limit counts from the last landing.
-        if (s_.read_after_last_firing_s <= 0.0)
-          t_limit = std::max(t_limit, now + flight + s_.max_settle_s);
-        packets[np++] = {when, plane, -1.0, m * across, side_of};  // a crossing marker: half < 0
+        launch(x0, side_of, centre, spread, m * (1.0 - into_cavity));
+        launch(x0, side_of, x_prev, cavity, m * into_cavity);
       }
     }
     t_prev_fire = now;
+    x_prev = x_k;
+    a_prev = a;
   };
 
   auto land = [&](const Workspace::Packet& p) {

@@ -21,6 +21,11 @@
 //   flight             launched at theta from the bottom, each part lands spread over
 //                      [R / 2, 3 R / 2] from x_k, R = c_R u^2 sin(2 theta) / g, after
 //                      2 u sin(theta) / g; beyond an open end it is lost
+//   capture            of the part thrown towards the previous firing's cavity, a fraction
+//                      min(1, c_k Omega (H_far - H_near) / h_0) falls into that cavity instead:
+//                      over x_p -/+ min(|x_k - x_p| / 2, a_p) around the previous source x_p (its
+//                      crater's half-width a_p, no further than midway to x_k): the wall between
+//                      the two sources thrown into the first cavity; 0 unless that side is lower
 // Between events the crater walls slump: the face flux q = -D (|dh/dx| - tan phi)+ sign(dh/dx),
 // D = c_D sqrt(g h_0) h_0, until every slope is at the angle of repose (the settled state) or
 // until the read time. The transported mass is the net mass per metre of width carried across the
@@ -28,8 +33,8 @@
 // positive against the direction in which the firing proceeds: the full models' definition.
 //
 // Guarantees: predict() allocates nothing (a Workspace is sized once), is noexcept, deterministic,
-// and bounded in time (at most Settings::max_steps slump steps); a const Model is shared by threads,
-// each with its own Workspace.
+// and bounded in time (at most Settings::max_steps slump steps); a const Model is shared by
+// threads, each with its own Workspace.
 #pragma once
 
 #include <array>
@@ -81,8 +86,9 @@ struct Coefficients {
   double opening = 1.0;            // c_o
   double cavity_reach = 0.0;       // c_x
   double closing = 1000.0;         // c_c
+  double capture = 0.0;            // c_k: the open cavity catching the throw aimed at it
 };
-inline constexpr std::size_t kCoefficientCount = 10;
+inline constexpr std::size_t kCoefficientCount = 11;
 std::array<double, kCoefficientCount> to_array(const Coefficients& c);
 Coefficients from_array(const std::array<double, kCoefficientCount>& a);
 // Their names (calibration files) and the bounds a calibration searches in.

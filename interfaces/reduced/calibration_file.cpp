@@ -264,13 +264,16 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   s.max_steps = static_cast<long>(r.number(set, "max_steps", "settings", 1, 1e9));
   if (set["launch"] && !launch_named(r.text(set, "launch", "settings"), s.launch))
     r.fail(set["launch"], "settings.launch", "must be source or crater");
-  const YAML::Node co = r.map(top, "coefficients", "coefficients",
-                              {"kinetic_fraction", "crater_width", "breakout", "asymmetry",
-                               "range", "launch_angle_deg", "slump", "opening", "cavity_reach", "closing"});
-  std::array<double, kCoefficientCount> a{};
+  const YAML::Node co =
+      r.map(top, "coefficients", "coefficients",
+            {"kinetic_fraction", "crater_width", "breakout", "asymmetry", "range",
+             "launch_angle_deg", "slump", "opening", "cavity_reach", "closing", "capture"});
+  // Written since the cavity's capture came in; a file without it was fitted without (0).
+  std::array<double, kCoefficientCount> a = to_array(Coefficients{});
   for (std::size_t k = 0; k < kCoefficientCount; ++k)
-    a[k] = r.number(co, std::string(kCoefficientNames[k]), "coefficients", kCoefficientLower[k],
-                    kCoefficientUpper[k]);
+    if (kCoefficientNames[k] != "capture" || co["capture"])
+      a[k] = r.number(co, std::string(kCoefficientNames[k]), "coefficients", kCoefficientLower[k],
+                      kCoefficientUpper[k]);
   c.coefficients = from_array(a);
   const YAML::Node box = r.map(top, "box", "box",
                                {"delay_s", "pressure_pa", "energy_j", "layer_height_m",

@@ -31,12 +31,23 @@ namespace fs = std::filesystem;
 // The paper's tray and scene, with coefficients inside the calibration bounds.
 Scene paper() { return load_scene(std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml"); }
 
-Model paper_model(double read_after = 0.0, Launch launch = Launch::source) {
+Model paper_model(double read_after = 0.0, Launch launch = Launch::source, double capture = 0.0) {
   Settings s;
   s.read_after_last_firing_s = read_after;
   s.launch = launch;
-  return Model(tray_of(paper()), Coefficients{}, s);
+  Coefficients c;
+  c.capture = capture;
+  return Model(tray_of(paper()), c, s);
 }
+
+// The closures' variants the invariants below hold for: each launch, without and with the
+// cavity's capture.
+struct Variant {
+  Launch launch;
+  double capture;
+};
+constexpr std::array<Variant, 4> kVariants = {
+    {{Launch::source, 0.0}, {Launch::crater, 0.0}, {Launch::source, 5.0}, {Launch::crater, 5.0}}};
 
 TEST(Reduced, predict_allocates_nothing_after_set_up) {
   const Model m = paper_model();
@@ -88,9 +99,9 @@ TEST(Reduced, predictions_are_deterministic_and_thread_independent) {
 // The layer's mass is on the tray, in the air, or lost beyond an open end.
 TEST(Reduced, solid_mass_is_conserved) {
   const Scene sc = paper();
-  for (Launch launch : {Launch::source, Launch::crater})
+  for (const auto [launch, capture] : kVariants)
     for (double read : {0.0, 0.05, 0.12}) {
-      const Model m = paper_model(read, launch);
+      const Model m = paper_model(read, launch, capture);
       Workspace ws(m.settings().cells);
       Operating op = operating_of(sc);
       for (double p : {2e5, 5e5, 8e5}) {
@@ -101,9 +112,9 @@ TEST(Reduced, solid_mass_is_conserved) {
                                sc.layer.height_m * sc.domain.length_m;
         const double total = out.layer_kg_per_m + out.airborne_kg_per_m + out.lost_kg_per_m;
         std::printf(
-            "%s launch, read %.2f s, %.0f Pa: %.17g of %.17g kg/m (lost %.3g, airborne "
-            "%.3g)\n",
-            launch_name(launch).data(), read, p, total, initial, out.lost_kg_per_m,
+            "%s launch, capture %g, read %.2f s, %.0f Pa: %.17g of %.17g kg/m (lost %.3g, "
+            "airborne %.3g)\n",
+            launch_name(launch).data(), capture, read, p, total, initial, out.lost_kg_per_m,
             out.airborne_kg_per_m);
         EXPECT_NEAR(total, initial, 1e-12 * initial);
       }
@@ -113,8 +124,8 @@ TEST(Reduced, solid_mass_is_conserved) {
 // The tray mirrored (x -> L - x) and fired in reverse moves the same mass the other way, which
 // the sign convention (against the firing's direction) counts alike.
 TEST(Reduced, mirrored_tray_fired_in_reverse_transports_the_same) {
-  for (Launch launch : {Launch::source, Launch::crater}) {
-    const Model m = paper_model(0.0, launch);
+  for (const auto [launch, capture] : kVariants) {
+    const Model m = paper_model(0.0, launch, capture);
     Workspace ws(m.settings().cells);
     Operating op = operating_of(paper());
     Operating mirror = op;
@@ -123,8 +134,9 @@ TEST(Reduced, mirrored_tray_fired_in_reverse_transports_the_same) {
     Prediction a, b;
     m.predict(op, ws, a);
     m.predict(mirror, ws, b);
-    std::printf("%s launch: forward %.17g, mirrored %.17g kg/m\n", launch_name(launch).data(),
-                a.transported_mass_kg_per_m, b.transported_mass_kg_per_m);
+    std::printf("%s launch, capture %g: forward %.17g, mirrored %.17g kg/m\n",
+                launch_name(launch).data(), capture, a.transported_mass_kg_per_m,
+                b.transported_mass_kg_per_m);
     EXPECT_NEAR(a.transported_mass_kg_per_m, b.transported_mass_kg_per_m,
                 1e-9 * std::abs(a.transported_mass_kg_per_m) + 1e-12);
     EXPECT_NE(a.transported_mass_kg_per_m, 0.0);
@@ -178,11 +190,46 @@ TEST(Reduced, a_single_source_transports_nothing_across_its_own_axis_and_no_char
   EXPECT_TRUE(std::isnan(p.transport_rate_kg_per_s_per_m));
 }
 
+// The previous firing's open cavity catches the part of a throw aimed at it: a single charge
+// has no cavity before it and moves the same with any capture. Of a pulse pair thrown from the
+// crater's sides, the caught sand of the second crater's far side lands in the first cavity,
+// beyond the plane, so the transport grows with the capture. (Thrown whole from the source, the
+// default coefficients' throw crosses the plane anyway and the pile the capture leaves beside
+// the plane slumps back over it: there the transport falls with it, -5.28 to -9.21 kg/m.)
+TEST(Reduced, open_cavity_catches_the_throw_aimed_at_it_and_a_first_charge_has_none) {
+  for (Launch launch : {Launch::source, Launch::crater}) {
+    Operating op = operating_of(paper());
+    std::array<double, 4> moved{};
+    const std::array<double, 4> captures = {0.0, 0.5, 2.0, 20.0};
+    for (std::size_t k = 0; k < captures.size(); ++k) {
+      const Model m = paper_model(0.0, launch, captures[k]);
+      Workspace ws(m.settings().cells);
+      Operating one = op;
+      one.sources = 1;
+      Prediction p0, p;
+      ASSERT_EQ(m.predict(one, ws, p0), Status::ok);
+      const Model without = paper_model(0.0, launch, 0.0);
+      Prediction q0;
+      ASSERT_EQ(without.predict(one, ws, q0), Status::ok);
+      EXPECT_EQ(p0.transported_mass_kg_per_m, q0.transported_mass_kg_per_m);
+      EXPECT_EQ(p0.layer_kg_per_m, q0.layer_kg_per_m);
+      ASSERT_EQ(m.predict(op, ws, p), Status::ok);
+      moved[k] = p.transported_mass_kg_per_m;
+    }
+    std::printf("%s launch: transported with capture 0, 0.5, 2, 20: %.6g, %.6g, %.6g, %.6g kg/m\n",
+                launch_name(launch).data(), moved[0], moved[1], moved[2], moved[3]);
+    if (launch == Launch::crater) {
+      for (std::size_t k = 1; k < moved.size(); ++k) EXPECT_GT(moved[k], moved[k - 1]);
+    }
+    EXPECT_NE(moved[3], moved[0]);
+  }
+}
+
 // Far outside any calibration box the model stays finite, bounded by the layer's mass, and
 // settles within its limits: no blow-up.
 TEST(Reduced, predictions_stay_finite_and_bounded_far_outside_the_box) {
-  for (Launch launch : {Launch::source, Launch::crater}) {
-    const Model m = paper_model(0.0, launch);
+  for (const auto [launch, capture] : kVariants) {
+    const Model m = paper_model(0.0, launch, capture);
     Workspace ws(m.settings().cells);
     Operating op = operating_of(paper());
     const double layer = 2650 * 0.7 * 0.17 * 1.0;
@@ -203,8 +250,8 @@ TEST(Reduced, predictions_stay_finite_and_bounded_far_outside_the_box) {
             worst = std::max(worst, std::abs(out.transported_mass_kg_per_m) / (layer * h / 0.17));
             ++points;
           }
-    std::printf("%s launch, %d points: largest |transported| / layer mass = %.3g\n",
-                launch_name(launch).data(), points, worst);
+    std::printf("%s launch, capture %g, %d points: largest |transported| / layer mass = %.3g\n",
+                launch_name(launch).data(), capture, points, worst);
     EXPECT_LE(worst, 1.0);
   }
 }
