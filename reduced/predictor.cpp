@@ -52,7 +52,7 @@ bool launch_named(std::string_view name, Launch& out) {
 Workspace::Workspace(int cells)
     : h_(static_cast<std::size_t>(std::max(cells, 1))),
       q_(static_cast<std::size_t>(std::max(cells, 1)) + 1),
-      packets_(4 * static_cast<std::size_t>(kMaxFirings)) {}
+      packets_(kPacketsPerFiring * static_cast<std::size_t>(kMaxFirings)) {}
 
 Model::Model(const Tray& tray, const Coefficients& c, const Settings& s)
     : tray_(tray), c_(c), s_(s) {}

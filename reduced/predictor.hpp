@@ -146,6 +146,9 @@ class Workspace {
 
  private:
   friend class Model;
+  // Each firing launches at most 2 sides x 2 directions x (thrown + caught) packets, each with
+  // its crossing marker: room for every one of the most firings in the air at once.
+  static constexpr std::size_t kPacketsPerFiring = 16;
   struct Packet {
     double t, centre, half, mass, sign;  // sign: +1 launched on the transport's far side
   };

@@ -225,6 +225,34 @@ TEST(Reduced, open_cavity_catches_the_throw_aimed_at_it_and_a_first_charge_has_n
   }
 }
 
+// The most firings the model holds, all at once (no delay): every throw of each is in the air
+// together before the first lands, and the layer's mass is still all accounted for.
+TEST(Reduced, most_firings_at_once_all_fly_and_conserve_the_layer) {
+  const Scene sc = paper();
+  for (const auto [launch, capture] : kVariants) {
+    const Model m = paper_model(0.0, launch, capture);
+    Workspace ws(m.settings().cells);
+    Operating op = operating_of(sc);
+    op.sources = kMaxSources;
+    for (int k = 0; k < kMaxSources; ++k) op.x_m[k] = (k + 0.5) / kMaxSources * sc.domain.length_m;
+    op.cycles = kMaxFirings / kMaxSources;
+    for (double delay : {0.0, 1e-4, 1e-3, 3e-3})
+      for (double e : {40.0, 4000.0}) {
+        op.delay_s = delay;
+        op.energy_j = e;
+        Prediction out;
+        const Status st = m.predict(op, ws, out);
+        ASSERT_TRUE(st == Status::ok || st == Status::not_settled) << status_text(st);
+        const double initial = sc.layer.grain_density_kg_m3 * (1 - sc.layer.porosity) *
+                               sc.layer.height_m * sc.domain.length_m;
+        const double total = out.layer_kg_per_m + out.airborne_kg_per_m + out.lost_kg_per_m;
+        std::printf("%s launch, capture %g, %d firings %g s apart, %g J: %.17g of %.17g kg/m\n",
+                    launch_name(launch).data(), capture, kMaxFirings, delay, e, total, initial);
+        EXPECT_NEAR(total, initial, 1e-12 * initial);
+      }
+  }
+}
+
 // Far outside any calibration box the model stays finite, bounded by the layer's mass, and
 // settles within its limits: no blow-up.
 TEST(Reduced, predictions_stay_finite_and_bounded_far_outside_the_box) {
