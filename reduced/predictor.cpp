@@ -215,12 +215,14 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
       const double lo = i * dx - x_k, hi = (i + 1) * dx - x_k;
       return hk * (part(lo, std::min(hi, 0.0), a_left) + part(std::max(lo, 0.0), hi, a_right)) / dx;
     };
-    // The crater's mass: the cone, no deeper than the layer anywhere; and the parts of it on
-    // either side of the measuring plane with their centres of mass.
+    // The crater's mass: the cone, no deeper than the layer anywhere (each cell's depth kept in
+    // q, free between slump steps); and the parts of it on either side of the measuring plane
+    // with their centres of mass.
     double me = 0.0;
     std::array<double, 2> part_mass{}, part_moment{};
     for (int i = j0; i <= j1; ++i) {
-      const double m = std::min(h[i], cone(i)) * rho_b * dx;
+      q[i] = std::min(h[i], cone(i));
+      const double m = q[i] * rho_b * dx;
       me += m;
       part_mass[i < plane_face ? 0 : 1] += m;
       part_moment[i < plane_face ? 0 : 1] += m * (i + 0.5) * dx;
@@ -228,7 +230,7 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     if (!(me > 0.0)) return;
     const double work = op.energy_j / b - me * g * hk;
     if (!(work > 0.0)) return;  // the charge cannot lift its crater: its gas filters away
-    for (int i = j0; i <= j1; ++i) h[i] -= std::min(h[i], cone(i));
+    for (int i = j0; i <= j1; ++i) h[i] -= q[i];
     const double u = std::sqrt(2.0 * c_.kinetic_fraction * work / me);
     ejection = std::max(ejection, 0.5 * u * u / g);
     const double f_minus = 0.5 * (1.0 + std::tanh(c_.asymmetry * omega * (hr - hl) / h0));
