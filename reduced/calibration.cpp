@@ -18,6 +18,20 @@ double spacing_of(const Operating& op) {
 
 }  // namespace
 
+std::string_view objective_name(Objective o) {
+  return o == Objective::relative ? "relative" : "absolute";
+}
+
+bool objective_named(std::string_view name, Objective& out) {
+  for (Objective o : {Objective::relative, Objective::absolute}) {
+    if (name == objective_name(o)) {
+      out = o;
+      return true;
+    }
+  }
+  return false;
+}
+
 bool inside_box(const Box& box, const Operating& op) {
   const auto in = [](const double (&r)[2], double v) {
     const double tol = 1e-6 * std::max(std::abs(r[0]), std::abs(r[1]));

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "reduced/predictor.hpp"
@@ -32,13 +33,20 @@ struct Box {
   double spacing_m[2] = {0, 0};  // between the first two sources to fire
 };
 
+// What a fit minimises over the training runs: the root mean square of the relative error (as
+// `score` defines it, the targets' measure) or of the error in kg/m. Its name in calibration
+// files and on the command line ("relative", "absolute"), and back: false for any other name.
+enum class Objective { relative, absolute };
+std::string_view objective_name(Objective o);
+bool objective_named(std::string_view name, Objective& out);
+
 struct Calibration {
   int model_version = kModelVersion;
   std::string code_version;
   std::string source_model;  // continuum | particles
   std::string campaign_hash;  // the design hashes of the campaigns it was fitted on
   std::string target;         // what was fitted: "settled" or "read 0.12 s after the last firing"
-  std::string objective = "absolute";  // what the fit minimised: the rms relative or kg/m error
+  Objective objective = Objective::absolute;  // what the fit minimised (a file without it: kg/m)
   Tray tray;
   Settings settings;
   Coefficients coefficients;

@@ -25,10 +25,6 @@ struct TrainingSet {
   int failed = 0;  // runs recorded failed, left out
 };
 
-// What the fit minimises over the training runs: the root mean square of the relative error
-// (as `score` defines it, the targets' measure) or of the error in kg/m.
-enum class Objective { relative, absolute };
-
 struct FitOptions {
   Objective objective = Objective::relative;
   int folds = 5;

@@ -189,7 +189,7 @@ std::string emit_calibration(const Calibration& c) {
   range(y, "spacing_m", c.box.spacing_m);
   y << YAML::EndMap;
   y << YAML::Key << "folds" << YAML::Value << c.folds;
-  y << YAML::Key << "objective" << YAML::Value << c.objective;
+  y << YAML::Key << "objective" << YAML::Value << std::string(objective_name(c.objective));
   y << YAML::Key << "errors" << YAML::Value << YAML::BeginMap;
   errors(y, "training", c.training);
   errors(y, "cross_validation", c.cross_validation);
@@ -285,11 +285,8 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   r.pair(box, "spacing_m", "box", c.box.spacing_m);
   c.folds = static_cast<int>(r.number(top, "folds", "", 0, 1e6));
   // Written since the relative objective came in; a file without it was fitted on kg/m.
-  if (top["objective"]) {
-    c.objective = r.text(top, "objective", "");
-    if (c.objective != "relative" && c.objective != "absolute")
-      r.fail(top["objective"], "objective", "must be relative or absolute");
-  }
+  if (top["objective"] && !objective_named(r.text(top, "objective", ""), c.objective))
+    r.fail(top["objective"], "objective", "must be relative or absolute");
   const YAML::Node err =
       r.map(top, "errors", "errors", {"training", "cross_validation", "holdout"});
   c.training = r.errors(err, "training", "errors");

@@ -74,11 +74,8 @@ int calibrate_command(const std::vector<std::string>& args) {
         return usage("--hops: must be an integer in [0, 1000000] (got '" + *v + "')");
       else if (a == "--launch" && !launch_named(*v, options.launch))
         return usage("--launch: must be source or crater (got '" + *v + "')");
-      else if (a == "--objective") {
-        if (*v != "relative" && *v != "absolute")
-          return usage("--objective: must be relative or absolute (got '" + *v + "')");
-        options.objective = *v == "relative" ? Objective::relative : Objective::absolute;
-      }
+      else if (a == "--objective" && !objective_named(*v, options.objective))
+        return usage("--objective: must be relative or absolute (got '" + *v + "')");
     } else {
       return usage("calibrate: unknown argument '" + a + "'");
     }

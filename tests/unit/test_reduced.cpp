@@ -373,6 +373,17 @@ TEST_F(ReducedFiles, calibration_files_with_unknown_keys_or_another_version_are_
   launch.insert(launch.find('\n', steps) + 1, "  launch: sideways\n");
   EXPECT_NE(error_of(launch).find("settings.launch: must be source or crater"), std::string::npos)
       << error_of(launch);
+  std::string objective = good;
+  const std::size_t o = objective.find("objective: ");
+  objective.replace(o, objective.find('\n', o) - o, "objective: squared");
+  EXPECT_NE(error_of(objective).find("objective: must be relative or absolute"), std::string::npos)
+      << error_of(objective);
+  std::string capture = good;
+  const std::size_t k = capture.find("capture: ");
+  capture.replace(k, capture.find('\n', k) - k, "capture: 21");
+  EXPECT_NE(error_of(capture).find("coefficients.capture: must be a finite number in [0, 20]"),
+            std::string::npos)
+      << error_of(capture);
   // Found by fuzzing (tests/fuzz/regressions/calibration/): once an uncaught yaml-cpp exception.
   EXPECT_EQ(error_of("? [a]\n: 1\n"),
             "c.yaml:1:3: (document): keys must be plain names (got a complex key)");
@@ -618,7 +629,7 @@ TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
   std::printf("%d points: median %.3g %%, max %.3g %% relative, RMSE %.3g kg/m\n", e.points,
               100 * e.median_relative, 100 * e.max_relative, e.rmse_kg_per_m);
   EXPECT_EQ(e.points, 24);
-  EXPECT_EQ(fitted.objective, "relative");
+  EXPECT_EQ(fitted.objective, Objective::relative);
   EXPECT_LT(e.median_relative, 0.01);
   EXPECT_LT(e.max_relative, 0.05);
 }
