@@ -9,11 +9,14 @@
 
 namespace pinblast::reduced {
 
-// One finished full run: its inputs and the transported mass it ended with.
+// One point of a campaign: its inputs and the transported mass its full run ended with, or the
+// mean over its replicates (their inputs' mean, their values' mean and spread).
 struct Sample {
-  std::string run_id;
+  std::string run_id;  // the first of its runs
   Operating op;
   double full_kg_per_m = 0.0;
+  int runs = 1;
+  double spread_kg_per_m = 0.0;  // the runs' sample standard deviation (0 for one run)
 };
 
 struct TrainingSet {

@@ -4,7 +4,9 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -142,12 +144,46 @@ std::vector<CampaignPoint> resolve_points(const CampaignDesign& d) {
       {{"model"}, {d.model == Model::particles ? "particles" : "continuum"}}};
   for (const auto& [key, value] : d.set) fixed.push_back({key, value});
 
-  const auto points = d.sampling == Sampling::grid ? grid_points(d) : latin_hypercube_points(d);
+  const auto design_points =
+      d.sampling == Sampling::grid ? grid_points(d) : latin_hypercube_points(d);
+  // The runs: each design point once, or its replicates one after another, the key shifted by
+  // (j - (count - 1) / 2) step.
+  struct Run {
+    std::size_t point;
+    long replicate;  // -1 without replicates
+    std::vector<Override> overrides;
+  };
+  std::vector<Run> runs;
+  const Replicates& rep = d.replicates;
+  for (std::size_t k = 0; k < design_points.size(); ++k) {
+    if (rep.count <= 1) {
+      runs.push_back({k, -1, design_points[k]});
+      continue;
+    }
+    for (long j = 0; j < rep.count; ++j) {
+      std::vector<Override> shifted = design_points[k];
+      for (Override& o : shifted) {
+        if (!(o.key == rep.key)) continue;
+        char* end = nullptr;
+        const double x = std::strtod(o.value.text.c_str(), &end);
+        if (end == o.value.text.c_str() || *end != '\0' || !std::isfinite(x))
+          throw SceneError(d.file, o.value.line, o.value.column, "replicates.key",
+                           "replicates shift a number; " + rep.key.text + " is '" + o.value.text +
+                               "' at the point " + described(design_points[k]));
+        o.value.text = shortest(
+            x + (static_cast<double>(j) - 0.5 * static_cast<double>(rep.count - 1)) * rep.step);
+      }
+      runs.push_back({k, j, std::move(shifted)});
+    }
+  }
   std::vector<CampaignPoint> out;
   std::set<std::string> seen;
-  for (std::size_t k = 0; k < points.size(); ++k) {
+  std::size_t last_point = 0;
+  long group = -1;
+  for (const Run& run : runs) {
+    const std::vector<Override>& point = run.overrides;
     std::vector<Override> all = fixed;
-    all.insert(all.end(), points[k].begin(), points[k].end());
+    all.insert(all.end(), point.begin(), point.end());
     std::vector<std::string> args;
     for (const Override& o : all) args.push_back(o.arg());
     CampaignPoint p;
@@ -159,15 +195,20 @@ std::vector<CampaignPoint> resolve_points(const CampaignDesign& d) {
         if (e.file() == "--set " + o.arg() && o.key.line > 0)
           throw SceneError(d.file, o.value.line > 0 ? o.value.line : o.key.line,
                            o.value.line > 0 ? o.value.column : o.key.column, e.key(),
-                           message_of(e) + " (at the point " + described(points[k]) + ")");
+                           message_of(e) + " (at the point " + described(point) + ")");
       throw SceneError(d.file, 0, 0, "vary",
-                       "the point " + described(points[k]) + " is refused: " + e.what());
+                       "the point " + described(point) + " is refused: " + e.what());
     }
     p.model = fixed[1].value.text;
-    for (const Override& o : points[k]) p.parameters.emplace_back(o.key.text, o.value.text);
+    for (const Override& o : point) p.parameters.emplace_back(o.key.text, o.value.text);
+    if (run.replicate >= 0) p.parameters.emplace_back("replicate", std::to_string(run.replicate));
     p.scene_yaml = emit_scene(p.scene);
     p.run_id = text_hash(p.scene_yaml);
-    if (seen.insert(p.run_id).second) out.push_back(std::move(p));
+    if (!seen.insert(p.run_id).second) continue;
+    if (group < 0 || run.point != last_point) ++group;
+    last_point = run.point;
+    p.point = group;
+    out.push_back(std::move(p));
   }
   return out;
 }

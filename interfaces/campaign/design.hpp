@@ -31,6 +31,16 @@ struct VaryAxis {
 
 enum class Sampling { grid, latin_hypercube };
 
+// Each point of the design run `count` times, one of its varied keys shifted by
+// (j - (count - 1) / 2) step in the j-th: the full model's mean over a small spread of that key
+// (a delay a fraction of a millisecond either way), where one run's answer is noisy. The runs
+// of a point share its number in the database; `pinblast calibrate` takes their mean.
+struct Replicates {
+  long count = 1;
+  DesignText key;  // one of the vary keys, numeric
+  double step = 0.0;
+};
+
 struct CampaignDesign {
   std::string file;                                    // the design file, for messages
   DesignText base_scene;                               // relative to the design file
@@ -41,6 +51,7 @@ struct CampaignDesign {
   long samples = 0;             // latin_hypercube: the number of points
   std::uint64_t seed = 1;       // latin_hypercube: the stream the strata are shuffled with
   double run_timeout_s = 3600;  // wall time after which a run is stopped and recorded failed
+  Replicates replicates;
 };
 
 // One run of a campaign: its parameters as the design set them and its resolved scene.
@@ -49,12 +60,14 @@ struct CampaignPoint {
   std::string scene_yaml;                                       // emit_scene of the resolved scene
   std::string run_id;  // hash of scene_yaml: the same scene is the same run
   std::string model;   // continuum or particles, as the design names it
+  long point = 0;      // the design point it runs (its replicates share it), in order
   Scene scene;
 };
 
 // The design's points, each resolved by the scene loader with the base scene, the model, `set`
 // and its own values. A point the loader refuses throws SceneError naming the design file, the
-// line and the key that produced it. Points that resolve to the same scene are one run.
+// line and the key that produced it. Points that resolve to the same scene are one run. With
+// replicates, each point's runs follow one another, its replicate index the last parameter.
 std::vector<CampaignPoint> resolve_points(const CampaignDesign& design);
 
 // What the campaign is: its model and every run's resolved scene, in order. Comments, layout and

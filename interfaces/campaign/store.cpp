@@ -191,7 +191,7 @@ void CampaignStore::create(const CampaignInfo& info, const std::vector<CampaignP
   for (std::size_t k = 0; k < points.size(); ++k) {
     const CampaignPoint& p = points[k];
     r.bind(1, p.run_id)
-        .bind(2, static_cast<long long>(k))
+        .bind(2, static_cast<long long>(p.point))
         .bind(3, parameters_json(p))
         .bind(4, p.scene_yaml)
         .bind(5, p.model)

@@ -95,9 +95,29 @@ int calibrate_command(const std::vector<std::string>& args) {
               << ", the training runs of " << train.source_model << "\n";
     return kExitBadInput;
   }
-  std::fprintf(stderr, "pinblast: calibrating on %zu %s runs (%d failed runs left out)%s\n",
+  std::fprintf(stderr, "pinblast: calibrating on %zu %s points (%d failed runs left out)%s\n",
                train.samples.size(), train.source_model.c_str(), train.failed,
-               holdout_dbs.empty() ? "" : ", scoring on held-out runs");
+               holdout_dbs.empty() ? "" : ", scoring on held-out points");
+  // Points with replicates: each the mean of its runs; the runs' pooled spread is the full
+  // model's noise in one run.
+  const auto replicates = [](const char* what, const TrainingSet& set) {
+    int runs = 0, points = 0;
+    double squares = 0.0, freedom = 0.0;
+    for (const Sample& s : set.samples) {
+      runs += s.runs;
+      if (s.runs < 2) continue;
+      ++points;
+      squares += s.spread_kg_per_m * s.spread_kg_per_m * (s.runs - 1);
+      freedom += s.runs - 1;
+    }
+    if (points == 0) return;
+    std::fprintf(stderr,
+                 "pinblast: %s: %zu points from %d runs, %d of them means of replicates; the "
+                 "replicates' pooled spread %.3g kg/m in one run\n",
+                 what, set.samples.size(), runs, points, std::sqrt(squares / freedom));
+  };
+  replicates("training", train);
+  if (!holdout_dbs.empty()) replicates("held out", held);
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal = calibrate(train, holdout_dbs.empty() ? nullptr : &held, options);
   cal.code_version = PINBLAST_CODE_VERSION;
@@ -106,11 +126,14 @@ int calibrate_command(const std::vector<std::string>& args) {
     const Model model(cal.tray, cal.coefficients, cal.settings);
     std::vector<double> p;
     score(model, held.samples, &p);
-    std::printf("held-out run        delay_s  pressure_pa  energy_j   full_kg_per_m  reduced_kg_per_m\n");
+    std::printf(
+        "held-out run        delay_s  pressure_pa  energy_j   full_kg_per_m  reduced_kg_per_m  "
+        "runs  spread_kg_per_m\n");
     for (std::size_t i = 0; i < held.samples.size(); ++i) {
       const Sample& s = held.samples[i];
-      std::printf("%-18s %8.4f %12.4g %9.3f %15.4f %17.4f\n", s.run_id.c_str(), s.op.delay_s,
-                  s.op.pressure_pa, s.op.energy_j, s.full_kg_per_m, p[i]);
+      std::printf("%-18s %8.4f %12.4g %9.3f %15.4f %17.4f %5d %16.4f\n", s.run_id.c_str(),
+                  s.op.delay_s, s.op.pressure_pa, s.op.energy_j, s.full_kg_per_m, p[i], s.runs,
+                  s.spread_kg_per_m);
     }
   }
   std::printf("calibration of the reduced model on the %s model (%s), %.1f s:\n",

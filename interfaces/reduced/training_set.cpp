@@ -73,6 +73,36 @@ bool same_tray(const Tray& a, const Tray& b) {
          a.left_wall == b.left_wall && a.right_wall == b.right_wall;
 }
 
+// The replicates of one point as one sample: the mean of their inputs (a replicate shifts one
+// input either way about the point's own) and of their values, with the values' spread.
+Sample mean_of(const std::vector<Sample>& runs, const Db& db) {
+  Sample s = runs.front();
+  const double n = static_cast<double>(runs.size());
+  s.runs = static_cast<int>(runs.size());
+  if (runs.size() == 1) return s;
+  Operating& op = s.op;
+  op.delay_s = op.pressure_pa = op.energy_j = op.layer_height_m = op.first_fire_s = 0.0;
+  op.x_m.fill(0.0);
+  s.full_kg_per_m = 0.0;
+  for (const Sample& r : runs) {
+    if (r.op.sources != op.sources || r.op.reverse != op.reverse || r.op.cycles != op.cycles)
+      db.fail("runs " + runs.front().run_id + " and " + r.run_id +
+              " share a point but differ in the sources, their order or the cycles");
+    op.delay_s += r.op.delay_s / n;
+    op.pressure_pa += r.op.pressure_pa / n;
+    op.energy_j += r.op.energy_j / n;
+    op.layer_height_m += r.op.layer_height_m / n;
+    op.first_fire_s += r.op.first_fire_s / n;
+    for (int k = 0; k < op.sources; ++k) op.x_m[k] += r.op.x_m[k] / n;
+    s.full_kg_per_m += r.full_kg_per_m / n;
+  }
+  double squares = 0.0;
+  for (const Sample& r : runs)
+    squares += (r.full_kg_per_m - s.full_kg_per_m) * (r.full_kg_per_m - s.full_kg_per_m);
+  s.spread_kg_per_m = std::sqrt(squares / (n - 1.0));
+  return s;
+}
+
 }  // namespace
 
 TrainingSet read_training_set(const std::vector<std::string>& databases) {
@@ -91,9 +121,16 @@ TrainingSet read_training_set(const std::vector<std::string>& databases) {
     if (!set.campaign_hash.empty()) set.campaign_hash.push_back('+');
     set.campaign_hash.append(c.text(0));
     Query runs(db,
-               "SELECT r.run_id, r.scene_yaml, r.model, r.status, m.value FROM runs r LEFT JOIN "
-               "metrics m ON m.run_id = r.run_id AND m.name = 'transported_mass_kg_per_m' "
-               "ORDER BY r.point");
+               "SELECT r.run_id, r.scene_yaml, r.model, r.status, m.value, r.point FROM runs r "
+               "LEFT JOIN metrics m ON m.run_id = r.run_id AND m.name = "
+               "'transported_mass_kg_per_m' ORDER BY r.point, r.rowid");
+    // The finished runs of one point (a design's replicates share it), averaged into a sample.
+    std::vector<Sample> group;
+    long group_point = -1;
+    const auto close_group = [&]() {
+      if (!group.empty()) set.samples.push_back(mean_of(group, db));
+      group.clear();
+    };
     while (runs.row()) {
       const std::string status = runs.text(3);
       if (status == "failed") ++set.failed;
@@ -116,8 +153,11 @@ TrainingSet read_training_set(const std::vector<std::string>& databases) {
       } else if (std::abs(read - set.read_after_last_firing_s) > 1e-9) {
         db.fail("run " + runs.text(0) + " is read at another time after its last firing");
       }
-      set.samples.push_back({runs.text(0), operating_of(scene), runs.number(4)});
+      if (runs.integer(5) != group_point) close_group();
+      group_point = runs.integer(5);
+      group.push_back({runs.text(0), operating_of(scene), runs.number(4)});
     }
+    close_group();
   }
   if (set.samples.empty()) throw std::invalid_argument("--db: no finished run to calibrate on");
   return set;

@@ -1442,6 +1442,8 @@ constexpr Range kLevels{2, 1e6};
 constexpr Range kSamples{1, 1e6};
 constexpr Range kSeed{0, 9e18};
 constexpr Range kRunTimeout{0, 1e7, true};
+constexpr Range kReplicateCount{1, 100};
+constexpr Range kReplicateStep{0, kInf, true};
 constexpr std::size_t kMaxPoints = 1'000'000;
 
 // A scalar, or a flat list of scalars (a whole sources.x_m), kept as the text --set would take.
@@ -1547,6 +1549,13 @@ void describe(V& v, VaryAxis& a, Sampling sampling) {
 }
 
 template <class V>
+void describe(V& v, Replicates& r) {
+  v.field("count", r.count, kReplicateCount, Need::required);
+  v.field("key", r.key, kSceneKey, Need::required);
+  v.field("step", r.step, kReplicateStep, Need::required);
+}
+
+template <class V>
 void describe(V& v, CampaignDesign& d) {
   v.field("base_scene", d.base_scene, kFilePath, Need::required);
   v.field("model", d.model, kCampaignModels, Need::required);
@@ -1557,6 +1566,7 @@ void describe(V& v, CampaignDesign& d) {
   v.field("samples", d.samples, kSamples);
   v.field("seed", d.seed, kSeed);
   v.field("run_timeout_s", d.run_timeout_s, kRunTimeout);
+  v.section("replicates", d.replicates);
 
   const bool lhs = d.sampling == Sampling::latin_hypercube;
   v.require("samples", !lhs || d.samples > 0,
@@ -1573,11 +1583,21 @@ void describe(V& v, CampaignDesign& d) {
         return "is also fixed under set (line " + std::to_string(key.line) + "); give it once";
       });
     }
+  const bool replicated = d.replicates.count > 1 || !d.replicates.key.text.empty();
+  v.require(
+      "replicates.key",
+      !replicated || std::any_of(d.vary.begin(), d.vary.end(),
+                                 [&](const VaryAxis& a) { return a.key == d.replicates.key; }),
+      [&] {
+        return "'" + d.replicates.key.text +
+               "' is not varied: replicates shift one of the vary keys";
+      });
   double points = lhs ? static_cast<double>(d.samples) : 1.0;
   if (!lhs)
     for (const VaryAxis& a : d.vary)
       points *=
           a.range.empty() ? static_cast<double>(a.values.size()) : static_cast<double>(a.levels);
+  points *= static_cast<double>(std::max(d.replicates.count, 1L));
   v.require("vary", points <= static_cast<double>(kMaxPoints), [&] {
     return "the design has " + short_number(points) + " points, more than " +
            short_number(static_cast<double>(kMaxPoints));

@@ -7,7 +7,7 @@ if(PINBLAST_MPI)
   target_compile_definitions(test_campaign PRIVATE PINBLAST_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 # The reduced model's tests use its core, its calibration files and the CLI.
-target_link_libraries(test_reduced PRIVATE pinblast_reduced_io)
+target_link_libraries(test_reduced PRIVATE pinblast_reduced_io SQLite::SQLite3)
 # The DDS tests run over the real Cyclone DDS on loopback, with a second process (dds_peer).
 target_link_libraries(test_dds PRIVATE pinblast_dds)
 target_link_libraries(test_dds_allocation PRIVATE pinblast_dds)

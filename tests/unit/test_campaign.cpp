@@ -242,6 +242,15 @@ TEST_F(Campaign, bad_design_is_refused_at_its_line_before_anything_is_written) {
       {"sampling: latin_hypercube\nvary:\n  - {key: sources.delay_s, range: [0.01, 0.03]}\n",
        "d.yaml:1:1: samples:", "needs samples"},
       {"vary:\n  - {key: model, values: [particles]}\n", "d.yaml:9:11: model:", "its own key"},
+      {"vary:\n  - {key: sources.delay_s, values: [0.01]}\n"
+       "replicates: {count: 3, key: sources.pressure_pa, step: 1.0e-4}\n",
+       "replicates.key:", "is not varied"},
+      {"vary:\n  - {key: sources.delay_s, values: [0.01]}\n"
+       "replicates: {count: 0, key: sources.delay_s, step: 1.0e-4}\n",
+       "replicates.count:", "[1, 100]"},
+      {"vary:\n  - {key: sources.delay_s, values: [0.01]}\n"
+       "replicates: {count: 3, key: sources.delay_s, step: 0}\n",
+       "replicates.step:", "(got 0)"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.rest);

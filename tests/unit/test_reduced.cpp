@@ -2,6 +2,7 @@
 // physics' invariants (mass conserved, mirror symmetry, nothing moves without a charge), its
 // plausibility outside the calibration box, its calibration files and its commands.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 
 #include <atomic>
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include "interfaces/reduced/calibration_file.hpp"
+#include "interfaces/reduced/training_set.hpp"
 #include "interfaces/scene/scene_yaml.hpp"
 #include "reduced/calibration.hpp"
 #include "reduced/fit.hpp"
@@ -553,16 +555,19 @@ TEST_F(ReducedFiles, run_of_a_reduced_scene_writes_its_prediction) {
       << bad.err;
 }
 
+// A design of short continuum runs of the paper scene on a coarse grid over `delays`, then
+// `more` (design keys).
+std::string short_runs_design(const std::string& delays, const std::string& more = "") {
+  return "base_scene: " + std::string(PINBLAST_SOURCE_DIR) +
+         "/scenes/paper-fig2.yaml\nmodel: continuum\nset:\n  grid.nx: 20\n  grid.ny: 10\n"
+         "  output.probes: []\n  time.end_after_last_firing_s: 0.02\n"
+         "vary:\n  - {key: sources.delay_s, values: " +
+         delays + "}\n" + more;
+}
+
 // A real campaign (three short runs on a coarse grid) into a real SQLite file, calibrated.
 TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
-  const std::string base = std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml";
-  const fs::path design = write("design.yaml", "base_scene: " + base +
-                                                   "\nmodel: continuum\nset:\n"
-                                                   "  grid.nx: 20\n  grid.ny: 10\n"
-                                                   "  output.probes: []\n"
-                                                   "  time.end_after_last_firing_s: 0.02\n"
-                                                   "vary:\n  - {key: sources.delay_s, values: "
-                                                   "[0.01, 0.02, 0.03]}\n");
+  const fs::path design = write("design.yaml", short_runs_design("[0.01, 0.02, 0.03]"));
   const fs::path db = dir_ / "runs.sqlite", cal = dir_ / "cal.yaml";
   ASSERT_EQ(run("campaign " + design.string() + " --db " + db.string() + " --jobs 2", dir_).code,
             0);
@@ -584,6 +589,64 @@ TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
   EXPECT_NE(bad.err.find(junk.string()), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(none));
   EXPECT_EQ(run("calibrate --db " + db.string(), dir_).code, 2);  // no --out
+}
+
+// A design with replicates runs each point `count` times, the key shifted by (j - (count - 1) / 2)
+// step, the runs sharing the point's number in the database; the calibration takes one sample a
+// point: the mean of its runs' inputs (the point's own) and values, with their spread.
+TEST_F(ReducedFiles, replicates_of_a_point_are_one_sample_their_mean_and_spread) {
+  const fs::path design =
+      write("design.yaml", short_runs_design("[0.01, 0.03]",
+                                             "replicates: {count: 3, key: "
+                                             "sources.delay_s, step: 5.0e-4}\n"));
+  const fs::path db = dir_ / "runs.sqlite";
+  const Output c = run("campaign " + design.string() + " --db " + db.string() + " --jobs 2", dir_);
+  ASSERT_EQ(c.code, 0) << c.err;
+  // Each run as the database holds it: its point, its delay, its transport.
+  struct Row {
+    long point;
+    double delay, value;
+  };
+  std::vector<Row> rows;
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(h,
+                               "SELECT r.point, p.value, m.value FROM runs r JOIN parameters p ON "
+                               "p.run_id = r.run_id AND p.key = 'sources.delay_s' JOIN metrics m "
+                               "ON m.run_id = r.run_id AND m.name = 'transported_mass_kg_per_m' "
+                               "ORDER BY r.point, r.rowid",
+                               -1, &q, nullptr),
+            SQLITE_OK);
+  while (sqlite3_step(q) == SQLITE_ROW)
+    rows.push_back(
+        {sqlite3_column_int64(q, 0), sqlite3_column_double(q, 1), sqlite3_column_double(q, 2)});
+  sqlite3_finalize(q);
+  sqlite3_close(h);
+  ASSERT_EQ(rows.size(), 6u);
+  const double delays[6] = {0.0095, 0.01, 0.0105, 0.0295, 0.03, 0.0305};
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    EXPECT_EQ(rows[k].point, static_cast<long>(k / 3));
+    EXPECT_NEAR(rows[k].delay, delays[k], 1e-15);
+  }
+  const TrainingSet set = read_training_set({db.string()});
+  ASSERT_EQ(set.samples.size(), 2u);
+  for (std::size_t s = 0; s < 2; ++s) {
+    const double mean = (rows[3 * s].value + rows[3 * s + 1].value + rows[3 * s + 2].value) / 3;
+    double squares = 0;
+    for (std::size_t k = 3 * s; k < 3 * s + 3; ++k)
+      squares += (rows[k].value - mean) * (rows[k].value - mean);
+    const Sample& x = set.samples[s];
+    std::printf(
+        "point %zu: runs %.6g, %.6g, %.6g kg/m; sample %.6g kg/m, spread %.3g, delay %.17g s\n", s,
+        rows[3 * s].value, rows[3 * s + 1].value, rows[3 * s + 2].value, x.full_kg_per_m,
+        x.spread_kg_per_m, x.op.delay_s);
+    EXPECT_EQ(x.runs, 3);
+    EXPECT_NEAR(x.op.delay_s, delays[3 * s + 1], 1e-15);
+    EXPECT_NEAR(x.full_kg_per_m, mean, 1e-12 * std::abs(mean));
+    EXPECT_NEAR(x.spread_kg_per_m, std::sqrt(squares / 2), 1e-12 * std::abs(mean));
+    EXPECT_GT(x.spread_kg_per_m, 0.0);
+  }
 }
 
 // The reduced model's own answers with the coefficients of `truth` at the training grid's points
