@@ -36,6 +36,7 @@ usage:
                      [--launch source|crater]
   pinblast predict SCENE [--calibration FILE] [--set KEY=VALUE]... [--format text|csv]
                    [--sweep delay_s=LO:HI:N,pressure_pa=LO:HI:N]
+  pinblast score CALIBRATION --db FILE [--db FILE]...
   pinblast hil CONFIG --seconds N --out DIR [--kill-controller-at S] [--restart-controller-at S]
   pinblast control CONFIG
   pinblast valve-sim CONFIG
@@ -68,6 +69,8 @@ commands:
           tree's reduced/calibration/); --sweep predicts a grid of delay and pressure, the energy following
           the pressure in the scene's charge chamber; a point beyond the calibration's box by
           more than half its width is refused (exit 2)
+  score   a calibration's errors on the done runs of campaign databases of its full model
+          and tray (a point with replicates: their mean), per point and in summary
 
 options:
   --set KEY=VALUE   override a scene key, validated like the file, e.g. --set grid.nx=400
@@ -250,7 +253,8 @@ int main(int argc, char** argv) {
     std::cout << "pinblast " << pinblast::kVersion << " (" << PINBLAST_CODE_VERSION << ")\n";
     return 0;
   }
-  if (cmd == "run" || cmd == "campaign" || cmd == "calibrate" || cmd == "predict") {
+  if (cmd == "run" || cmd == "campaign" || cmd == "calibrate" || cmd == "predict" ||
+      cmd == "score") {
     for (const auto& a : args) {
       if (a == "-h" || a == "--help") {
         std::cout << kUsage;
@@ -259,6 +263,7 @@ int main(int argc, char** argv) {
     }
     if (cmd == "calibrate") return reduced::calibrate_command(args);
     if (cmd == "predict") return reduced::predict_command(args);
+    if (cmd == "score") return reduced::score_command(args);
     return cmd == "run" ? cmd_run(args) : campaign_command(args);
   }
   if (cmd == "control") return hil::control_command(args);

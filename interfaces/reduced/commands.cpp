@@ -51,6 +51,42 @@ void print_errors(const char* name, const Errors& e) {
               e.max_abs_kg_per_m);
 }
 
+// Per point of `set`: its inputs, the full model's value, the model's, and how many runs the
+// full value is the mean of, with their spread.
+void print_points(const char* what, const Model& model, const TrainingSet& set) {
+  std::vector<double> p;
+  score(model, set.samples, &p);
+  std::printf(
+      "%-18s  delay_s  pressure_pa  energy_j   full_kg_per_m  reduced_kg_per_m  runs  "
+      "spread_kg_per_m\n",
+      what);
+  for (std::size_t i = 0; i < set.samples.size(); ++i) {
+    const Sample& s = set.samples[i];
+    std::printf("%-18s %8.4f %12.4g %9.3f %15.4f %17.4f %5d %16.4f\n", s.run_id.c_str(),
+                s.op.delay_s, s.op.pressure_pa, s.op.energy_j, s.full_kg_per_m, p[i], s.runs,
+                s.spread_kg_per_m);
+  }
+}
+
+// Points with replicates: each the mean of its runs; the runs' pooled spread is the full model's
+// noise in one run.
+void print_replicates(const char* what, const TrainingSet& set) {
+  int runs = 0, points = 0;
+  double squares = 0.0, freedom = 0.0;
+  for (const Sample& s : set.samples) {
+    runs += s.runs;
+    if (s.runs < 2) continue;
+    ++points;
+    squares += s.spread_kg_per_m * s.spread_kg_per_m * (s.runs - 1);
+    freedom += s.runs - 1;
+  }
+  if (points == 0) return;
+  std::fprintf(stderr,
+               "pinblast: %s: %zu points from %d runs, %d of them means of replicates; the "
+               "replicates' pooled spread %.3g kg/m in one run\n",
+               what, set.samples.size(), runs, points, std::sqrt(squares / freedom));
+}
+
 }  // namespace
 
 int calibrate_command(const std::vector<std::string>& args) {
@@ -98,44 +134,14 @@ int calibrate_command(const std::vector<std::string>& args) {
   std::fprintf(stderr, "pinblast: calibrating on %zu %s points (%d failed runs left out)%s\n",
                train.samples.size(), train.source_model.c_str(), train.failed,
                holdout_dbs.empty() ? "" : ", scoring on held-out points");
-  // Points with replicates: each the mean of its runs; the runs' pooled spread is the full
-  // model's noise in one run.
-  const auto replicates = [](const char* what, const TrainingSet& set) {
-    int runs = 0, points = 0;
-    double squares = 0.0, freedom = 0.0;
-    for (const Sample& s : set.samples) {
-      runs += s.runs;
-      if (s.runs < 2) continue;
-      ++points;
-      squares += s.spread_kg_per_m * s.spread_kg_per_m * (s.runs - 1);
-      freedom += s.runs - 1;
-    }
-    if (points == 0) return;
-    std::fprintf(stderr,
-                 "pinblast: %s: %zu points from %d runs, %d of them means of replicates; the "
-                 "replicates' pooled spread %.3g kg/m in one run\n",
-                 what, set.samples.size(), runs, points, std::sqrt(squares / freedom));
-  };
-  replicates("training", train);
-  if (!holdout_dbs.empty()) replicates("held out", held);
+  print_replicates("training", train);
+  if (!holdout_dbs.empty()) print_replicates("held out", held);
   const auto t0 = std::chrono::steady_clock::now();
   Calibration cal = calibrate(train, holdout_dbs.empty() ? nullptr : &held, options);
   cal.code_version = PINBLAST_CODE_VERSION;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!holdout_dbs.empty()) {
-    const Model model(cal.tray, cal.coefficients, cal.settings);
-    std::vector<double> p;
-    score(model, held.samples, &p);
-    std::printf(
-        "held-out run        delay_s  pressure_pa  energy_j   full_kg_per_m  reduced_kg_per_m  "
-        "runs  spread_kg_per_m\n");
-    for (std::size_t i = 0; i < held.samples.size(); ++i) {
-      const Sample& s = held.samples[i];
-      std::printf("%-18s %8.4f %12.4g %9.3f %15.4f %17.4f %5d %16.4f\n", s.run_id.c_str(),
-                  s.op.delay_s, s.op.pressure_pa, s.op.energy_j, s.full_kg_per_m, p[i], s.runs,
-                  s.spread_kg_per_m);
-    }
-  }
+  if (!holdout_dbs.empty())
+    print_points("held-out run", Model(cal.tray, cal.coefficients, cal.settings), held);
   std::printf("calibration of the reduced model on the %s model (%s), %.1f s:\n",
               cal.source_model.c_str(), cal.target.c_str(), wall);
   print_errors("training", cal.training);
@@ -206,6 +212,63 @@ double spacing(const Operating& op) {
     if (op.x_m[k] > lo) next = std::min(next, op.x_m[k]);
   return next - lo;
 }
+
+}  // namespace
+
+// pinblast score CALIBRATION --db FILE [--db FILE]...: a calibration's errors on campaign runs
+// (one sample a point: its replicates' mean), per point and in summary; nothing is written.
+int score_command(const std::vector<std::string>& args) {
+  std::string file;
+  std::vector<std::string> dbs;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    if (a == "--db") {
+      const auto v = value_of(args, k);
+      if (!v) return usage("--db: needs a value");
+      dbs.push_back(*v);
+    } else if (!a.empty() && a[0] == '-') {
+      return usage("score: unknown option '" + a + "'");
+    } else if (file.empty()) {
+      file = a;
+    } else {
+      return usage("score: one calibration file (got '" + file + "' and '" + a + "')");
+    }
+  }
+  if (file.empty()) return usage("score: give the calibration file");
+  if (dbs.empty()) return usage("score: give --db FILE (the campaign runs to score on)");
+  Calibration cal;
+  TrainingSet set;
+  try {
+    cal = load_calibration(file);
+    set = read_training_set(dbs);
+  } catch (const std::exception& e) {
+    std::cerr << "pinblast: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (set.source_model != cal.source_model) {
+    std::cerr << "pinblast: --db: its runs are of model " << set.source_model << ", " << file
+              << " was calibrated on " << cal.source_model << "\n";
+    return kExitBadInput;
+  }
+  if (!same_tray(set.tray, cal.tray)) {
+    std::cerr << "pinblast: --db: its runs have another tray (length, width, material, ends) than "
+              << file << "\n";
+    return kExitBadInput;
+  }
+  if (std::abs(set.read_after_last_firing_s - cal.settings.read_after_last_firing_s) > 1e-9) {
+    std::cerr << "pinblast: --db: its runs are read at another time after the last firing than "
+              << file << " was calibrated on\n";
+    return kExitBadInput;
+  }
+  print_replicates("scored", set);
+  const Model model(cal.tray, cal.coefficients, cal.settings);
+  print_points("run", model, set);
+  std::printf("%s on the %s model's runs:\n", file.c_str(), set.source_model.c_str());
+  print_errors("scored", score(model, set.samples));
+  return 0;
+}
+
+namespace {
 
 // An installed pinblast's calibrations lie at a fixed path relative to its own binary
 // (bin/../share/pinblast/calibration); a binary in the build tree reads the source tree's.

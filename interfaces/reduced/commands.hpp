@@ -11,6 +11,7 @@ namespace pinblast::reduced {
 
 int calibrate_command(const std::vector<std::string>& args);
 int predict_command(const std::vector<std::string>& args);
+int score_command(const std::vector<std::string>& args);
 // `pinblast run` of a scene with model: reduced: the prediction with the default calibration,
 // printed and written to OUT_DIR/summary.yaml.
 int run_reduced_scene(const Scene& scene, const std::string& out_dir);

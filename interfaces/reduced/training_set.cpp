@@ -65,14 +65,6 @@ class Query {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
-bool same_tray(const Tray& a, const Tray& b) {
-  return a.length_m == b.length_m && a.thickness_m == b.thickness_m &&
-         a.porosity == b.porosity && a.grain_density_kg_m3 == b.grain_density_kg_m3 &&
-         a.gravity_m_s2 == b.gravity_m_s2 && a.ambient_pa == b.ambient_pa &&
-         a.gamma == b.gamma && a.repose_angle_deg == b.repose_angle_deg &&
-         a.left_wall == b.left_wall && a.right_wall == b.right_wall;
-}
-
 // The replicates of one point as one sample: the mean of their inputs (a replicate shifts one
 // input either way about the point's own) and of their values, with the values' spread.
 Sample mean_of(const std::vector<Sample>& runs, const Db& db) {
@@ -104,6 +96,14 @@ Sample mean_of(const std::vector<Sample>& runs, const Db& db) {
 }
 
 }  // namespace
+
+bool same_tray(const Tray& a, const Tray& b) {
+  return a.length_m == b.length_m && a.thickness_m == b.thickness_m && a.porosity == b.porosity &&
+         a.grain_density_kg_m3 == b.grain_density_kg_m3 && a.gravity_m_s2 == b.gravity_m_s2 &&
+         a.ambient_pa == b.ambient_pa && a.gamma == b.gamma &&
+         a.repose_angle_deg == b.repose_angle_deg && a.left_wall == b.left_wall &&
+         a.right_wall == b.right_wall;
+}
 
 TrainingSet read_training_set(const std::vector<std::string>& databases) {
   if (databases.empty()) throw std::invalid_argument("--db: give at least one campaign database");

@@ -13,4 +13,7 @@ namespace pinblast::reduced {
 // runs read at different times, or no done run.
 TrainingSet read_training_set(const std::vector<std::string>& databases);
 
+// Whether two trays are the same (every field equal).
+bool same_tray(const Tray& a, const Tray& b);
+
 }  // namespace pinblast::reduced

@@ -582,6 +582,22 @@ TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
   EXPECT_DOUBLE_EQ(c.settings.read_after_last_firing_s, 0.02);
   EXPECT_EQ(c.box.delay_s[0], 0.01);
   EXPECT_EQ(c.box.delay_s[1], 0.03);
+  // Scored on its own training runs, the calibration's errors are those it holds.
+  const Output scored = run("score " + cal.string() + " --db " + db.string(), dir_);
+  ASSERT_EQ(scored.code, 0) << scored.err;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "scored              3 points: median %.2f %%, max %.2f %% (relative); RMSE %.3g "
+                "kg/m, max %.3g kg/m",
+                100 * c.training.median_relative, 100 * c.training.max_relative,
+                c.training.rmse_kg_per_m, c.training.max_abs_kg_per_m);
+  EXPECT_NE(scored.out.find(line), std::string::npos) << scored.out << "\nwanted: " << line;
+  // Another full model's calibration is refused on these runs.
+  const Output other = run("score " + std::string(PINBLAST_SOURCE_DIR) +
+                               "/reduced/calibration/particles.yaml --db " + db.string(),
+                           dir_);
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.err.find("its runs are of model continuum"), std::string::npos) << other.err;
   // Not a campaign database: refused with the file named, nothing written.
   const fs::path junk = write("junk.sqlite", "not a database"), none = dir_ / "none.yaml";
   const Output bad = run("calibrate --db " + junk.string() + " --out " + none.string(), dir_);
