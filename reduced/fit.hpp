@@ -41,6 +41,7 @@ struct FitOptions {
                     // each); the answer does not depend on it
   int cells = 40;
   Launch launch = Launch::source;
+  bool reach_stops_at_previous_source = false;
 };
 
 // The errors of a model on samples; per_point receives the predictions when given.

@@ -197,8 +197,12 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
                              ? 1.0
                              : (1.0 - std::exp(-since / t_open)) * std::exp(-since / t_close);
     const double lean = omega * (hr - hl) / h0;
-    const double a_left = a * (1.0 + c_.cavity_reach * std::max(0.0, lean)),
-                 a_right = a * (1.0 + c_.cavity_reach * std::max(0.0, -lean));
+    double a_left = a * (1.0 + c_.cavity_reach * std::max(0.0, lean)),
+           a_right = a * (1.0 + c_.cavity_reach * std::max(0.0, -lean));
+    if (s_.reach_stops_at_previous_source && t_prev_fire >= 0.0) {
+      const double to_previous = std::max(a, std::abs(x_k - x_prev));
+      (x_prev < x_k ? a_left : a_right) = std::min(x_prev < x_k ? a_left : a_right, to_previous);
+    }
     const int j0 = std::max(0, static_cast<int>(std::floor((x_k - a_left) / dx))),
               j1 = std::min(n - 1, static_cast<int>(std::floor((x_k + a_right) / dx)));
     // The cone's mean depth over a cell: the integral of h_k (1 - |x - x_k| / a_side) over the

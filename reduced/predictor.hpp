@@ -113,7 +113,11 @@ struct Settings {
   double read_after_last_firing_s = 0.0;
   double max_settle_s = 10.0;  // after the last landing, at most
   long max_steps = 200000;
-  Launch launch = Launch::source;  // last: the earlier members' aggregate order is the API's
+  Launch launch = Launch::source;  // after the first four: their aggregate order is the API's
+  // true: the crater's reach towards the previous firing's cavity ends at that firing's source
+  // (the gas vents into the cavity; it digs no further); false, as files without the key were
+  // fitted: the reach c_x Omega (H_+ - H_-) / h_0 alone sets it.
+  bool reach_stops_at_previous_source = false;
 };
 
 enum class Status {

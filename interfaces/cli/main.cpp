@@ -33,7 +33,7 @@ usage:
   pinblast campaign DESIGN --db FILE [--jobs N]
   pinblast calibrate --db FILE [--db FILE]... [--holdout FILE]... --out CALIBRATION.yaml
                      [--folds K] [--cells N] [--objective relative|absolute] [--hops N]
-                     [--launch source|crater]
+                     [--launch source|crater] [--reach-stops-at-previous-source]
   pinblast predict SCENE [--calibration FILE] [--set KEY=VALUE]... [--format text|csv]
                    [--sweep delay_s=LO:HI:N,pressure_pa=LO:HI:N]
   pinblast score CALIBRATION --db FILE [--db FILE]...
@@ -62,7 +62,9 @@ commands:
           NLopt's global search, then Levenberg-Marquardt polishes and N basin hops (800),
           with K-fold cross-validation (5), scored on the held-out campaigns' runs; writes
           CALIBRATION.yaml with provenance; --launch crater throws each side of a crater
-          from its own centre (default source: the whole crater from the source)
+          from its own centre (default source: the whole crater from the source);
+          --reach-stops-at-previous-source ends a crater's reach towards the previous
+          cavity at that firing's source
   predict the reduced model's transported mass, transport rate and ejection height for a
           scene in about a millisecond (default calibration: continuum.yaml in
           share/pinblast/calibration/ beside an installed pinblast, else in the source

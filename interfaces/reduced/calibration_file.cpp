@@ -175,6 +175,9 @@ std::string emit_calibration(const Calibration& c) {
   // Written only for the crater's own launch: a file without it throws from the source.
   if (s.launch == Launch::crater)
     y << YAML::Key << "launch" << YAML::Value << std::string(launch_name(s.launch));
+  // Written only when set: a file without it lets the reach alone set the crater's extent.
+  if (s.reach_stops_at_previous_source)
+    y << YAML::Key << "reach_stops_at_previous_source" << YAML::Value << true;
   y << YAML::EndMap;
   y << YAML::Key << "coefficients" << YAML::Value << YAML::BeginMap;
   const auto a = to_array(c.coefficients);
@@ -254,9 +257,9 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   t.repose_angle_deg = r.number(tray, "repose_angle_deg", "tray", 0, 80);
   t.left_wall = r.flag(tray, "left_wall", "tray");
   t.right_wall = r.flag(tray, "right_wall", "tray");
-  const YAML::Node set =
-      r.map(top, "settings", "settings",
-            {"cells", "read_after_last_firing_s", "max_settle_s", "max_steps", "launch"});
+  const YAML::Node set = r.map(top, "settings", "settings",
+                               {"cells", "read_after_last_firing_s", "max_settle_s", "max_steps",
+                                "launch", "reach_stops_at_previous_source"});
   Settings& s = c.settings;
   s.cells = static_cast<int>(r.number(set, "cells", "settings", 4, 4096));
   s.read_after_last_firing_s = r.number(set, "read_after_last_firing_s", "settings", 0, 1e4);
@@ -264,6 +267,8 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   s.max_steps = static_cast<long>(r.number(set, "max_steps", "settings", 1, 1e9));
   if (set["launch"] && !launch_named(r.text(set, "launch", "settings"), s.launch))
     r.fail(set["launch"], "settings.launch", "must be source or crater");
+  if (set["reach_stops_at_previous_source"])
+    s.reach_stops_at_previous_source = r.flag(set, "reach_stops_at_previous_source", "settings");
   const YAML::Node co =
       r.map(top, "coefficients", "coefficients",
             {"kinetic_fraction", "crater_width", "breakout", "asymmetry", "range",

@@ -112,6 +112,8 @@ int calibrate_command(const std::vector<std::string>& args) {
         return usage("--launch: must be source or crater (got '" + *v + "')");
       else if (a == "--objective" && !objective_named(*v, options.objective))
         return usage("--objective: must be relative or absolute (got '" + *v + "')");
+    } else if (a == "--reach-stops-at-previous-source") {
+      options.reach_stops_at_previous_source = true;
     } else {
       return usage("calibrate: unknown argument '" + a + "'");
     }

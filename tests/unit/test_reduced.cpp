@@ -33,23 +33,34 @@ namespace fs = std::filesystem;
 // The paper's tray and scene, with coefficients inside the calibration bounds.
 Scene paper() { return load_scene(std::string(PINBLAST_SOURCE_DIR) + "/scenes/paper-fig2.yaml"); }
 
-Model paper_model(double read_after = 0.0, Launch launch = Launch::source, double capture = 0.0) {
+Model paper_model(double read_after = 0.0, Launch launch = Launch::source, double capture = 0.0,
+                  bool reach_stops = false) {
   Settings s;
   s.read_after_last_firing_s = read_after;
   s.launch = launch;
+  s.reach_stops_at_previous_source = reach_stops;
   Coefficients c;
   c.capture = capture;
   return Model(tray_of(paper()), c, s);
 }
 
 // The closures' variants the invariants below hold for: each launch, without and with the
-// cavity's capture.
+// cavity's capture, and the reach stopped at the previous source.
 struct Variant {
   Launch launch;
   double capture;
+  bool reach_stops;
 };
-constexpr std::array<Variant, 4> kVariants = {
-    {{Launch::source, 0.0}, {Launch::crater, 0.0}, {Launch::source, 5.0}, {Launch::crater, 5.0}}};
+std::string label(Launch launch, double capture, bool reach_stops) {
+  return std::string(launch_name(launch)) + " launch, capture " + std::to_string(capture) +
+         (reach_stops ? ", reach stops at the previous source" : "");
+}
+constexpr std::array<Variant, 6> kVariants = {{{Launch::source, 0.0, false},
+                                               {Launch::crater, 0.0, false},
+                                               {Launch::source, 5.0, false},
+                                               {Launch::crater, 5.0, false},
+                                               {Launch::source, 5.0, true},
+                                               {Launch::crater, 5.0, true}}};
 
 TEST(Reduced, predict_allocates_nothing_after_set_up) {
   const Model m = paper_model();
@@ -101,9 +112,9 @@ TEST(Reduced, predictions_are_deterministic_and_thread_independent) {
 // The layer's mass is on the tray, in the air, or lost beyond an open end.
 TEST(Reduced, solid_mass_is_conserved) {
   const Scene sc = paper();
-  for (const auto [launch, capture] : kVariants)
+  for (const auto [launch, capture, reach_stops] : kVariants)
     for (double read : {0.0, 0.05, 0.12}) {
-      const Model m = paper_model(read, launch, capture);
+      const Model m = paper_model(read, launch, capture, reach_stops);
       Workspace ws(m.settings().cells);
       Operating op = operating_of(sc);
       for (double p : {2e5, 5e5, 8e5}) {
@@ -114,9 +125,9 @@ TEST(Reduced, solid_mass_is_conserved) {
                                sc.layer.height_m * sc.domain.length_m;
         const double total = out.layer_kg_per_m + out.airborne_kg_per_m + out.lost_kg_per_m;
         std::printf(
-            "%s launch, capture %g, read %.2f s, %.0f Pa: %.17g of %.17g kg/m (lost %.3g, "
+            "%s, read %.2f s, %.0f Pa: %.17g of %.17g kg/m (lost %.3g, "
             "airborne %.3g)\n",
-            launch_name(launch).data(), capture, read, p, total, initial, out.lost_kg_per_m,
+            label(launch, capture, reach_stops).c_str(), read, p, total, initial, out.lost_kg_per_m,
             out.airborne_kg_per_m);
         EXPECT_NEAR(total, initial, 1e-12 * initial);
       }
@@ -126,8 +137,8 @@ TEST(Reduced, solid_mass_is_conserved) {
 // The tray mirrored (x -> L - x) and fired in reverse moves the same mass the other way, which
 // the sign convention (against the firing's direction) counts alike.
 TEST(Reduced, mirrored_tray_fired_in_reverse_transports_the_same) {
-  for (const auto [launch, capture] : kVariants) {
-    const Model m = paper_model(0.0, launch, capture);
+  for (const auto [launch, capture, reach_stops] : kVariants) {
+    const Model m = paper_model(0.0, launch, capture, reach_stops);
     Workspace ws(m.settings().cells);
     Operating op = operating_of(paper());
     Operating mirror = op;
@@ -136,8 +147,8 @@ TEST(Reduced, mirrored_tray_fired_in_reverse_transports_the_same) {
     Prediction a, b;
     m.predict(op, ws, a);
     m.predict(mirror, ws, b);
-    std::printf("%s launch, capture %g: forward %.17g, mirrored %.17g kg/m\n",
-                launch_name(launch).data(), capture, a.transported_mass_kg_per_m,
+    std::printf("%s: forward %.17g, mirrored %.17g kg/m\n",
+                label(launch, capture, reach_stops).c_str(), a.transported_mass_kg_per_m,
                 b.transported_mass_kg_per_m);
     EXPECT_NEAR(a.transported_mass_kg_per_m, b.transported_mass_kg_per_m,
                 1e-9 * std::abs(a.transported_mass_kg_per_m) + 1e-12);
@@ -231,8 +242,8 @@ TEST(Reduced, open_cavity_catches_the_throw_aimed_at_it_and_a_first_charge_has_n
 // together before the first lands, and the layer's mass is still all accounted for.
 TEST(Reduced, most_firings_at_once_all_fly_and_conserve_the_layer) {
   const Scene sc = paper();
-  for (const auto [launch, capture] : kVariants) {
-    const Model m = paper_model(0.0, launch, capture);
+  for (const auto [launch, capture, reach_stops] : kVariants) {
+    const Model m = paper_model(0.0, launch, capture, reach_stops);
     Workspace ws(m.settings().cells);
     Operating op = operating_of(sc);
     op.sources = kMaxSources;
@@ -248,18 +259,57 @@ TEST(Reduced, most_firings_at_once_all_fly_and_conserve_the_layer) {
         const double initial = sc.layer.grain_density_kg_m3 * (1 - sc.layer.porosity) *
                                sc.layer.height_m * sc.domain.length_m;
         const double total = out.layer_kg_per_m + out.airborne_kg_per_m + out.lost_kg_per_m;
-        std::printf("%s launch, capture %g, %d firings %g s apart, %g J: %.17g of %.17g kg/m\n",
-                    launch_name(launch).data(), capture, kMaxFirings, delay, e, total, initial);
+        std::printf("%s, %d firings %g s apart, %g J: %.17g of %.17g kg/m\n",
+                    label(launch, capture, reach_stops).c_str(), kMaxFirings, delay, e, total,
+                    initial);
         EXPECT_NEAR(total, initial, 1e-12 * initial);
       }
+  }
+}
+
+// A crater's reach towards the previous cavity, stopped at the previous source, digs no sand
+// beyond it: once the reach passes that source, a longer reach changes nothing, where unstopped
+// it takes ever more of the layer beyond.
+TEST(Reduced, reach_stopped_at_the_previous_source_takes_nothing_beyond_it) {
+  const Scene sc = paper();
+  Operating op = operating_of(sc);
+  op.delay_s = 0.01;
+  for (Launch launch : {Launch::source, Launch::crater}) {
+    std::array<std::array<double, 3>, 2> moved{};
+    for (int stops = 0; stops < 2; ++stops) {
+      const std::array<double, 3> reaches = {30.0, 60.0, 100.0};
+      for (std::size_t k = 0; k < reaches.size(); ++k) {
+        Settings s;
+        s.launch = launch;
+        s.reach_stops_at_previous_source = stops == 1;
+        Coefficients c;
+        c.cavity_reach = reaches[k];
+        c.opening = 0.005;  // the cavity open at once, so the reach is long
+        const Model m(tray_of(sc), c, s);
+        Workspace ws(m.settings().cells);
+        Prediction p;
+        ASSERT_EQ(m.predict(op, ws, p), Status::ok);
+        moved[stops][k] = p.transported_mass_kg_per_m;
+      }
+      std::printf(
+          "%s launch, reach %s: transported with cavity_reach 30, 60, 100: %.15g, %.15g, "
+          "%.15g kg/m\n",
+          launch_name(launch).data(), stops ? "stopped" : "open", moved[stops][0], moved[stops][1],
+          moved[stops][2]);
+    }
+    // To round-off: the first charge's halves on the flat layer differ by it, which the reach
+    // multiplies.
+    EXPECT_NEAR(moved[1][0], moved[1][1], 1e-9 * std::abs(moved[1][1]));
+    EXPECT_NEAR(moved[1][1], moved[1][2], 1e-9 * std::abs(moved[1][1]));
+    EXPECT_GT(std::abs(moved[0][0] - moved[0][2]), 1e-3 * std::abs(moved[0][2]));
   }
 }
 
 // Far outside any calibration box the model stays finite, bounded by the layer's mass, and
 // settles within its limits: no blow-up.
 TEST(Reduced, predictions_stay_finite_and_bounded_far_outside_the_box) {
-  for (const auto [launch, capture] : kVariants) {
-    const Model m = paper_model(0.0, launch, capture);
+  for (const auto [launch, capture, reach_stops] : kVariants) {
+    const Model m = paper_model(0.0, launch, capture, reach_stops);
     Workspace ws(m.settings().cells);
     Operating op = operating_of(paper());
     const double layer = 2650 * 0.7 * 0.17 * 1.0;
@@ -280,8 +330,8 @@ TEST(Reduced, predictions_stay_finite_and_bounded_far_outside_the_box) {
             worst = std::max(worst, std::abs(out.transported_mass_kg_per_m) / (layer * h / 0.17));
             ++points;
           }
-    std::printf("%s launch, capture %g, %d points: largest |transported| / layer mass = %.3g\n",
-                launch_name(launch).data(), capture, points, worst);
+    std::printf("%s, %d points: largest |transported| / layer mass = %.3g\n",
+                label(launch, capture, reach_stops).c_str(), points, worst);
     EXPECT_LE(worst, 1.0);
   }
 }
@@ -326,6 +376,7 @@ TEST_F(ReducedFiles, calibration_file_round_trips_exactly) {
   for (Launch launch : {Launch::source, Launch::crater}) {
     Calibration c = sample_calibration();
     c.settings.launch = launch;
+    c.settings.reach_stops_at_previous_source = launch == Launch::crater;
     const std::string text = emit_calibration(c);
     const Calibration back = parse_calibration(text, "c.yaml");
     EXPECT_EQ(to_array(back.coefficients), to_array(c.coefficients));
@@ -333,9 +384,12 @@ TEST_F(ReducedFiles, calibration_file_round_trips_exactly) {
     EXPECT_EQ(back.box.energy_j[1], 78);
     EXPECT_EQ(back.training.points, 30);
     EXPECT_EQ(back.settings.launch, launch);
+    EXPECT_EQ(back.settings.reach_stops_at_previous_source, launch == Launch::crater);
     EXPECT_EQ(emit_calibration(back), text);
     // The files fitted before the key existed throw from the source and do not carry it.
     EXPECT_EQ(text.find("launch:") != std::string::npos, launch == Launch::crater);
+    EXPECT_EQ(text.find("reach_stops_at_previous_source:") != std::string::npos,
+              launch == Launch::crater);
   }
 }
 
