@@ -328,9 +328,7 @@ Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
   cal.source_model = train.source_model;
   cal.campaign_hash = train.campaign_hash;
   cal.tray = train.tray;
-  cal.settings.cells = options.cells;
-  cal.settings.launch = options.launch;
-  cal.settings.reach_stops_at_previous_source = options.reach_stops_at_previous_source;
+  cal.settings = options.settings;
   cal.objective = options.objective;
   cal.settings.read_after_last_firing_s = train.read_after_last_firing_s;
   cal.target = train.read_after_last_firing_s > 0

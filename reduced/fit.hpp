@@ -39,9 +39,9 @@ struct FitOptions {
   int hop_patience = 100;         // hops in a row without a gain of a thousandth: a new chain
   int threads = 0;  // refinements of the folds and the final fit side by side (0: a core
                     // each); the answer does not depend on it
-  int cells = 40;
-  Launch launch = Launch::source;
-  bool reach_stops_at_previous_source = false;
+  // The model's settings the coefficients are fitted for (cells, launch, reach); its read time
+  // is the training set's.
+  Settings settings;
 };
 
 // The errors of a model on samples; per_point receives the predictions when given.

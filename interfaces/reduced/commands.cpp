@@ -104,16 +104,16 @@ int calibrate_command(const std::vector<std::string>& args) {
       else if (a == "--out") out = *v;
       else if (a == "--folds" && !parse_int(*v, 0, 100, options.folds))
         return usage("--folds: must be an integer in [0, 100] (got '" + *v + "')");
-      else if (a == "--cells" && !parse_int(*v, 4, 4096, options.cells))
+      else if (a == "--cells" && !parse_int(*v, 4, 4096, options.settings.cells))
         return usage("--cells: must be an integer in [4, 4096] (got '" + *v + "')");
       else if (a == "--hops" && !parse_int(*v, 0, 1000000, options.hops))
         return usage("--hops: must be an integer in [0, 1000000] (got '" + *v + "')");
-      else if (a == "--launch" && !launch_named(*v, options.launch))
+      else if (a == "--launch" && !launch_named(*v, options.settings.launch))
         return usage("--launch: must be source or crater (got '" + *v + "')");
       else if (a == "--objective" && !objective_named(*v, options.objective))
         return usage("--objective: must be relative or absolute (got '" + *v + "')");
     } else if (a == "--reach-stops-at-previous-source") {
-      options.reach_stops_at_previous_source = true;
+      options.settings.reach_stops_at_previous_source = true;
     } else {
       return usage("calibrate: unknown argument '" + a + "'");
     }
