@@ -47,6 +47,7 @@ struct Calibration {
   std::string campaign_hash;  // the design hashes of the campaigns it was fitted on
   std::string target;         // what was fitted: "settled" or "read 0.12 s after the last firing"
   Objective objective = Objective::absolute;  // what the fit minimised (a file without it: kg/m)
+  double plausibility_weight = 0.0;  // the fit's penalty above the layer (FitOptions); 0: none
   Tray tray;
   Settings settings;
   Coefficients coefficients;

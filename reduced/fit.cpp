@@ -84,6 +84,8 @@ struct FitProblem {
   const std::vector<Sample>* samples;
   const std::vector<double>* scale;  // per sample: what its error is divided by (1: kg/m)
   Workspace* ws;
+  const std::vector<Operating>* probes = nullptr;  // the plausibility penalty's points
+  double plausibility_weight = 0.0;
   long evaluations = 0;
 };
 
@@ -92,14 +94,53 @@ struct FitProblem {
 void residuals_at(FitProblem& o, const std::vector<double>& u, Eigen::VectorXd& r) {
   ++o.evaluations;
   const Model model(*o.tray, coefficients_at(u), *o.settings);
-  r.resize(static_cast<Eigen::Index>(o.samples->size()));
-  for (std::size_t i = 0; i < o.samples->size(); ++i) {
+  const std::size_t n = o.samples->size(), m = o.probes ? o.probes->size() : 0;
+  r.resize(static_cast<Eigen::Index>(n + m));
+  for (std::size_t i = 0; i < n; ++i) {
     const Sample& s = (*o.samples)[i];
     Prediction p;
     model.predict(s.op, *o.ws, p);  // a point not settled in the limits is scored as it stands
     const double e = (p.transported_mass_kg_per_m - s.full_kg_per_m) / (*o.scale)[i];
     r[static_cast<Eigen::Index>(i)] = std::isfinite(e) ? e : 1e3;
   }
+  for (std::size_t j = 0; j < m; ++j) {
+    const Operating& op = (*o.probes)[j];
+    Prediction p;
+    model.predict(op, *o.ws, p);
+    const double over =
+        std::abs(p.transported_mass_kg_per_m) / layer_between_sources_kg_per_m(*o.tray, op) - 1.0;
+    const double e = o.plausibility_weight * std::max(0.0, over);
+    r[static_cast<Eigen::Index>(n + j)] = std::isfinite(e) ? e : 1e3;
+  }
+}
+
+// The plausibility penalty's probes: the training points' trays and layers (each distinct one)
+// with the strongest charge `predict` still takes, the pressure and the energy at the top of the
+// margin (kBoxMargin of the box's width beyond it), at the box's shortest delay, at half it and at
+// the margin's shortest (at least 1 ms): where a throw is largest and the cavity most open.
+std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, const Box& box) {
+  std::vector<Operating> probes;
+  const double d_lo = box.delay_s[0], d_margin = d_lo - kBoxMargin * (box.delay_s[1] - d_lo);
+  const double p_top = box.pressure_pa[1] + kBoxMargin * (box.pressure_pa[1] - box.pressure_pa[0]);
+  const double e_top = box.energy_j[1] + kBoxMargin * (box.energy_j[1] - box.energy_j[0]);
+  const auto same = [](const Operating& a, const Operating& b) {
+    return a.delay_s == b.delay_s && a.layer_height_m == b.layer_height_m &&
+           a.sources == b.sources && a.reverse == b.reverse && a.cycles == b.cycles &&
+           a.first_fire_s == b.first_fire_s && a.x_m == b.x_m;
+  };
+  for (const Sample& s : samples) {
+    if (s.op.sources < 2) continue;
+    for (double delay : {d_lo, 0.5 * d_lo, std::max(d_margin, 1e-3)}) {
+      Operating op = s.op;
+      op.delay_s = delay;
+      op.pressure_pa = p_top;
+      op.energy_j = e_top;
+      if (std::none_of(probes.begin(), probes.end(),
+                       [&](const Operating& q) { return same(q, op); }))
+        probes.push_back(op);
+    }
+  }
+  return probes;
 }
 
 double rms_of(const Eigen::VectorXd& r) {
@@ -186,15 +227,21 @@ struct FitTask {
   std::vector<double> scale;
   std::unique_ptr<Workspace> ws;
   std::vector<double> u;  // on [0, 1]^n: the global search's best, then the fit
+  std::vector<Operating> probes;
+  double plausibility_weight = 0.0;
   FitProblem problem(const Tray& tray, const Settings& settings) {
-    return FitProblem{&tray, &settings, &samples, &scale, ws.get()};
+    return FitProblem{&tray, &settings, &samples, &scale, ws.get(), &probes, plausibility_weight};
   }
 };
 
-FitTask make_task(std::vector<Sample> samples, const Settings& settings,
+FitTask make_task(std::vector<Sample> samples, const Settings& settings, const Box& box,
                   const FitOptions& options) {
   FitTask t;
   t.samples = std::move(samples);
+  if (options.plausibility_weight > 0.0) {
+    t.probes = plausibility_probes(t.samples, box);
+    t.plausibility_weight = options.plausibility_weight;
+  }
   t.scale = options.objective == Objective::relative ? relative_scales(t.samples)
                                                      : std::vector<double>(t.samples.size(), 1.0);
   t.ws = std::make_unique<Workspace>(settings.cells);
@@ -330,6 +377,7 @@ Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
   cal.tray = train.tray;
   cal.settings = options.settings;
   cal.objective = options.objective;
+  cal.plausibility_weight = options.plausibility_weight;
   cal.settings.read_after_last_firing_s = train.read_after_last_firing_s;
   cal.target = train.read_after_last_firing_s > 0
                    ? "read " + std::to_string(train.read_after_last_firing_s) +
@@ -357,10 +405,10 @@ Calibration calibrate(const TrainingSet& train, const TrainingSet* holdout,
     std::vector<Sample> seen, unseen;
     for (std::size_t i = 0; i < train.samples.size(); ++i)
       (static_cast<int>(i % k) == f ? unseen : seen).push_back(train.samples[i]);
-    tasks.push_back(make_task(std::move(seen), cal.settings, options));
+    tasks.push_back(make_task(std::move(seen), cal.settings, cal.box, options));
     held_folds.push_back(std::move(unseen));
   }
-  tasks.push_back(make_task(train.samples, cal.settings, options));
+  tasks.push_back(make_task(train.samples, cal.settings, cal.box, options));
   fit_all(tasks, cal.tray, cal.settings, options);
   if (cal.folds > 0) {
     std::vector<Sample> all_unseen;

@@ -42,6 +42,11 @@ struct FitOptions {
   // The model's settings the coefficients are fitted for (cells, launch, reach); its read time
   // is the training set's.
   Settings settings;
+  // > 0: the fit also penalises, by this weight, each ratio above 1 of the transport to the layer
+  // between the sources at probes where `predict` still answers: every training point at the
+  // box's shortest delay, at half it and at the margin's (at least 1 ms), each with its own
+  // pressure and energy and with both at the margin's highest (fit.cpp, plausibility_probes).
+  double plausibility_weight = 0.0;
 };
 
 // The errors of a model on samples; per_point receives the predictions when given.

@@ -192,6 +192,9 @@ std::string emit_calibration(const Calibration& c) {
   range(y, "spacing_m", c.box.spacing_m);
   y << YAML::EndMap;
   y << YAML::Key << "folds" << YAML::Value << c.folds;
+  // Written only for a fit with the plausibility penalty.
+  if (c.plausibility_weight > 0.0)
+    y << YAML::Key << "plausibility_weight" << YAML::Value << full(c.plausibility_weight);
   y << YAML::Key << "objective" << YAML::Value << std::string(objective_name(c.objective));
   y << YAML::Key << "errors" << YAML::Value << YAML::BeginMap;
   errors(y, "training", c.training);
@@ -212,10 +215,10 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
                                std::to_string(e.mark.column + 1) + ": (yaml): " + e.msg);
   }
   const Reader r(file);
-  const YAML::Node top =
-      r.map(root, "", "",
-            {"model_version", "code_version", "source_model", "campaign_hash", "target", "tray",
-             "settings", "coefficients", "box", "folds", "objective", "errors"});
+  const YAML::Node top = r.map(
+      root, "", "",
+      {"model_version", "code_version", "source_model", "campaign_hash", "target", "tray",
+       "settings", "coefficients", "box", "folds", "objective", "plausibility_weight", "errors"});
   Calibration c;
   c.model_version = static_cast<int>(r.number(top, "model_version", "", 0, 1e9));
   if (c.model_version != kModelVersion)
@@ -289,6 +292,8 @@ Calibration parse_calibration(const std::string& text, const std::string& file) 
   r.pair(box, "layer_height_m", "box", c.box.layer_height_m);
   r.pair(box, "spacing_m", "box", c.box.spacing_m);
   c.folds = static_cast<int>(r.number(top, "folds", "", 0, 1e6));
+  if (top["plausibility_weight"])
+    c.plausibility_weight = r.number(top, "plausibility_weight", "", 0, 1e6);
   // Written since the relative objective came in; a file without it was fitted on kg/m.
   if (top["objective"] && !objective_named(r.text(top, "objective", ""), c.objective))
     r.fail(top["objective"], "objective", "must be relative or absolute");

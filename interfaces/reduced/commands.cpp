@@ -96,7 +96,7 @@ int calibrate_command(const std::vector<std::string>& args) {
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     if (a == "--db" || a == "--holdout" || a == "--out" || a == "--folds" || a == "--cells" ||
-        a == "--objective" || a == "--hops" || a == "--launch") {
+        a == "--objective" || a == "--hops" || a == "--launch" || a == "--plausibility-weight") {
       const auto v = value_of(args, k);
       if (!v) return usage(a + " needs a value");
       if (a == "--db") train_dbs.push_back(*v);
@@ -110,7 +110,13 @@ int calibrate_command(const std::vector<std::string>& args) {
         return usage("--hops: must be an integer in [0, 1000000] (got '" + *v + "')");
       else if (a == "--launch" && !launch_named(*v, options.settings.launch))
         return usage("--launch: must be source or crater (got '" + *v + "')");
-      else if (a == "--objective" && !objective_named(*v, options.objective))
+      else if (a == "--plausibility-weight") {
+        char* end = nullptr;
+        options.plausibility_weight = std::strtod(v->c_str(), &end);
+        if (end == v->c_str() || *end != '\0' || !(options.plausibility_weight >= 0.0) ||
+            options.plausibility_weight > 1e6)
+          return usage("--plausibility-weight: must be a number in [0, 1e6] (got '" + *v + "')");
+      } else if (a == "--objective" && !objective_named(*v, options.objective))
         return usage("--objective: must be relative or absolute (got '" + *v + "')");
     } else if (a == "--reach-stops-at-previous-source") {
       options.settings.reach_stops_at_previous_source = true;

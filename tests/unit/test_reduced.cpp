@@ -377,6 +377,7 @@ TEST_F(ReducedFiles, calibration_file_round_trips_exactly) {
     Calibration c = sample_calibration();
     c.settings.launch = launch;
     c.settings.reach_stops_at_previous_source = launch == Launch::crater;
+    c.plausibility_weight = launch == Launch::crater ? 10.0 : 0.0;
     const std::string text = emit_calibration(c);
     const Calibration back = parse_calibration(text, "c.yaml");
     EXPECT_EQ(to_array(back.coefficients), to_array(c.coefficients));
@@ -385,11 +386,13 @@ TEST_F(ReducedFiles, calibration_file_round_trips_exactly) {
     EXPECT_EQ(back.training.points, 30);
     EXPECT_EQ(back.settings.launch, launch);
     EXPECT_EQ(back.settings.reach_stops_at_previous_source, launch == Launch::crater);
+    EXPECT_EQ(back.plausibility_weight, c.plausibility_weight);
     EXPECT_EQ(emit_calibration(back), text);
     // The files fitted before the key existed throw from the source and do not carry it.
     EXPECT_EQ(text.find("launch:") != std::string::npos, launch == Launch::crater);
     EXPECT_EQ(text.find("reach_stops_at_previous_source:") != std::string::npos,
               launch == Launch::crater);
+    EXPECT_EQ(text.find("plausibility_weight:") != std::string::npos, launch == Launch::crater);
   }
 }
 
