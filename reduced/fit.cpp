@@ -114,10 +114,10 @@ void residuals_at(FitProblem& o, const std::vector<double>& u, Eigen::VectorXd& 
   }
 }
 
-// The plausibility penalty's probes: the training points' trays and layers (each distinct one)
-// with the strongest charge `predict` still takes, the pressure and the energy at the top of the
-// margin (kBoxMargin of the box's width beyond it), at the box's shortest delay, at half it and at
-// the margin's shortest (at least 1 ms): where a throw is largest and the cavity most open.
+}  // namespace
+
+// The strongest charge `predict` still takes, at the shortest delays: where a throw is largest
+// and the previous cavity most open.
 std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, const Box& box) {
   std::vector<Operating> probes;
   const double d_lo = box.delay_s[0], d_margin = d_lo - kBoxMargin * (box.delay_s[1] - d_lo);
@@ -142,6 +142,8 @@ std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, c
   }
   return probes;
 }
+
+namespace {
 
 double rms_of(const Eigen::VectorXd& r) {
   return r.size() > 0 ? std::sqrt(r.squaredNorm() / static_cast<double>(r.size())) : 0.0;

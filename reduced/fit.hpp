@@ -43,11 +43,15 @@ struct FitOptions {
   // is the training set's.
   Settings settings;
   // > 0: the fit also penalises, by this weight, each ratio above 1 of the transport to the layer
-  // between the sources at probes where `predict` still answers: every training point at the
-  // box's shortest delay, at half it and at the margin's (at least 1 ms), each with its own
-  // pressure and energy and with both at the margin's highest (fit.cpp, plausibility_probes).
+  // between the sources at the plausibility probes (below).
   double plausibility_weight = 0.0;
 };
+
+// Where `predict` still answers and a transport is likeliest to pass the layer between the
+// sources: each distinct tray and layer of the samples with the pressure and the energy at the
+// top of the box's margin, at the box's shortest delay, at half it and at the margin's shortest
+// (at least 1 ms).
+std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, const Box& box);
 
 // The errors of a model on samples; per_point receives the predictions when given.
 Errors score(const Model& model, const std::vector<Sample>& samples,

@@ -770,6 +770,47 @@ TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
   EXPECT_LT(e.max_relative, 0.05);
 }
 
+// The plausibility penalty: fitted to the answers of a model whose reach and throw carry more
+// than the layer between the sources across the plane at the strongest charges and shortest
+// delays `predict` takes, the fit without the penalty follows it there and the fit with it stays
+// within the bound.
+TEST(ReducedFit, plausibility_penalty_holds_the_fit_to_the_layer_between_the_sources) {
+  Calibration truth = shipped_continuum();
+  truth.settings.read_after_last_firing_s = 0.0;  // settled
+  truth.coefficients = {0.0908, 0.0717, 124.8, 2.19,  0.165, 42.3,
+                        0.0547, 0.005,  39.7,  0.394, 0.623};
+  const TrainingSet train = own_answers(truth);
+  FitOptions options;
+  options.folds = 0;
+  options.global_evaluations = 300;
+  options.local_evaluations = 200;
+  options.starts = 2;
+  options.hops = 8;
+  const auto worst = [&](const Calibration& c) {
+    const Model m(c.tray, c.coefficients, c.settings);
+    Workspace ws(c.settings.cells);
+    double w = 0.0;
+    for (const Operating& op : plausibility_probes(train.samples, c.box)) {
+      Prediction p;
+      m.predict(op, ws, p);
+      w = std::max(
+          w, std::abs(p.transported_mass_kg_per_m) / layer_between_sources_kg_per_m(c.tray, op));
+    }
+    return w;
+  };
+  const Calibration free = calibrate(train, nullptr, options);
+  options.plausibility_weight = 10.0;
+  const Calibration held = calibrate(train, nullptr, options);
+  std::printf(
+      "largest transport / layer between the sources at the probes: truth %.4f, fit "
+      "without the penalty %.4f (median %.3g %%), with it %.4f (median %.3g %%)\n",
+      worst(truth), worst(free), 100 * free.training.median_relative, worst(held),
+      100 * held.training.median_relative);
+  EXPECT_GT(worst(truth), 1.05);
+  EXPECT_GT(worst(free), 1.05);
+  EXPECT_LT(worst(held), 1.01);
+}
+
 // The folds' and the final fit's refinements run side by side: on one thread or on three, the
 // same coefficients and the same cross-validation errors, bit for bit.
 TEST(ReducedFit, calibration_does_not_depend_on_the_threads) {
