@@ -770,6 +770,17 @@ TEST(ReducedFit, fit_gives_back_a_model_s_own_answers) {
   EXPECT_LT(e.max_relative, 0.05);
 }
 
+// A fit with small budgets: its folds, global evaluations, evaluations per polish, starts, hops.
+FitOptions short_fit(int folds, int global, int local, int starts, int hops) {
+  FitOptions o;
+  o.folds = folds;
+  o.global_evaluations = global;
+  o.local_evaluations = local;
+  o.starts = starts;
+  o.hops = hops;
+  return o;
+}
+
 // The plausibility penalty: fitted to the answers of a model whose reach and throw carry more
 // than the layer between the sources across the plane at the strongest charges and shortest
 // delays `predict` takes, the fit without the penalty follows it there and the fit with it stays
@@ -780,12 +791,7 @@ TEST(ReducedFit, plausibility_penalty_holds_the_fit_to_the_layer_between_the_sou
   truth.coefficients = {0.0908, 0.0717, 124.8, 2.19,  0.165, 42.3,
                         0.0547, 0.005,  39.7,  0.394, 0.623};
   const TrainingSet train = own_answers(truth);
-  FitOptions options;
-  options.folds = 0;
-  options.global_evaluations = 300;
-  options.local_evaluations = 200;
-  options.starts = 2;
-  options.hops = 8;
+  FitOptions options = short_fit(0, 300, 200, 2, 8);
   const auto worst = [&](const Calibration& c) {
     const Model m(c.tray, c.coefficients, c.settings);
     Workspace ws(c.settings.cells);
@@ -815,12 +821,7 @@ TEST(ReducedFit, plausibility_penalty_holds_the_fit_to_the_layer_between_the_sou
 // same coefficients and the same cross-validation errors, bit for bit.
 TEST(ReducedFit, calibration_does_not_depend_on_the_threads) {
   const TrainingSet train = own_answers(shipped_continuum());
-  FitOptions options;
-  options.folds = 3;
-  options.global_evaluations = 100;
-  options.local_evaluations = 120;
-  options.starts = 4;
-  options.hops = 6;
+  FitOptions options = short_fit(3, 100, 120, 4, 6);
   options.threads = 1;
   const Calibration one = calibrate(train, nullptr, options);
   options.threads = 3;
