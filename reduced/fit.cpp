@@ -116,7 +116,7 @@ void residuals_at(FitProblem& o, const std::vector<double>& u, Eigen::VectorXd& 
 
 }  // namespace
 
-// The strongest charge `predict` still takes, at the shortest delays: where a throw is largest
+// The strongest charges `predict` still takes, at the shortest delays: where a throw is largest
 // and the previous cavity most open.
 std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, const Box& box) {
   std::vector<Operating> probes;
@@ -124,21 +124,23 @@ std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, c
   const double p_top = box.pressure_pa[1] + kBoxMargin * (box.pressure_pa[1] - box.pressure_pa[0]);
   const double e_top = box.energy_j[1] + kBoxMargin * (box.energy_j[1] - box.energy_j[0]);
   const auto same = [](const Operating& a, const Operating& b) {
-    return a.delay_s == b.delay_s && a.layer_height_m == b.layer_height_m &&
-           a.sources == b.sources && a.reverse == b.reverse && a.cycles == b.cycles &&
-           a.first_fire_s == b.first_fire_s && a.x_m == b.x_m;
+    return a.delay_s == b.delay_s && a.pressure_pa == b.pressure_pa && a.energy_j == b.energy_j &&
+           a.layer_height_m == b.layer_height_m && a.sources == b.sources &&
+           a.reverse == b.reverse && a.cycles == b.cycles && a.first_fire_s == b.first_fire_s &&
+           a.x_m == b.x_m;
   };
   for (const Sample& s : samples) {
     if (s.op.sources < 2) continue;
-    for (double delay : {d_lo, 0.5 * d_lo, std::max(d_margin, 1e-3)}) {
-      Operating op = s.op;
-      op.delay_s = delay;
-      op.pressure_pa = p_top;
-      op.energy_j = e_top;
-      if (std::none_of(probes.begin(), probes.end(),
-                       [&](const Operating& q) { return same(q, op); }))
-        probes.push_back(op);
-    }
+    for (double delay : {d_lo, 0.75 * d_lo, 0.5 * d_lo, 0.3 * d_lo, std::max(d_margin, 1e-3)})
+      for (double f : {0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0}) {
+        Operating op = s.op;
+        op.delay_s = delay;
+        op.pressure_pa = box.pressure_pa[1] + f * (p_top - box.pressure_pa[1]);
+        op.energy_j = box.energy_j[1] + f * (e_top - box.energy_j[1]);
+        if (std::none_of(probes.begin(), probes.end(),
+                         [&](const Operating& q) { return same(q, op); }))
+          probes.push_back(op);
+      }
   }
   return probes;
 }

@@ -48,9 +48,9 @@ struct FitOptions {
 };
 
 // Where `predict` still answers and a transport is likeliest to pass the layer between the
-// sources: each distinct tray and layer of the samples with the pressure and the energy at the
-// top of the box's margin, at the box's shortest delay, at half it and at the margin's shortest
-// (at least 1 ms).
+// sources: each distinct tray and layer of the samples with the pressure and the energy from the
+// box's top to the top of its margin (0, 1/3, 2/3 and all of the way, together), at the box's
+// shortest delay, 0.75, 0.5 and 0.3 of it and the margin's shortest (at least 1 ms).
 std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, const Box& box);
 
 // The errors of a model on samples; per_point receives the predictions when given.
