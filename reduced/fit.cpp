@@ -78,6 +78,11 @@ Errors errors_of(const std::vector<Sample>& samples, const std::vector<double>& 
   return e;
 }
 
+// The share of the layer between the sources above which the plausibility penalty acts: a
+// hundredth below the bound, for the transport between the probes (it peaked 0.6 % above the
+// probes' largest value on the particles with the penalty from 1).
+constexpr double kPlausibleShare = 0.99;
+
 struct FitProblem {
   const Tray* tray;
   const Settings* settings;
@@ -108,7 +113,8 @@ void residuals_at(FitProblem& o, const std::vector<double>& u, Eigen::VectorXd& 
     Prediction p;
     model.predict(op, *o.ws, p);
     const double over =
-        std::abs(p.transported_mass_kg_per_m) / layer_between_sources_kg_per_m(*o.tray, op) - 1.0;
+        std::abs(p.transported_mass_kg_per_m) / layer_between_sources_kg_per_m(*o.tray, op) -
+        kPlausibleShare;
     const double e = o.plausibility_weight * std::max(0.0, over);
     r[static_cast<Eigen::Index>(n + j)] = std::isfinite(e) ? e : 1e3;
   }

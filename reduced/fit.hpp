@@ -42,8 +42,8 @@ struct FitOptions {
   // The model's settings the coefficients are fitted for (cells, launch, reach); its read time
   // is the training set's.
   Settings settings;
-  // > 0: the fit also penalises, by this weight, each ratio above 1 of the transport to the layer
-  // between the sources at the plausibility probes (below).
+  // > 0: the fit also penalises, by this weight, each ratio above 0.99 of the transport to the
+  // layer between the sources at the plausibility probes (below).
   double plausibility_weight = 0.0;
 };
 
