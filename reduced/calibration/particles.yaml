@@ -1,8 +1,8 @@
 # pinblast reduced-model calibration (docs/reduced-model.md)
 model_version: 1
-code_version: 0.1.0+baef5d9
+code_version: 0.1.0+272dd11
 source_model: particles
-campaign_hash: d3daeb03e442a82c
+campaign_hash: c94c217b8bbec038
 target: settled
 tray:
   length_m: 1
@@ -21,16 +21,17 @@ settings:
   max_settle_s: 10
   max_steps: 200000
 coefficients:
-  kinetic_fraction: 0.71901032207873661
-  crater_width: 1.697812796913007
-  breakout: 10000
-  asymmetry: 5.3613512768532328
-  range: 0.04307626768053377
-  launch_angle_deg: 63.867869053311956
-  slump: 0.072046905471794528
-  opening: 0.0050000000041944001
-  cavity_reach: 100
-  closing: 0.29695943283298015
+  kinetic_fraction: 0.39597050897198804
+  crater_width: 0.07883164996385747
+  breakout: 96.237470363130853
+  asymmetry: 1.8778764464860018
+  range: 0.077028908561058138
+  launch_angle_deg: 14.294872848626953
+  slump: 0.041495940913008095
+  opening: 0.013040079612247417
+  cavity_reach: 25.480468802161589
+  closing: 0.43224173076701528
+  capture: 1.0183107805530547
 box:
   delay_s: [0.01, 0.059999999999999998]
   pressure_pa: [200000, 800000]
@@ -38,7 +39,9 @@ box:
   layer_height_m: [0.17000000000000001, 0.17000000000000001]
   spacing_m: [0.14999999999999997, 0.14999999999999997]
 folds: 5
+plausibility_weight: 30
+objective: relative
 errors:
-  training: {points: 23, median_relative: 0.17977032632927861, max_relative: 0.67588685694526496, rmse_kg_per_m: 2.8343867599098456, max_abs_kg_per_m: 6.3489192653030742}
-  cross_validation: {points: 23, median_relative: 0.064623312231731747, max_relative: 0.66111561650528683, rmse_kg_per_m: 2.0540028536327699, max_abs_kg_per_m: 6.6170655902308795}
-  holdout: {points: 8, median_relative: 0.16706126819497291, max_relative: 0.62017911393405178, rmse_kg_per_m: 3.1079358535531489, max_abs_kg_per_m: 4.837588827362989}
+  training: {points: 24, median_relative: 0.04170514566005766, max_relative: 0.11860017245767045, rmse_kg_per_m: 1.2560293085429195, max_abs_kg_per_m: 3.2019783969946864}
+  cross_validation: {points: 24, median_relative: 0.07496068395181528, max_relative: 0.26629564057358052, rmse_kg_per_m: 1.9264902008326383, max_abs_kg_per_m: 5.4073155974253098}
+  holdout: {points: 8, median_relative: 0.041533366484055451, max_relative: 0.14861777498618853, rmse_kg_per_m: 0.8103836611022478, max_abs_kg_per_m: 2.0105718693082419}
