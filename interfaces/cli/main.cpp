@@ -34,6 +34,7 @@ usage:
   pinblast calibrate --db FILE [--db FILE]... [--holdout FILE]... --out CALIBRATION.yaml
                      [--folds K] [--cells N] [--objective relative|absolute] [--hops N]
                      [--launch source|crater] [--reach-stops-at-previous-source]
+                     [--plausibility-weight W]
   pinblast predict SCENE [--calibration FILE] [--set KEY=VALUE]... [--format text|csv]
                    [--sweep delay_s=LO:HI:N,pressure_pa=LO:HI:N]
   pinblast score CALIBRATION --db FILE [--db FILE]...
@@ -64,7 +65,8 @@ commands:
           CALIBRATION.yaml with provenance; --launch crater throws each side of a crater
           from its own centre (default source: the whole crater from the source);
           --reach-stops-at-previous-source ends a crater's reach towards the previous
-          cavity at that firing's source
+          cavity at that firing's source; --plausibility-weight W (0) penalises a
+          transport above 0.99 of the layer between the sources where predict still answers
   predict the reduced model's transported mass, transport rate and ejection height for a
           scene in about a millisecond (default calibration: continuum.yaml in
           share/pinblast/calibration/ beside an installed pinblast, else in the source
