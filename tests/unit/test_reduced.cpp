@@ -662,6 +662,13 @@ TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
   EXPECT_NE(bad.err.find(junk.string()), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(none));
   EXPECT_EQ(run("calibrate --db " + db.string(), dir_).code, 2);  // no --out
+  const Output weight = run(
+      "calibrate --db " + db.string() + " --plausibility-weight -1 --out " + none.string(), dir_);
+  EXPECT_EQ(weight.code, 2);
+  EXPECT_NE(weight.err.find("--plausibility-weight: must be a number in [0, 1e6] (got '-1')"),
+            std::string::npos)
+      << weight.err;
+  EXPECT_FALSE(fs::exists(none));
 }
 
 // A design with replicates runs each point `count` times, the key shifted by (j - (count - 1) / 2)
