@@ -199,9 +199,11 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     const double lean = omega * (hr - hl) / h0;
     double a_left = a * (1.0 + c_.cavity_reach * std::max(0.0, lean)),
            a_right = a * (1.0 + c_.cavity_reach * std::max(0.0, -lean));
-    if (s_.reach_stops_at_previous_source && t_prev_fire >= 0.0) {
-      const double to_previous = std::max(a, std::abs(x_k - x_prev));
-      (x_prev < x_k ? a_left : a_right) = std::min(x_prev < x_k ? a_left : a_right, to_previous);
+    // Which way the previous firing's cavity lies: -1, +1, or 0 before the first firing.
+    const double to_cavity = t_prev_fire < 0.0 ? 0.0 : (x_prev < x_k ? -1.0 : 1.0);
+    if (s_.reach_stops_at_previous_source && to_cavity != 0.0) {
+      double& reach_side = to_cavity < 0.0 ? a_left : a_right;
+      reach_side = std::min(reach_side, std::max(a, std::abs(x_k - x_prev)));
     }
     const int j0 = std::max(0, static_cast<int>(std::floor((x_k - a_left) / dx))),
               j1 = std::min(n - 1, static_cast<int>(std::floor((x_k + a_right) / dx)));
@@ -243,7 +245,6 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
                  flight = 2.0 * u * std::sin(theta) / g;
     // The previous firing's cavity catches min(1, c_k Omega (H_far - H_near) / h_0) of the part
     // thrown towards it, if that side of the crater is the lower one.
-    const double to_cavity = t_prev_fire < 0.0 ? 0.0 : (x_prev < x_k ? -1.0 : 1.0);
     const double caught =
         to_cavity == 0.0 ? 0.0 : std::clamp(c_.capture * lean * -to_cavity, 0.0, 1.0);
     const double cavity = std::max(std::min(0.5 * std::abs(x_k - x_prev), a_prev), 0.5 * dx);
