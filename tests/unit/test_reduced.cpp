@@ -421,9 +421,14 @@ TEST_F(ReducedFiles, calibration_files_with_unknown_keys_or_another_version_are_
   EXPECT_NE(error_of(major).find("code_version: written by pinblast 7.2.0+abc (major version 7)"),
             std::string::npos)
       << error_of(major);
-  std::string range = good;
-  const std::size_t at = range.find("asymmetry: ");
-  range.replace(at, range.find('\n', at) - at, "asymmetry: -1");
+  // `good` with the line holding `key: ` set to `line` instead.
+  const auto with_line = [&](const std::string& key, const std::string& line) {
+    std::string text = good;
+    const std::size_t at = text.find(key + ": ");
+    text.replace(at, text.find('\n', at) - at, line);
+    return text;
+  };
+  const std::string range = with_line("asymmetry", "asymmetry: -1");
   EXPECT_NE(error_of(range).find("coefficients.asymmetry: must be a finite number in [0, 20]"),
             std::string::npos)
       << error_of(range);
@@ -432,14 +437,10 @@ TEST_F(ReducedFiles, calibration_files_with_unknown_keys_or_another_version_are_
   launch.insert(launch.find('\n', steps) + 1, "  launch: sideways\n");
   EXPECT_NE(error_of(launch).find("settings.launch: must be source or crater"), std::string::npos)
       << error_of(launch);
-  std::string objective = good;
-  const std::size_t o = objective.find("objective: ");
-  objective.replace(o, objective.find('\n', o) - o, "objective: squared");
+  const std::string objective = with_line("objective", "objective: squared");
   EXPECT_NE(error_of(objective).find("objective: must be relative or absolute"), std::string::npos)
       << error_of(objective);
-  std::string capture = good;
-  const std::size_t k = capture.find("capture: ");
-  capture.replace(k, capture.find('\n', k) - k, "capture: 21");
+  const std::string capture = with_line("capture", "capture: 21");
   EXPECT_NE(error_of(capture).find("coefficients.capture: must be a finite number in [0, 20]"),
             std::string::npos)
       << error_of(capture);
