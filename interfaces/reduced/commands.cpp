@@ -52,10 +52,10 @@ void print_errors(const char* name, const Errors& e) {
 }
 
 // Per point of `set`: its inputs, the full model's value, the model's, and how many runs the
-// full value is the mean of, with their spread.
-void print_points(const char* what, const Model& model, const TrainingSet& set) {
+// full value is the mean of, with their spread. Returns the model's errors on them.
+Errors print_points(const char* what, const Model& model, const TrainingSet& set) {
   std::vector<double> p;
-  score(model, set.samples, &p);
+  const Errors errors = score(model, set.samples, &p);
   std::printf(
       "%-18s  delay_s  pressure_pa  energy_j   full_kg_per_m  reduced_kg_per_m  runs  "
       "spread_kg_per_m\n",
@@ -66,6 +66,7 @@ void print_points(const char* what, const Model& model, const TrainingSet& set) 
                 s.op.delay_s, s.op.pressure_pa, s.op.energy_j, s.full_kg_per_m, p[i], s.runs,
                 s.spread_kg_per_m);
   }
+  return errors;
 }
 
 // Points with replicates: each the mean of its runs; the runs' pooled spread is the full model's
@@ -270,9 +271,9 @@ int score_command(const std::vector<std::string>& args) {
   }
   print_replicates("scored", set);
   const Model model(cal.tray, cal.coefficients, cal.settings);
-  print_points("run", model, set);
+  const Errors errors = print_points("run", model, set);
   std::printf("%s on the %s model's runs:\n", file.c_str(), set.source_model.c_str());
-  print_errors("scored", score(model, set.samples));
+  print_errors("scored", errors);
   return 0;
 }
 
