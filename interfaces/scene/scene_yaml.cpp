@@ -535,6 +535,12 @@ void describe(V& v, LayerSpec& l) {
   v.field("restitution", l.restitution, kUnit);
   v.field("particle_friction", l.particle_friction, kFrictionCoefficient);
   v.field("particle_tangential_restitution", l.particle_tangential_restitution, kSignedUnit);
+  v.field("particle_rolling_friction", l.particle_rolling_friction, kUnit);
+  v.require("particle_rolling_friction",
+            l.particle_rolling_friction.value_or(0.0) == 0.0 || l.particle_friction > 0.0, [&] {
+              return "needs layer.particle_friction > 0: smooth grains never turn (got " +
+                     number_text(*l.particle_rolling_friction) + " with particle_friction 0)";
+            });
 
   v.field("frictional_packing_min", l.frictional_packing_min, kOpenUnit);
   v.field("frictional_pressure_pa", l.frictional_pressure_pa, kNonNegative);

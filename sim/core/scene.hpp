@@ -172,6 +172,12 @@ struct LayerSpec {
   // beta0 in [-1, 1] of sticking contacts: -1 smooth, 0 the contact points stop, 1 they reverse;
   // 0.35 after Foerster et al., Phys. Fluids 6 (1994) 1108 (glass 0.33, cellulose acetate 0.43).
   double particle_tangential_restitution = 0.35;
+  // mu_r of the contacts' rolling resistance, a couple of at most mu_r R_r F_n against the
+  // relative rotation (the constant-torque model; collisions.hpp): the grains' shape, which
+  // spheres lack. Unset or 0: none (Walton's spheres roll freely). Needs particle_friction > 0.
+  // Written to a resolved scene only when given, so that every earlier scene keeps its text (and
+  // a campaign's runs their ids).
+  std::optional<double> particle_rolling_friction;
   // Friction of the continuum's skeleton (physics.friction, physics.wall_friction;
   // docs/model-continuum.md "Friction"): the Johnson-Jackson frictional pressure
   //   p_f = p_poured ((a - a_min) / (a_ref - a_min))^n ((a_max - a_ref) / (a_max - a))^p

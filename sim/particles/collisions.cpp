@@ -24,7 +24,8 @@ ParticleBox particle_box(const Scene& scene) {
 CollisionOptions collision_options(const LayerSpec& layer) {
   CollisionOptions o;
   o.restitution = o.wall_restitution = layer.restitution;
-  o.roughness = {layer.particle_friction, layer.particle_tangential_restitution};
+  o.roughness = {layer.particle_friction, layer.particle_tangential_restitution,
+                 layer.particle_rolling_friction.value_or(0.0)};
   return o;
 }
 
@@ -323,6 +324,10 @@ CollisionStage::CollisionStage(const ParticleBox& box, const CollisionOptions& o
     throw std::invalid_argument(
         "collision options: friction < 0 or tangential restitution outside "
         "[-1, 1]");
+  }
+  if (!(r.rolling >= 0.0) || (r.rolling > 0.0 && !(r.friction > 0.0))) {
+    throw std::invalid_argument(
+        "collision options: rolling friction < 0, or > 0 on smooth contacts (they never turn)");
   }
 }
 

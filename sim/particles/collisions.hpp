@@ -70,6 +70,25 @@
 // with n the wall's normal into the grain, g_t = V.t - R omega, the same law. mu_f = 0 is the
 // smooth collision above, and the stage then never reads or writes omega.
 //
+// Rolling resistance (layer.particle_rolling_friction mu_r > 0, with mu_f > 0): Walton's law lets
+// a sphere roll down a slope that would hold a block, so a pile of rough spheres stands below
+// atan(mu_f) and its foot never stops rolling. Real grains are not spheres; their shape resists
+// rolling, which DEM codes carry as a rolling-resistance couple (the constant-torque model, "type
+// A" of Y. Ai, J.-P. Chen, J. M. Rotter, J. Y. Ooi, Powder Technol. 206 (2011) 269; shape as
+// rolling friction: C. M. Wensrich, A. Katterfeld, Powder Technol. 217 (2012) 409). On the
+// relative rotation omega_r = omega_i - omega_j it is a couple of at most mu_r R_r F_n,
+// R_r = R_i R_j/(R_i + R_j) (R for a wall), against omega_r; as an impulse, after the tangential
+// one, the angular impulse M on i (-M on j)
+//
+//   M = sign(omega_r) min(|omega_r| / (1/I_i + 1/I_j),  mu_r R_r J_n),
+//   omega_i' = omega_i - M/I_i,   omega_j' = omega_j + M/I_j,
+//
+// which stops the relative rotation at most, never reverses it: the rotational energy changes by
+// -M omega_r + M^2 (1/I_i + 1/I_j)/2 <= -M omega_r / 2 <= 0. The couples are equal and opposite,
+// so angular momentum is kept about any point, and linear momentum is untouched. A rigid rotation
+// of a touching pair (omega_i = omega_j) meets no resistance. Against a wall omega_r = omega.
+// mu_r = 0 is Walton's contact bit for bit.
+//
 // Detection: a uniform cell list of cells no smaller than the largest diameter, built by a
 // counting sort into flat arrays, each pair tested once (its own cell and the 4 forward
 // neighbours): O(N) per step. The seed's exhaustive pair search, O(N^2), is kept as the reference;
@@ -105,6 +124,7 @@ enum class PairSearch {
 struct Roughness {
   double friction = 0.0;                 // mu_f >= 0; 0: smooth
   double tangential_restitution = 0.35;  // beta0 in [-1, 1] of sticking contacts
+  double rolling = 0.0;                  // mu_r >= 0 of the rolling-resistance couple; 0: none
 };
 
 // Which contact law a run uses, chosen once by the stage from Roughness::friction.
@@ -145,6 +165,15 @@ inline double tangential_impulse(double gt, double jn, double mt, const Roughnes
   return stick > bound ? bound : (stick < -bound ? -bound : stick);
 }
 
+// The rolling-resistance angular impulse (above) on the body of relative rotation omega_r, for
+// the normal impulse j_n >= 0, the rolling radius r_r and inv_inertia = 1/I_i + 1/I_j.
+inline double rolling_impulse(double omega_r, double jn, double r_r, double inv_inertia,
+                              const Roughness& r) {
+  const double stop = omega_r / inv_inertia;
+  const double bound = r.rolling * r_r * jn;
+  return stop > bound ? bound : (stop < -bound ? -bound : stop);
+}
+
 // Collides particles i and j if they overlap and approach (the equations above); returns whether
 // they did. If they did and `normal` is given, it receives n (normal[0], normal[1]).
 template <ContactLaw Law = ContactLaw::smooth>
@@ -179,6 +208,15 @@ inline bool collide_pair(Particles& p, int i, int j, double e, double* normal = 
     p.v[j] += kt * wj * ty;
     p.omega[i] -= kt * wi * lambda / (q * p.radius[i]);
     p.omega[j] -= kt * wj * lambda / (q * p.radius[j]);
+    if (rough.rolling > 0.0) {
+      // Per reduced mass again: J_n / mu = -k, I_i / mu = q R_i^2 / wi.
+      const double ri = p.radius[i], rj = p.radius[j];
+      const double inv_i = wi / (q * ri * ri), inv_j = wj / (q * rj * rj);
+      const double m =
+          rolling_impulse(p.omega[i] - p.omega[j], -k, ri * rj / rsum, inv_i + inv_j, rough);
+      p.omega[i] -= m * inv_i;
+      p.omega[j] += m * inv_j;
+    }
   }
   p.u[i] += k * wi * nx;
   p.v[i] += k * wi * ny;
@@ -214,9 +252,14 @@ inline void wall_friction(double vn_before, double vn_after, double& vt, double 
                           double r, const Roughness& rough) {
   constexpr double q = kSphereInertia;
   const double gt = sign * vt - r * omega;
-  const double kt = tangential_impulse(gt, std::abs(vn_after - vn_before), q / (1.0 + q), rough);
+  const double jn = std::abs(vn_after - vn_before);
+  const double kt = tangential_impulse(gt, jn, q / (1.0 + q), rough);
   vt += sign * kt;
   omega -= kt / (q * r);
+  if (rough.rolling > 0.0) {
+    const double inv = 1.0 / (q * r * r);  // per mass
+    omega -= rolling_impulse(omega, jn, r, inv, rough) * inv;
+  }
 }
 
 // The overlapping pairs by the seed's exhaustive search, sorted by (i, j): the reference.

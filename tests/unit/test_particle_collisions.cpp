@@ -706,6 +706,122 @@ TEST(ParticleCollisions,
   EXPECT_NEAR(p.u[0], 2.0 * 5.0 / 7.0, 1e-14);
 }
 
+// ---- Rolling resistance (the constant-torque couple, collisions.hpp) ----
+
+constexpr std::array<double, 3> kRollingFrictions{0.02, 0.3, 1.0};
+
+TEST(ParticleCollisions,
+     rolling_resistance_only_slows_the_relative_rotation_and_keeps_both_momenta) {
+  // The couple acts after Walton's impulse on the same state: the velocities are Walton's bit
+  // for bit, the relative rotation omega_i - omega_j lies between Walton's and zero, the energy
+  // is at most Walton's, and the angular momentum about the contact is kept.
+  double worst_l = 0.0, worst_gain = -std::numeric_limits<double>::infinity();
+  long collided = 0, slowed = 0, stopped = 0;
+  for (const RoughCase& rc : rough_cases()) {
+    for (double mu : kFrictions) {
+      for (double mu_r : kRollingFrictions) {
+        Particles walton = rough_pair(rc), p = rough_pair(rc);
+        const double d = std::hypot(rc.offset[0], rc.offset[1]), lambda = d / (rc.r1 + rc.r2);
+        const Vec c{5.0 + lambda * rc.r1 * rc.offset[0] / d,
+                    5.0 + lambda * rc.r1 * rc.offset[1] / d};
+        const std::vector<double> x = p.x, y = p.y;
+        const double l0 = angular_momentum(p, x, y, c);
+        double scale = 0.0;
+        for (std::size_t k = 0; k < 2; ++k) {
+          scale += p.mass[k] * std::hypot(x[k] - c[0], y[k] - c[1]) * std::hypot(p.u[k], p.v[k]) +
+                   kSphereInertia * p.mass[k] * p.radius[k] * p.radius[k] * std::abs(p.omega[k]);
+        }
+        if (rough_pair_stage(0.6, mu, 0.35).apply(walton).collisions == 0) continue;
+        CollisionOptions o;
+        o.restitution = o.wall_restitution = 0.6;
+        o.roughness = {mu, 0.35, mu_r};
+        ASSERT_EQ(CollisionStage(open_box(10.0, 10.0), o).apply(p).collisions, 1);
+        ++collided;
+        EXPECT_EQ(p.u, walton.u);
+        EXPECT_EQ(p.v, walton.v);
+        EXPECT_EQ(p.x, walton.x);
+        EXPECT_EQ(p.y, walton.y);
+        const double rw = walton.omega[0] - walton.omega[1], rr = p.omega[0] - p.omega[1];
+        EXPECT_GE(rr * rw, -1e-14 * rw * rw);  // never reversed (a stopped one: round-off)
+        EXPECT_LE(std::abs(rr), std::abs(rw) * (1 + 1e-15));  // only slowed
+        if (std::abs(rr) < std::abs(rw) * (1 - 1e-12)) ++slowed;
+        if (std::abs(rr) <= 1e-12 * std::abs(rw)) ++stopped;
+        worst_gain = std::max(worst_gain, (total_kinetic_energy(p) - total_kinetic_energy(walton)) /
+                                              total_kinetic_energy(walton));
+        worst_l = std::max(worst_l, std::abs(angular_momentum(p, x, y, c) - l0) / scale);
+      }
+    }
+  }
+  std::printf(
+      "[rolling] %ld collisions (%ld slowed, %ld stopped): largest energy above Walton's / KE "
+      "%.2e (limit <= 1e-15), |dL| / scale %.2e (limit 1e-14)\n",
+      collided, slowed, stopped, worst_gain, worst_l);
+  EXPECT_GT(slowed, 500);
+  EXPECT_GT(stopped, 50);
+  EXPECT_LE(worst_gain, 1e-15);
+  EXPECT_LE(worst_l, 1e-14);
+}
+
+// A grain rolling on the floor under gravity, stepped as the particle model steps it (gravity,
+// move, collide): the couple mu_r R m g against its spin takes angular momentum about the contact
+// at that rate, so the rolling grain (u = omega R, L = (1 + q) m R u) decelerates at
+// mu_r g / (1 + q), stops in u0 (1 + q) / (mu_r g) and stays stopped; without the couple it rolls
+// on.
+struct Rolled {
+  double deceleration = 0.0;  // fitted over [0.1, 0.9] of the predicted stopping time
+  double speed_after = 0.0;   // largest |u| over [1.2, 2] stopping times
+};
+
+Rolled roll_on_the_floor(double mu_r, double beta0) {
+  ParticleBox box;
+  box.length = 2.0;
+  box.height = 1.0;
+  box.left = box.right = box.bottom = box.top = BoxSide::wall;
+  const double r = 0.005, g = 9.81, u0 = 0.1, dt = 1e-5;
+  constexpr double q = kSphereInertia;
+  Particles p;
+  p.add(0.5, r, u0, 0.0, 1e-3, r);
+  p.omega[0] = -u0 / r;  // rolling to +x: the contact point (u + omega R) at rest
+  CollisionOptions o;
+  o.roughness = {0.5, beta0, mu_r};
+  CollisionStage stage(box, o);
+  const double t_stop = mu_r > 0.0 ? u0 * (1.0 + q) / (mu_r * g) : 0.15;
+  double n = 0, st = 0, su = 0, stt = 0, stu = 0;
+  Rolled out;
+  for (long k = 1; k * dt <= 2.0 * t_stop; ++k) {
+    const double t = k * dt;
+    p.v[0] -= g * dt;
+    p.x[0] += p.u[0] * dt;
+    p.y[0] += p.v[0] * dt;
+    stage.apply(p, nullptr, dt);
+    if (t > 0.1 * t_stop && t < 0.9 * t_stop) {
+      n += 1, st += t, su += p.u[0], stt += t * t, stu += t * p.u[0];
+    }
+    if (t > 1.2 * t_stop) out.speed_after = std::max(out.speed_after, std::abs(p.u[0]));
+  }
+  out.deceleration = -(n * stu - st * su) / (n * stt - st * st);
+  return out;
+}
+
+TEST(ParticleCollisions, rolling_grain_on_the_floor_decelerates_at_mu_r_g_over_one_plus_q) {
+  for (const double beta0 : {0.0, 0.35}) {
+    for (const double mu_r : {0.05, 0.2}) {
+      const Rolled r = roll_on_the_floor(mu_r, beta0);
+      const double expected = mu_r * 9.81 / (1.0 + kSphereInertia);
+      std::printf(
+          "[rolling floor] beta0 %.2f, mu_r %.2f: deceleration %.5f m/s^2 (mu_r g / (1 + q) "
+          "%.5f, %+.4f %%), speed after stopping %.2e m/s\n",
+          beta0, mu_r, r.deceleration, expected, 100.0 * (r.deceleration / expected - 1.0),
+          r.speed_after);
+      EXPECT_NEAR(r.deceleration / expected, 1.0, 1e-3);
+      EXPECT_LT(r.speed_after, 1e-6);
+    }
+  }
+  const Rolled free = roll_on_the_floor(0.0, 0.35);
+  std::printf("[rolling floor] mu_r 0: deceleration %.2e m/s^2\n", free.deceleration);
+  EXPECT_LT(std::abs(free.deceleration), 1e-3);
+}
+
 TEST(ParticleCollisions, layer_keys_give_the_roughness) {
   Scene scene;
   scene.layer.particle_friction = 0.4;
@@ -718,6 +834,12 @@ TEST(ParticleCollisions, layer_keys_give_the_roughness) {
   EXPECT_THROW(CollisionStage(ParticleBox{}, bad), std::invalid_argument);
   bad.roughness = {0.5, 1.5};
   EXPECT_THROW(CollisionStage(ParticleBox{}, bad), std::invalid_argument);
+  bad.roughness = {0.5, 0.35, -0.1};
+  EXPECT_THROW(CollisionStage(ParticleBox{}, bad), std::invalid_argument);
+  bad.roughness = {0.0, 0.35, 0.1};  // smooth grains never turn
+  EXPECT_THROW(CollisionStage(ParticleBox{}, bad), std::invalid_argument);
+  scene.layer.particle_rolling_friction = 0.25;
+  EXPECT_EQ(collision_options(scene.layer).roughness.rolling, 0.25);
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ static_assert(member_count<SolidStateSpec>() == 1);
 static_assert(member_count<Numerics>() == 6);
 static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
-static_assert(member_count<LayerSpec>() == 23);
+static_assert(member_count<LayerSpec>() == 24);
 static_assert(member_count<ParticlesSpec>() == 2);
 static_assert(member_count<SourcesSpec>() == 9);
 static_assert(member_count<PhysicsSpec>() == 8);
@@ -107,6 +107,7 @@ layer:
   restitution: 0.8
   particle_friction: 0.45
   particle_tangential_restitution: 0.2
+  particle_rolling_friction: 0.15
   frictional_packing_min: 0.5
   frictional_pressure_pa: 2.0
   frictional_exponent_n: 3.0
@@ -205,6 +206,7 @@ Scene full_scene() {
              .restitution = 0.8,
              .particle_friction = 0.45,
              .particle_tangential_restitution = 0.2,
+             .particle_rolling_friction = 0.15,
              .frictional_packing_min = 0.5,
              .frictional_pressure_pa = 2.0,
              .frictional_exponent_n = 3.0,
@@ -504,6 +506,12 @@ TEST(SceneYaml, each_range_is_enforced_at_its_bounds) {
        "layer.particle_tangential_restitution: must be a number in [-1, 1] (got 1.2)"},
       {"layer: {particle_tangential_restitution: -1.5}",
        "layer.particle_tangential_restitution: must be a number in [-1, 1] (got -1.5)"},
+      {"layer: {particle_friction: 0.5, particle_rolling_friction: 1}", ""},
+      {"layer: {particle_friction: 0.5, particle_rolling_friction: 1.5}",
+       "layer.particle_rolling_friction: must be a number in [0, 1] (got 1.5)"},
+      {"layer: {particle_rolling_friction: 0.1}",
+       "layer.particle_rolling_friction: needs layer.particle_friction > 0: smooth grains never "
+       "turn (got 0.1 with particle_friction 0)"},
       {"sources: {x_m: []}", ""},
       {"sources: {x_m: 0.5}",
        "sources.x_m: must be a list of numbers, each a finite number (got 0.5)"},
@@ -1023,7 +1031,8 @@ TEST(SceneYaml, emitted_scene_round_trips_exactly) {
              .friction_angle_deg = 30.0 + 0.1,
              .restitution = 0.0,
              .particle_friction = 0.1 + 0.2,
-             .particle_tangential_restitution = -1.0 / 3.0};
+             .particle_tangential_restitution = -1.0 / 3.0,
+             .particle_rolling_friction = 1.0 / 7.0};
   s.sources = {.x_m = {1.0 / 7.0, 0.2, std::nextafter(0.3, 0.0)},  // footprints inside (0, 1/3)
                .pressure_pa = 1e9,
                .energy_j = 1.0 / 3.0,
