@@ -13,14 +13,22 @@ using namespace pinblast::reduced;
 int main(int argc, char** argv) {
   if (argc != 2) return std::fprintf(stderr, "usage: predict CALIBRATION.yaml\n"), 2;
   std::map<std::string, double> v;
+  std::map<std::string, std::string> text;  // the same values as written, for the named ones
   std::ifstream in(argv[1]);
-  for (std::string line; std::getline(in, line);)
-    if (const auto colon = line.find(':'); colon != std::string::npos && line[0] == ' ')
-      v[line.substr(2, colon - 2)] = std::strtod(line.c_str() + colon + 1, nullptr);
+  for (std::string line; std::getline(in, line);) {
+    if (const auto colon = line.find(':'); colon != std::string::npos && line[0] == ' ') {
+      const std::string key = line.substr(2, colon - 2);
+      v[key] = std::strtod(line.c_str() + colon + 1, nullptr);
+      text[key] = line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
   const Tray tray{v["length_m"],     v["thickness_m"], v["porosity"], v["grain_density_kg_m3"],
                   v["gravity_m_s2"], v["ambient_pa"],  v["gamma"],    v["repose_angle_deg"]};
-  const Settings set{int(v["cells"]), v["read_after_last_firing_s"], v["max_settle_s"],
-                     long(v["max_steps"])};
+  Settings set{int(v["cells"]), v["read_after_last_firing_s"], v["max_settle_s"],
+               long(v["max_steps"])};
+  if (text.count("launch") && !launch_named(text["launch"], set.launch))
+    return std::fprintf(stderr, "predict: unknown launch %s\n", text["launch"].c_str()), 2;
+  set.reach_stops_at_previous_source = text["reach_stops_at_previous_source"] == "true";
   std::array<double, kCoefficientCount> c{};
   for (std::size_t k = 0; k < kCoefficientCount; ++k) c[k] = v[std::string(kCoefficientNames[k])];
 
