@@ -69,6 +69,23 @@ Errors print_points(const char* what, const Model& model, const TrainingSet& set
   return errors;
 }
 
+// Why `runs` cannot be scored against a model fitted to runs of model `model`, on `tray`, read
+// `read_s` after the last firing (0: settled); `other` names those ("the training runs", a
+// calibration file). Empty when they can.
+std::string unlike(const TrainingSet& runs, const std::string& model, const Tray& tray,
+                   double read_s, const std::string& other) {
+  if (runs.source_model != model) {
+    return "its runs are of model " + runs.source_model + ", " + other + " of model " + model;
+  }
+  if (!same_tray(runs.tray, tray)) {
+    return "its runs have another tray (length, width, material, ends) than " + other;
+  }
+  if (std::abs(runs.read_after_last_firing_s - read_s) > 1e-9) {
+    return "its runs are read at another time after the last firing than " + other;
+  }
+  return {};
+}
+
 // Points with replicates: each the mean of its runs; the runs' pooled spread is the full model's
 // noise in one run.
 void print_replicates(const char* what, const TrainingSet& set) {
@@ -135,10 +152,13 @@ int calibrate_command(const std::vector<std::string>& args) {
     std::cerr << "pinblast: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!holdout_dbs.empty() && held.source_model != train.source_model) {
-    std::cerr << "pinblast: --holdout: its runs are of model " << held.source_model
-              << ", the training runs of " << train.source_model << "\n";
-    return kExitBadInput;
+  if (!holdout_dbs.empty()) {
+    if (const std::string why = unlike(held, train.source_model, train.tray,
+                                       train.read_after_last_firing_s, "the training runs");
+        !why.empty()) {
+      std::cerr << "pinblast: --holdout: " << why << "\n";
+      return kExitBadInput;
+    }
   }
   std::fprintf(stderr, "pinblast: calibrating on %zu %s points (%d failed runs left out)%s\n",
                train.samples.size(), train.source_model.c_str(), train.failed,
@@ -254,19 +274,10 @@ int score_command(const std::vector<std::string>& args) {
     std::cerr << "pinblast: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (set.source_model != cal.source_model) {
-    std::cerr << "pinblast: --db: its runs are of model " << set.source_model << ", " << file
-              << " was calibrated on " << cal.source_model << "\n";
-    return kExitBadInput;
-  }
-  if (!same_tray(set.tray, cal.tray)) {
-    std::cerr << "pinblast: --db: its runs have another tray (length, width, material, ends) than "
-              << file << "\n";
-    return kExitBadInput;
-  }
-  if (std::abs(set.read_after_last_firing_s - cal.settings.read_after_last_firing_s) > 1e-9) {
-    std::cerr << "pinblast: --db: its runs are read at another time after the last firing than "
-              << file << " was calibrated on\n";
+  if (const std::string why =
+          unlike(set, cal.source_model, cal.tray, cal.settings.read_after_last_firing_s, file);
+      !why.empty()) {
+    std::cerr << "pinblast: --db: " << why << "\n";
     return kExitBadInput;
   }
   print_replicates("scored", set);

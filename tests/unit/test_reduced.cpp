@@ -656,6 +656,23 @@ TEST_F(ReducedFiles, calibrate_fits_a_campaign_and_refuses_what_is_not_one) {
                            dir_);
   EXPECT_EQ(other.code, 2);
   EXPECT_NE(other.err.find("its runs are of model continuum"), std::string::npos) << other.err;
+  // Held-out runs read at another time than the training runs are refused before any fit.
+  std::string later = short_runs_design("[0.02]");
+  later.replace(later.find("end_after_last_firing_s: 0.02"), 29, "end_after_last_firing_s: 0.03");
+  const fs::path later_db = dir_ / "later.sqlite", held = dir_ / "held.yaml";
+  ASSERT_EQ(
+      run("campaign " + write("later.yaml", later).string() + " --db " + later_db.string(), dir_)
+          .code,
+      0);
+  const Output mixed = run("calibrate --db " + db.string() + " --holdout " + later_db.string() +
+                               " --out " + held.string(),
+                           dir_);
+  EXPECT_EQ(mixed.code, 2);
+  EXPECT_NE(mixed.err.find("--holdout: its runs are read at another time after the last firing "
+                           "than the training runs"),
+            std::string::npos)
+      << mixed.err;
+  EXPECT_FALSE(fs::exists(held));
   // Not a campaign database: refused with the file named, nothing written.
   const fs::path junk = write("junk.sqlite", "not a database"), none = dir_ / "none.yaml";
   const Output bad = run("calibrate --db " + junk.string() + " --out " + none.string(), dir_);
