@@ -129,12 +129,6 @@ std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, c
   const double d_lo = box.delay_s[0], d_margin = d_lo - kBoxMargin * (box.delay_s[1] - d_lo);
   const double p_top = box.pressure_pa[1] + kBoxMargin * (box.pressure_pa[1] - box.pressure_pa[0]);
   const double e_top = box.energy_j[1] + kBoxMargin * (box.energy_j[1] - box.energy_j[0]);
-  const auto same = [](const Operating& a, const Operating& b) {
-    return a.delay_s == b.delay_s && a.pressure_pa == b.pressure_pa && a.energy_j == b.energy_j &&
-           a.layer_height_m == b.layer_height_m && a.sources == b.sources &&
-           a.reverse == b.reverse && a.cycles == b.cycles && a.first_fire_s == b.first_fire_s &&
-           a.x_m == b.x_m;
-  };
   for (const Sample& s : samples) {
     if (s.op.sources < 2) continue;
     for (double delay : {d_lo, 0.75 * d_lo, 0.5 * d_lo, 0.3 * d_lo, std::max(d_margin, 1e-3)})
@@ -143,9 +137,7 @@ std::vector<Operating> plausibility_probes(const std::vector<Sample>& samples, c
         op.delay_s = delay;
         op.pressure_pa = box.pressure_pa[1] + f * (p_top - box.pressure_pa[1]);
         op.energy_j = box.energy_j[1] + f * (e_top - box.energy_j[1]);
-        if (std::none_of(probes.begin(), probes.end(),
-                         [&](const Operating& q) { return same(q, op); }))
-          probes.push_back(op);
+        if (std::find(probes.begin(), probes.end(), op) == probes.end()) probes.push_back(op);
       }
   }
   return probes;

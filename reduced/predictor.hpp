@@ -72,6 +72,8 @@ struct Operating {
   bool reverse = false;  // fired in decreasing x
   int cycles = 1;
   double first_fire_s = 0.0;
+
+  bool operator==(const Operating&) const = default;  // every field equal
 };
 
 // The closures' coefficients: what a calibration sets (docs/reduced-model.md, table of bounds).
