@@ -365,6 +365,7 @@ constexpr Range kFrictionAngle{0, 60};
 constexpr Range kCycles{1, 1e6};
 constexpr Range kFrictionalExponent{0, 20};
 constexpr Range kPerCell{1, 1024};  // perfect squares: a rule of the mapping
+constexpr Range kCollisionSweeps{1, 16};
 
 struct Flag {};
 constexpr Flag kFlag;
@@ -554,6 +555,7 @@ template <class V>
 void describe(V& v, ParticlesSpec& p) {
   v.field("representation", p.representation, kRepresentations);
   v.field("per_cell", p.per_cell, kPerCell);
+  v.field("collision_sweeps", p.collision_sweeps, kCollisionSweeps);
   const int n = static_cast<int>(std::lround(std::sqrt(static_cast<double>(p.per_cell))));
   v.require("per_cell", n * n == p.per_cell, [&] {
     return "must be a perfect square n^2 (1, 4, 9, 16, ...: an n x n sub-lattice of each cell; "
@@ -899,8 +901,10 @@ void read(const Tree& t, T& out, const Range& range, const std::string& path) {
   out = static_cast<T>(x);
 }
 
-void read(const Tree& t, std::optional<double>& out, const Range& range, const std::string& path) {
-  double x = 0.0;
+template <class T>
+requires std::is_arithmetic_v<T>
+void read(const Tree& t, std::optional<T>& out, const Range& range, const std::string& path) {
+  T x{};
   read(t, x, range, path);
   out = x;
 }
@@ -1102,9 +1106,9 @@ template <class T>
 requires std::is_arithmetic_v<T>
 void put(YAML::Emitter& out, T x, const Range&) { out << number_text(x); }
 
-void put(YAML::Emitter& out, const std::optional<double>& x, const Range& range) {
-  put(out, *x, range);
-}
+template <class T>
+requires std::is_arithmetic_v<T>
+void put(YAML::Emitter& out, const std::optional<T>& x, const Range& range) { put(out, *x, range); }
 
 template <std::size_t N>
 void put(YAML::Emitter& out, const std::array<double, N>& xs, const Range& range) {

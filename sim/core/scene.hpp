@@ -207,6 +207,11 @@ struct ParticlesSpec {
   // pic: particles per cell of the initial packing, a perfect square n^2 on an n x n sub-lattice
   // of each cell, each of the cell's mass / n^2; cellular: 1 (the packing's about one a cell).
   int per_cell = 1;
+  // Gauss-Seidel sweeps of the contacts a step (detection, pairs, walls; alternate sweeps in
+  // reverse order), 2 unless given: a resting pile's weight reaches the floor through its
+  // contacts, and each sweep carries it further, so a heap at rest needs more (docs/
+  // model-particles.md). Written to a resolved scene only when given, as rolling friction.
+  std::optional<int> collision_sweeps;
 
   bool operator==(const ParticlesSpec&) const = default;
 };

@@ -8,13 +8,13 @@ namespace pinblast {
 
 namespace {
 
-// Two sweeps a step, the second in the reverse order of the first: a symmetric Gauss-Seidel pass,
-// whose result hardly depends on which end of the tray the particles are numbered from. With one
-// sweep the transported mass of the paper scene fired forward and in reverse differed by 3 %; with
-// two, by 0.1-0.3 % (docs/model-particles.md).
-CollisionOptions model_collision_options(const LayerSpec& layer) {
-  CollisionOptions o = collision_options(layer);
-  o.sweeps = 2;
+// Two sweeps a step unless the scene gives more, the second in the reverse order of the first: a
+// symmetric Gauss-Seidel pass, whose result hardly depends on which end of the tray the particles
+// are numbered from. With one sweep the transported mass of the paper scene fired forward and in
+// reverse differed by 3 %; with two, by 0.1-0.3 % (docs/model-particles.md).
+CollisionOptions model_collision_options(const Scene& scene) {
+  CollisionOptions o = collision_options(scene.layer);
+  o.sweeps = scene.particles.collision_sweeps.value_or(2);
   o.alternate = true;
   return o;
 }
@@ -31,7 +31,7 @@ ParticleSolver::ParticleSolver(const Grid& g, const Scene& scene)
     : grid_(g),
       parm_(particle_parm(scene, g)),
       p_(initial_particles(scene, g)),
-      collisions_(particle_box(scene), model_collision_options(scene.layer)),
+      collisions_(particle_box(scene), model_collision_options(scene)),
       dep_(g),
       cells_(g),
       sxx_sum_(g.make_field()),

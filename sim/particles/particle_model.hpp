@@ -73,6 +73,8 @@ class ParticleSolver final : private SolidMover {
   const Particles& particles() const { return p_; }
   // Whether the contacts are rough (layer.particle_friction > 0), so that the grains turn.
   bool rotates() const { return collisions_.options().roughness.friction > 0.0; }
+  // The contact stage's options, from the scene's layer and particles keys.
+  const CollisionOptions& contact_options() const { return collisions_.options(); }
   const TwoFluidSolver& mixture() const { return mix_; }
   ParticleTotals totals() const;
   // The x face (index i of face i+1/2, at x = i dx) across which particle centres count as

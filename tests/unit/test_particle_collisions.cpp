@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sim/particles/collisions.hpp"
+#include "sim/particles/particle_model.hpp"
 #include "tests/particle_packing.hpp"
 
 // Every allocation of the program, counted, so that a test can state that a step makes none.
@@ -820,6 +821,23 @@ TEST(ParticleCollisions, rolling_grain_on_the_floor_decelerates_at_mu_r_g_over_o
   const Rolled free = roll_on_the_floor(0.0, 0.35);
   std::printf("[rolling floor] mu_r 0: deceleration %.2e m/s^2\n", free.deceleration);
   EXPECT_LT(std::abs(free.deceleration), 1e-3);
+}
+
+TEST(ParticleCollisions, scene_keys_reach_the_particle_model_s_contact_stage) {
+  Scene scene;
+  scene.model = Model::particles;
+  scene.layer.height_m = 0.05;
+  const Grid g(20, 10, scene.domain.length_m, scene.domain.height_m, scene.domain.thickness_m);
+  const CollisionOptions plain = ParticleSolver(g, scene).contact_options();
+  EXPECT_EQ(plain.sweeps, 2);
+  EXPECT_EQ(plain.roughness.rolling, 0.0);
+  scene.layer.particle_friction = 0.5;
+  scene.layer.particle_rolling_friction = 0.2;
+  scene.particles.collision_sweeps = 4;
+  const CollisionOptions given = ParticleSolver(g, scene).contact_options();
+  EXPECT_EQ(given.sweeps, 4);
+  EXPECT_EQ(given.roughness.friction, 0.5);
+  EXPECT_EQ(given.roughness.rolling, 0.2);
 }
 
 TEST(ParticleCollisions, layer_keys_give_the_roughness) {

@@ -26,7 +26,8 @@ Scene pic_scene(int per_cell) {
   Scene s;
   s.model = Model::particles;
   s.layer.height_m = 0.17;
-  s.particles = {.representation = ParticleRepresentation::pic, .per_cell = per_cell};
+  s.particles.representation = ParticleRepresentation::pic;
+  s.particles.per_cell = per_cell;
   return s;
 }
 

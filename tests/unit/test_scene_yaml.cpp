@@ -66,7 +66,7 @@ static_assert(member_count<Numerics>() == 6);
 static_assert(member_count<OutputSpec>() == 4);
 static_assert(member_count<Probe>() == 3);
 static_assert(member_count<LayerSpec>() == 24);
-static_assert(member_count<ParticlesSpec>() == 2);
+static_assert(member_count<ParticlesSpec>() == 3);
 static_assert(member_count<SourcesSpec>() == 9);
 static_assert(member_count<PhysicsSpec>() == 8);
 
@@ -114,7 +114,7 @@ layer:
   frictional_exponent_p: 4.0
   wall_friction_angle_deg: 20.0
   floor_friction_angle_deg: 25.0
-particles: {representation: pic, per_cell: 16}
+particles: {representation: pic, per_cell: 16, collision_sweeps: 4}
 sources:
   {x_m: [0.425, 0.575], pressure_pa: 6.0e5, energy_j: 50.0, delay_s: 0.02, first_fire_s: 0.01,
    order: reverse, T_k: 400.0, cycles: 3, chamber_volume_m3: 1.0e-4}
@@ -213,7 +213,8 @@ Scene full_scene() {
              .frictional_exponent_p = 4.0,
              .wall_friction_angle_deg = 20.0,
              .floor_friction_angle_deg = 25.0};
-  s.particles = {.representation = ParticleRepresentation::pic, .per_cell = 16};
+  s.particles = {
+      .representation = ParticleRepresentation::pic, .per_cell = 16, .collision_sweeps = 4};
   s.sources = {.x_m = {0.425, 0.575},
                .pressure_pa = 6.0e5,
                .energy_j = 50.0,
@@ -337,6 +338,12 @@ TEST(SceneYaml, particle_representation_is_validated) {
   EXPECT_EQ(error_of("model: continuum\nparticles: {representation: pic, per_cell: 4}\n"),
             "x.yaml:2:29: particles.representation: only the particle model has particles (set "
             "model: particles, or remove it)");
+  EXPECT_FALSE(pic.particles.collision_sweeps);  // 2 sweeps, not written
+  EXPECT_EQ(parse_scene("model: particles\nparticles: {collision_sweeps: 16}\n", "x.yaml")
+                .particles.collision_sweeps,
+            16);
+  EXPECT_EQ(error_of("model: particles\nparticles: {collision_sweeps: 0}\n"),
+            "x.yaml:2:31: particles.collision_sweeps: must be an integer in [1, 16] (got 0)");
   EXPECT_EQ(error_of("model: particles\nparticles: {per_cel: 4}\n"),
             "x.yaml:2:13: particles.per_cel: unknown key; did you mean 'per_cell'?");
   EXPECT_EQ(error_of("model: particles\n", {"particles.per_cell=3"}),
