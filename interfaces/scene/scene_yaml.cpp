@@ -757,6 +757,12 @@ void describe(V& v, Scene& s) {
               return std::string("only the particle model has particles (set model: particles, "
                                  "or remove it)");
             });
+  v.require("particles.collision_sweeps",
+            s.model == Model::particles || !s.particles.collision_sweeps, [] {
+              return std::string(
+                  "only the particle model has contacts to sweep (set model: "
+                  "particles, or remove it)");
+            });
   // The reduced model predicts a layer's transport by its sources: nothing else to predict.
   const bool reduced = s.model == Model::reduced;
   v.require("sources.x_m", !reduced || (s.layer.height_m > 0 && !s.sources.x_m.empty()), [&] {

@@ -78,7 +78,7 @@
 // rolling friction: C. M. Wensrich, A. Katterfeld, Powder Technol. 217 (2012) 409). On the
 // relative rotation omega_r = omega_i - omega_j it is a couple of at most mu_r R_r F_n,
 // R_r = R_i R_j/(R_i + R_j) (R for a wall), against omega_r; as an impulse, after the tangential
-// one, the angular impulse M on i (-M on j)
+// one, the angular impulse -M on i and +M on j with
 //
 //   M = sign(omega_r) min(|omega_r| / (1/I_i + 1/I_j),  mu_r R_r J_n),
 //   omega_i' = omega_i - M/I_i,   omega_j' = omega_j + M/I_j,
@@ -165,8 +165,9 @@ inline double tangential_impulse(double gt, double jn, double mt, const Roughnes
   return stick > bound ? bound : (stick < -bound ? -bound : stick);
 }
 
-// The rolling-resistance angular impulse (above) on the body of relative rotation omega_r, for
-// the normal impulse j_n >= 0, the rolling radius r_r and inv_inertia = 1/I_i + 1/I_j.
+// M of the rolling-resistance couple (above; -M on i, +M on j) for the relative rotation
+// omega_r = omega_i - omega_j, the normal impulse j_n >= 0, the rolling radius r_r and
+// inv_inertia = 1/I_i + 1/I_j (against a wall: omega_r = omega, 1/I).
 inline double rolling_impulse(double omega_r, double jn, double r_r, double inv_inertia,
                               const Roughness& r) {
   const double stop = omega_r / inv_inertia;

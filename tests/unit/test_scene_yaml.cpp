@@ -344,6 +344,9 @@ TEST(SceneYaml, particle_representation_is_validated) {
             16);
   EXPECT_EQ(error_of("model: particles\nparticles: {collision_sweeps: 0}\n"),
             "x.yaml:2:31: particles.collision_sweeps: must be an integer in [1, 16] (got 0)");
+  EXPECT_EQ(error_of("model: continuum\nparticles: {collision_sweeps: 4}\n"),
+            "x.yaml:2:31: particles.collision_sweeps: only the particle model has contacts to "
+            "sweep (set model: particles, or remove it)");
   EXPECT_EQ(error_of("model: particles\nparticles: {per_cel: 4}\n"),
             "x.yaml:2:13: particles.per_cel: unknown key; did you mean 'per_cell'?");
   EXPECT_EQ(error_of("model: particles\n", {"particles.per_cell=3"}),
