@@ -34,8 +34,15 @@ long g_allocations = 0;
   if (void* q = std::malloc(size > 0 ? size : 1)) return q;
   throw std::bad_alloc();
 }
+// The nothrow form too (std::stable_sort's temporary buffer takes it): left to the sanitizer's
+// own, its memory would come back through the free() above, a mismatch AddressSanitizer stops on.
+[[gnu::noinline]] void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(size > 0 ? size : 1);
+}
 [[gnu::noinline]] void operator delete(void* q) noexcept { std::free(q); }
 [[gnu::noinline]] void operator delete(void* q, std::size_t) noexcept { std::free(q); }
+[[gnu::noinline]] void operator delete(void* q, const std::nothrow_t&) noexcept { std::free(q); }
 
 namespace pinblast {
 namespace {
