@@ -512,6 +512,24 @@ Particles rough_pair(const RoughCase& c) {
   return p;
 }
 
+// The pair's contact point, dividing the line of centres in the ratio of the radii, at the
+// positions of the impulse.
+Vec contact_point(const RoughCase& rc) {
+  const double d = std::hypot(rc.offset[0], rc.offset[1]), lambda = d / (rc.r1 + rc.r2);
+  return {5.0 + lambda * rc.r1 * rc.offset[0] / d, 5.0 + lambda * rc.r1 * rc.offset[1] / d};
+}
+
+// Sum of |m (x - c) x V| + |I omega| over the particles: the round-off scale of their angular
+// momentum about c.
+double angular_momentum_scale(const Particles& p, Vec c) {
+  double scale = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    scale += p.mass[k] * std::hypot(p.x[k] - c[0], p.y[k] - c[1]) * std::hypot(p.u[k], p.v[k]) +
+             kSphereInertia * p.mass[k] * p.radius[k] * p.radius[k] * std::abs(p.omega[k]);
+  }
+  return scale;
+}
+
 constexpr std::array<double, 3> kFrictions{0.05, 0.5, 5.0};
 constexpr std::array<double, 4> kTangentialRestitutions{-1.0, 0.0, 0.35, 1.0};
 
@@ -542,18 +560,10 @@ TEST(ParticleCollisions, rough_collision_conserves_angular_momentum_about_the_co
     for (double mu : kFrictions) {
       for (double beta0 : kTangentialRestitutions) {
         Particles p = rough_pair(rc);
-        // The contact point, dividing the line of centres in the ratio of the radii, at the
-        // positions of the impulse.
-        const double d = std::hypot(rc.offset[0], rc.offset[1]), lambda = d / (rc.r1 + rc.r2);
-        const Vec c{5.0 + lambda * rc.r1 * rc.offset[0] / d,
-                    5.0 + lambda * rc.r1 * rc.offset[1] / d};
+        const Vec c = contact_point(rc);
         const std::vector<double> x = p.x, y = p.y;
         const double l0 = angular_momentum(p, x, y, c);
-        double scale = 0.0;  // sum of |m (x - c) x V| + |I omega|: the round-off scale
-        for (std::size_t k = 0; k < 2; ++k) {
-          scale += p.mass[k] * std::hypot(x[k] - c[0], y[k] - c[1]) * std::hypot(p.u[k], p.v[k]) +
-                   kSphereInertia * p.mass[k] * p.radius[k] * p.radius[k] * std::abs(p.omega[k]);
-        }
+        const double scale = angular_momentum_scale(p, c);
         if (rough_pair_stage(0.6, mu, beta0).apply(p).collisions == 0) continue;
         ++collided;
         worst = std::max(worst, std::abs(angular_momentum(p, x, y, c) - l0) / scale);
@@ -729,16 +739,10 @@ TEST(ParticleCollisions,
     for (double mu : kFrictions) {
       for (double mu_r : kRollingFrictions) {
         Particles walton = rough_pair(rc), p = rough_pair(rc);
-        const double d = std::hypot(rc.offset[0], rc.offset[1]), lambda = d / (rc.r1 + rc.r2);
-        const Vec c{5.0 + lambda * rc.r1 * rc.offset[0] / d,
-                    5.0 + lambda * rc.r1 * rc.offset[1] / d};
+        const Vec c = contact_point(rc);
         const std::vector<double> x = p.x, y = p.y;
         const double l0 = angular_momentum(p, x, y, c);
-        double scale = 0.0;
-        for (std::size_t k = 0; k < 2; ++k) {
-          scale += p.mass[k] * std::hypot(x[k] - c[0], y[k] - c[1]) * std::hypot(p.u[k], p.v[k]) +
-                   kSphereInertia * p.mass[k] * p.radius[k] * p.radius[k] * std::abs(p.omega[k]);
-        }
+        const double scale = angular_momentum_scale(p, c);
         if (rough_pair_stage(0.6, mu, 0.35).apply(walton).collisions == 0) continue;
         CollisionOptions o;
         o.restitution = o.wall_restitution = 0.6;
