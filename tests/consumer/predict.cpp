@@ -18,8 +18,9 @@ int main(int argc, char** argv) {
   for (std::string line; std::getline(in, line);) {
     if (const auto colon = line.find(':'); colon != std::string::npos && line[0] == ' ') {
       const std::string key = line.substr(2, colon - 2);
-      v[key] = std::strtod(line.c_str() + colon + 1, nullptr);
-      text[key] = line.substr(line.find_first_not_of(' ', colon + 1));
+      const auto start = line.find_first_not_of(' ', colon + 1);  // npos: a key with no value
+      text[key] = start == std::string::npos ? "" : line.substr(start);
+      v[key] = std::strtod(text[key].c_str(), nullptr);
     }
   }
   const Tray tray{v["length_m"],     v["thickness_m"], v["porosity"], v["grain_density_kg_m3"],
