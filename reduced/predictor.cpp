@@ -347,22 +347,27 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     }
     if (time >= t_limit) break;
 
-    // The slump fluxes on the interior faces (the ends hold the layer).
-    double fastest = 0.0;
+    // The slump fluxes on the interior faces (the ends hold the layer). The loops below run on
+    // vectors; each gives what its one-face-at-a-time form gave, to the bit.
+    int moving = 0;
     for (int f = 1; f < n; ++f) {
       const double s = (h[f] - h[f - 1]) / dx;
       // At the angle of repose to within a thousandth of it the slope holds (a slump's flux
       // decays exponentially: this ends it in finite time).
       const double e = std::abs(s) - tan_repose;
-      q[f] = e > 1e-3 * tan_repose ? (s > 0.0 ? -diffusivity * e : diffusivity * e) : 0.0;
-      fastest = std::max(fastest, std::abs(q[f]));
+      // (Quiet comparisons, which may not trap: the loop then runs on vectors.)
+      const double flux = diffusivity * e;
+      const double downhill = std::isgreater(s, 0.0) ? -flux : flux;
+      const double qf = std::isgreater(e, 1e-3 * tan_repose) ? downhill : 0.0;
+      q[f] = qf;
+      moving |= std::isgreater(std::abs(qf), 0.0);
     }
     double t_event = std::min(next_fire < firings ? fire_time(next_fire) : t_limit,
                               next_packet_time());
     if (op.cycles > 1 && next_cycle_end <= op.cycles)
       t_event = std::min(t_event, cycle_end(next_cycle_end));
     t_event = std::min(t_event, t_limit);
-    if (fastest == 0.0) {
+    if (!moving) {
       if (next_fire >= firings && np == 0 && time >= last_fire) {
         settled = true;
         break;
@@ -375,19 +380,24 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
       break;
     }
     double dt = std::min(dt_max, t_event - time);
-    // No cell gives more than a quarter of what it holds in one step.
-    for (int f = 1; f < n; ++f) {
-      const double donor = q[f] > 0.0 ? h[f - 1] : h[f];
-      const double need = std::abs(q[f]) * dt;
-      if (need > 0.25 * donor * dx) dt = 0.25 * donor * dx / std::abs(q[f]);
+    // No cell gives more than a quarter of what it holds in one step. A face that limits the
+    // step shortens it for the faces after it, so that pass runs face by face, and only if
+    // some face would give too much at the step's first length.
+    const auto donor = [&](int f) { return q[f] > 0.0 ? h[f - 1] : h[f]; };
+    int limited = 0;
+    for (int f = 1; f < n; ++f) limited |= std::abs(q[f]) * dt > 0.25 * donor(f) * dx;
+    if (limited) {
+      for (int f = 1; f < n; ++f) {
+        const double need = std::abs(q[f]) * dt;
+        if (need > 0.25 * donor(f) * dx) dt = 0.25 * donor(f) * dx / std::abs(q[f]);
+      }
     }
     dt = std::max(dt, 1e-9);
-    for (int f = 1; f < n; ++f) {
-      const double move = q[f] * dt / dx;
-      h[f - 1] -= move;
-      h[f] += move;
-    }
     if (plane_face > 0 && plane_face < n) crossed += rho_b * q[plane_face] * dt * toward;
+    // Each cell takes its left face's move and gives its right face's, in that order.
+    q[0] = q[n] = 0.0;
+    for (int f = 1; f < n; ++f) q[f] = q[f] * dt / dx;
+    for (int i = 0; i < n; ++i) h[i] = (h[i] + q[i]) - q[i + 1];
     time += dt;
   }
   if (!settled && s_.read_after_last_firing_s <= 0.0 && status == Status::ok)

@@ -72,7 +72,7 @@ class ParticleSolver final : private SolidMover {
   const Material& material() const { return mix_.material(); }
   const Particles& particles() const { return p_; }
   // Whether the contacts are rough (layer.particle_friction > 0), so that the grains turn.
-  bool rotates() const { return collisions_.options().roughness.friction > 0.0; }
+  bool rotates() const { return contact_options().roughness.friction > 0.0; }
   // The contact stage's options, from the scene's layer and particles keys.
   const CollisionOptions& contact_options() const { return collisions_.options(); }
   const TwoFluidSolver& mixture() const { return mix_; }
