@@ -1,32 +1,19 @@
 // Regression tier: each shipped scene, shortened and coarsened by --set overrides so it runs in
-// well under a second, reproduces its stored answer: the last series row, each cell field's mean
-// over the interior and five of its cells along the diagonal, and (particle model) the particles'
-// count and mean position and velocity. The run is read in-process through run_scene's observer, so
-// the answers name the frame's own scalars and fields.
-//
-// Tolerance: 1e-12 of the quantity's scale (the largest stored magnitude of that scalar or field).
-// This build reproduces the answers bit for bit (native and portable builds are bit-identical); the
-// margin admits a compiler that rounds a few operations differently, whose last-bit differences a
-// few hundred steps grow by far less than 1e4, while any change to the method moves results by
-// 1e-8 or more.
-//
-// Refresh, after a change meant to alter results or a renamed scalar or field (review the diff):
-//   cmake --build build --target refresh-regression
+// well under a second, reproduces its stored answer (stored_answer.hpp: the tolerance, and how to
+// refresh): the last series row, each cell field's mean over the interior and five of its cells
+// along the diagonal, and (particle model) the particles' count and mean position and velocity.
+// The run is read in-process through run_scene's observer, so the answers name the frame's own
+// scalars and fields.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "interfaces/scene/scene_yaml.hpp"
 #include "sim/run.hpp"
+#include "tests/regression/stored_answer.hpp"
 
 namespace fs = std::filesystem;
 using namespace pinblast;
@@ -34,14 +21,8 @@ using namespace pinblast;
 namespace {
 
 const fs::path kSource = PINBLAST_SOURCE_DIR;
-const fs::path kAnswers = kSource / "tests" / "regression" / "answers";
-
-// A quantity of the answer: "scalar mass_gas", "mean rho_gas", "cell rho_gas 40 0".
-struct Entry {
-  std::string group;  // the scalar's or field's name: entries of a group share one scale
-  std::string key;
-  double value = 0.0;
-};
+using regression::Entry;
+using regression::kAnswers;
 
 // Builds the answer from the last frame, while its fields are alive.
 class AnswerRecorder : public RunObserver {
@@ -93,30 +74,6 @@ std::string command_of(const std::string& scene, const std::vector<std::string>&
   return cmd;
 }
 
-void write_answer(const fs::path& path, const std::string& command,
-                  const std::vector<Entry>& entries) {
-  std::ofstream out(path);
-  out << "# Stored answer of the regression tier (tests/regression/test_shipped_scenes.cpp): the\n"
-         "# last frame of\n#   "
-      << command << "\n# Refresh: cmake --build build --target refresh-regression\n";
-  char value[32];
-  for (const Entry& e : entries) {
-    std::snprintf(value, sizeof value, "%.17g", e.value);
-    out << e.key << " = " << value << "\n";
-  }
-}
-
-std::map<std::string, double> read_answer(const fs::path& path) {
-  std::map<std::string, double> stored;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) {
-    const auto eq = line.find(" = ");
-    if (line.empty() || line[0] == '#' || eq == std::string::npos) continue;
-    stored[line.substr(0, eq)] = std::strtod(line.c_str() + eq + 3, nullptr);
-  }
-  return stored;
-}
-
 // Runs scenes/NAME.yaml with the overrides and compares its answer with the stored one (or, with
 // PINBLAST_REFRESH_ANSWERS=1 in the environment, stores it).
 void expect_stored_answer(const std::string& name, const std::vector<std::string>& overrides) {
@@ -124,47 +81,11 @@ void expect_stored_answer(const std::string& name, const std::vector<std::string
   AnswerRecorder answer;
   const RunSummary sum = run_scene(scene, answer);
   ASSERT_TRUE(sum.ok) << "the shortened run failed";
-  ASSERT_FALSE(answer.entries.empty());
-  const fs::path path = kAnswers / (name + ".txt");
-  const char* refresh = std::getenv("PINBLAST_REFRESH_ANSWERS");
-  if (refresh != nullptr && std::string(refresh) == "1") {
-    write_answer(path, command_of(name, overrides), answer.entries);
-    std::printf("[regression] %s: %zu values stored in %s\n", name.c_str(), answer.entries.size(),
-                path.string().c_str());
-    return;
-  }
-  const std::map<std::string, double> stored = read_answer(path);
-  ASSERT_FALSE(stored.empty()) << "no stored answer in " << path
-                               << " (cmake --build build --target refresh-regression)";
-  std::map<std::string, double> scale;
-  for (const Entry& e : answer.entries) {
-    const auto s = stored.find(e.key);
-    if (s != stored.end()) scale[e.group] = std::max(scale[e.group], std::abs(s->second));
-  }
-  double worst = 0.0;  // the largest difference relative to its scale
-  std::string worst_key;
-  long missing = 0;
-  for (const Entry& e : answer.entries) {
-    const auto s = stored.find(e.key);
-    if (s == stored.end()) {
-      ++missing;
-      ADD_FAILURE() << "'" << e.key << "' is not in the stored answer";
-      continue;
-    }
-    const double tolerance = 1e-12 * scale[e.group];
-    const double diff = std::abs(e.value - s->second);
-    const double relative = scale[e.group] > 0 ? diff / scale[e.group] : diff;
-    if (!(relative <= worst)) {
-      worst = relative;
-      worst_key = e.key;
-    }
-    EXPECT_LE(diff, tolerance) << e.key << ": " << e.value << " against the stored " << s->second;
-  }
-  EXPECT_EQ(stored.size(), answer.entries.size() - static_cast<std::size_t>(missing))
-      << "the stored answer has quantities this run no longer gives";
-  std::printf("[regression] %s: %zu values, largest difference %.3e of its scale%s%s\n",
-              name.c_str(), answer.entries.size(), worst, worst_key.empty() ? "" : " at ",
-              worst_key.c_str());
+  regression::expect_stored_answer(
+      name,
+      "(tests/regression/test_shipped_scenes.cpp): the\n# last frame of\n#   " +
+          command_of(name, overrides),
+      answer.entries);
 }
 
 // The tray scenes: half the cells each way, the first 10 ms (the first charge fires at 0).
