@@ -651,39 +651,48 @@ std::unique_ptr<pinblast::testing::PeerProcess> start_controller(const DdsConfig
   return peer;
 }
 
+// A controller process (start_controller) with a 200 ms lease, and a setpoint reader here.
+struct LeasedController {
+  static DdsConfig leased() {
+    DdsConfig c = test_config();
+    c.controller_lease_ns = 200'000'000;
+    return c;
+  }
+  explicit LeasedController(const std::string& mode)
+      : c(leased()), controller(start_controller(c, mode)), p(c), topic(p), reader(p, topic) {}
+  // Whether the reader sees the controller's writer alive within 10 s.
+  bool seen_alive() {
+    return eventually([&] { return reader.liveliness().alive_count == 1; }, milliseconds(10000));
+  }
+  DdsConfig c;
+  std::unique_ptr<pinblast::testing::PeerProcess> controller;
+  const Participant p;
+  const Topic<ValveSetpoint> topic;
+  Reader<ValveSetpoint> reader;
+};
+
 TEST(DdsProcesses, killed_controller_process_loses_liveliness_within_its_lease) {
-  DdsConfig c = test_config();
-  c.controller_lease_ns = 200'000'000;
-  const auto controller = start_controller(c, "write");
-  const Participant p(c);
-  const Topic<ValveSetpoint> topic(p);
-  Reader<ValveSetpoint> reader(p, topic);
-  ASSERT_TRUE(
-      eventually([&] { return reader.liveliness().alive_count == 1; }, milliseconds(10000)));
+  LeasedController lc("write");
+  ASSERT_TRUE(lc.seen_alive());
   ValveSetpoint got[16]{};
-  reader.take(got);
+  lc.reader.take(got);
   const auto t0 = Clock::now();
-  controller->kill();
+  lc.controller->kill();
   const LivelinessStatus live = wait_for_liveliness(
-      p, reader, [](const LivelinessStatus& l) { return l.alive_count == 0; }, milliseconds(5000));
+      lc.p, lc.reader, [](const LivelinessStatus& l) { return l.alive_count == 0; },
+      milliseconds(5000));
   std::printf("lease 200 ms: killed writer's liveliness lost after %.1f ms\n", ms_since(t0));
   EXPECT_EQ(live.alive_count, 0u);
 }
 
 TEST(DdsProcesses, asserted_liveliness_keeps_a_silent_controller_alive_past_its_lease) {
-  DdsConfig c = test_config();
-  c.controller_lease_ns = 200'000'000;
   // Writes once, then only asserts its participant's liveliness every 20 ms.
-  const auto controller = start_controller(c, "assert");
-  const Participant p(c);
-  const Topic<ValveSetpoint> topic(p);
-  Reader<ValveSetpoint> reader(p, topic);
-  ASSERT_TRUE(
-      eventually([&] { return reader.liveliness().alive_count == 1; }, milliseconds(10000)));
+  LeasedController lc("assert");
+  ASSERT_TRUE(lc.seen_alive());
   std::this_thread::sleep_for(milliseconds(1000));  // five leases without a sample
-  const LivelinessStatus live = reader.liveliness();
+  const LivelinessStatus live = lc.reader.liveliness();
   ValveSetpoint got[16]{};
-  const std::size_t samples = reader.take(got);
+  const std::size_t samples = lc.reader.take(got);
   std::printf("after 5 leases: %zu samples, alive %u, lost %u times\n", samples, live.alive_count,
               live.not_alive_count_change);
   EXPECT_LE(samples, 1u);
