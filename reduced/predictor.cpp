@@ -239,6 +239,8 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     for (int i = j0; i <= j1; ++i) h[i] -= q[i];
     const double u = std::sqrt(2.0 * c_.kinetic_fraction * work / me);
     ejection = std::max(ejection, 0.5 * u * u / g);
+    // beta times `lean`, written out in the order the shipped calibrations were fitted with (the
+    // product regrouped would move their answers in the last bit: tests/regression).
     const double f_minus = 0.5 * (1.0 + std::tanh(c_.asymmetry * omega * (hr - hl) / h0));
     const double theta = c_.launch_angle_deg * kPi / 180.0;
     const double reach = c_.range * u * u * std::sin(2.0 * theta) / g,
@@ -252,6 +254,8 @@ Status Model::predict(const Operating& op, Workspace& ws, Prediction& out) const
     // marker: the part landing on the plane's other side, counted when the packet's centre
     // passes the plane (at once for a part thrown away from it).
     const auto launch = [&](double x0, double side_of, double centre, double spread, double m) {
+      // (The workspace holds kPacketsPerFiring for each of the most firings, so the bound never
+      // binds; it keeps a later closure that launches more from writing past the buffer.)
       if (!(m > 0.0) || np + 1 >= static_cast<int>(ws.packets_.size())) return;
       const double below = fraction_below(centre - spread, centre + spread, plane);
       const double across = side_of > 0 ? below : 1.0 - below;
