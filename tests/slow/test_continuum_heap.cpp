@@ -98,7 +98,7 @@ double flank_angle_deg(const HeapRun& r, double& left, double& right) {
 // last 0.1 s 4.13e-3 m/s; without the surface layer's pressure 17.63 deg, 0.0185 m, 0.088 m/s;
 // on a free-slip floor 1.95 deg and 0.0137 m.
 TEST(ContinuumFriction, DISABLED_released_column_comes_to_rest_with_flanks_at_the_friction_angle) {
-  Scene scene = heap_scene(1.0);
+  Scene scene = heap_scene(3.0);  // as long as the particles' heap: a slow creep ends after 2 s
   // The internal friction alone: the walls' would steepen the heap (next test).
   scene.physics.wall_friction = false;
   const HeapRun r = run_heap(scene);
