@@ -90,13 +90,13 @@ double flank_angle_deg(const HeapRun& r, double& left, double& right) {
 
 // ---------------------------------------------------------------------------------------------
 
-// Disabled until the continuum's heap comes to rest (docs/model-continuum.md "Friction": what
-// fails, and why the flank stood near atan(sin(phi) / (1 + sin(phi))) = 18.4 deg before the
-// surface layer's pressure). Measured (3 s, 1030463 steps, 165 s wall) with the floor's friction,
-// the cap's effective overburden, loose grains landing on the floor and the surface layer's
-// pressure: flank angle 21.16 deg against 30, heap 0.0237 m high from a 0.03 m column, fastest
-// solid cell over the last 0.1 s 5.61e-4 m/s (at rest; to 1 s: 21.15 deg and 4.13e-3 m/s, still
-// creeping); to 1 s without the surface layer's pressure 17.63 deg, 0.0185 m, 0.088 m/s, on a
+// Disabled until the continuum's heap stands at the friction angle (docs/model-continuum.md
+// "Friction": what fails, and why the flank stood near atan(sin(phi) / (1 + sin(phi))) = 18.4 deg
+// before the surface layer's pressure). Measured (3 s, 1030463 steps, 165 s wall) with the floor's
+// friction, the cap's effective overburden, loose grains landing on the floor and the surface
+// layer's pressure: flank angle 21.16 deg against 30, heap 0.0237 m high from a 0.03 m column,
+// fastest solid cell over the last 0.1 s 5.61e-4 m/s (at rest; to 1 s: 21.15 deg and 4.13e-3 m/s,
+// still creeping); to 1 s without the surface layer's pressure 17.63 deg, 0.0185 m, 0.088 m/s, on a
 // free-slip floor 1.95 deg and 0.0137 m.
 TEST(ContinuumFriction, DISABLED_released_column_comes_to_rest_with_flanks_at_the_friction_angle) {
   Scene scene = heap_scene(3.0);  // as long as the particles' heap: a slow creep ends after 2 s
