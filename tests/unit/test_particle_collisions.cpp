@@ -21,28 +21,8 @@
 
 #include "sim/particles/collisions.hpp"
 #include "sim/particles/particle_model.hpp"
+#include "tests/count_allocations.hpp"  // every allocation of the program, counted
 #include "tests/particle_packing.hpp"
-
-// Every allocation of the program, counted, so that a test can state that a step makes none.
-// Kept out of line: inlined, GCC would see free() on memory from operator new and warn.
-namespace {
-long g_allocations = 0;
-}  // namespace
-
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* q = std::malloc(size > 0 ? size : 1)) return q;
-  throw std::bad_alloc();
-}
-// The nothrow form too (std::stable_sort's temporary buffer takes it): left to the sanitizer's
-// own, its memory would come back through the free() above, a mismatch AddressSanitizer stops on.
-[[gnu::noinline]] void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  ++g_allocations;
-  return std::malloc(size > 0 ? size : 1);
-}
-[[gnu::noinline]] void operator delete(void* q) noexcept { std::free(q); }
-[[gnu::noinline]] void operator delete(void* q, std::size_t) noexcept { std::free(q); }
-[[gnu::noinline]] void operator delete(void* q, const std::nothrow_t&) noexcept { std::free(q); }
 
 namespace pinblast {
 namespace {
